@@ -1,0 +1,133 @@
+cmake_minimum_required(VERSION 3.16)
+project(multi_robot_guidance)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra)
+
+find_package(catkin REQUIRED COMPONENTS
+  roscpp std_msgs std_srvs geometry_msgs nav_msgs visualization_msgs
+  tf2 tf2_ros tf2_geometry_msgs message_generation)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(yaml-cpp REQUIRED)
+find_package(Threads REQUIRED)
+
+# ---- ROS interfaces -------------------------------------------------------------------------
+file(GLOB MRG_MSG_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/msg CONFIGURE_DEPENDS msg/*.msg)
+file(GLOB MRG_SRV_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/srv CONFIGURE_DEPENDS srv/*.srv)
+if(MRG_MSG_FILES)
+  add_message_files(FILES ${MRG_MSG_FILES})
+endif()
+if(MRG_SRV_FILES)
+  add_service_files(FILES ${MRG_SRV_FILES})
+endif()
+generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+# On a fresh build folder catkin caches PYTHONPATH before genpy has created the devel python
+# folder; regenerating the cache lets Python tests import the generated messages.
+safe_execute_process(COMMAND ${GENERATE_ENVIRONMENT_CACHE_COMMAND})
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}_core
+  CATKIN_DEPENDS message_runtime roscpp std_msgs std_srvs geometry_msgs nav_msgs
+                 visualization_msgs tf2 tf2_ros tf2_geometry_msgs
+  DEPENDS OpenCV)
+
+# ---- Core library: the algorithms, no ROS ---------------------------------------------------
+file(GLOB MRG_CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+add_library(${PROJECT_NAME}_core ${MRG_CORE_SOURCES})
+target_include_directories(${PROJECT_NAME}_core PUBLIC include ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_core PUBLIC ${OpenCV_LIBS} yaml-cpp Threads::Threads)
+
+# ---- Command-line tools: one executable per src/tools/*.cpp ---------------------------------
+file(GLOB MRG_TOOL_SOURCES CONFIGURE_DEPENDS src/tools/*.cpp)
+set(MRG_EXECUTABLES)
+foreach(tool_source ${MRG_TOOL_SOURCES})
+  get_filename_component(tool_name ${tool_source} NAME_WE)
+  add_executable(${tool_name} ${tool_source})
+  target_link_libraries(${tool_name} ${PROJECT_NAME}_core)
+  list(APPEND MRG_EXECUTABLES ${tool_name})
+endforeach()
+
+# ---- ROS nodes: nodes/lib holds message <-> core conversions, nodes/*.cpp one node each ------
+file(GLOB MRG_ROS_LIB_SOURCES CONFIGURE_DEPENDS nodes/lib/*.cpp)
+set(MRG_ROS_LIBRARIES)
+if(MRG_ROS_LIB_SOURCES)
+  add_library(${PROJECT_NAME}_ros ${MRG_ROS_LIB_SOURCES})
+  target_include_directories(${PROJECT_NAME}_ros PUBLIC nodes ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${PROJECT_NAME}_ros PUBLIC ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+  add_dependencies(${PROJECT_NAME}_ros ${PROJECT_NAME}_generate_messages_cpp)
+  set(MRG_ROS_LIBRARIES ${PROJECT_NAME}_ros)
+endif()
+file(GLOB MRG_NODE_SOURCES CONFIGURE_DEPENDS nodes/*.cpp)
+foreach(node_source ${MRG_NODE_SOURCES})
+  get_filename_component(node_name ${node_source} NAME_WE)
+  add_executable(${node_name} ${node_source})
+  target_include_directories(${node_name} PRIVATE nodes ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${node_name} ${MRG_ROS_LIBRARIES} ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+  add_dependencies(${node_name} ${PROJECT_NAME}_generate_messages_cpp)
+  list(APPEND MRG_EXECUTABLES ${node_name})
+endforeach()
+
+# ---- Benchmarks (make bench): plain timing programs, never run as tests ---------------------
+file(GLOB MRG_BENCH_SOURCES CONFIGURE_DEPENDS test/benchmarks/*.cpp)
+foreach(bench_source ${MRG_BENCH_SOURCES})
+  get_filename_component(bench_name ${bench_source} NAME_WE)
+  add_executable(${bench_name} ${bench_source})
+  target_link_libraries(${bench_name} ${PROJECT_NAME}_core)
+  list(APPEND MRG_EXECUTABLES ${bench_name})
+endforeach()
+
+if(MRG_EXECUTABLES)
+  set_target_properties(${MRG_EXECUTABLES} PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+
+# ---- Install --------------------------------------------------------------------------------
+install(TARGETS ${PROJECT_NAME}_core ${MRG_ROS_LIBRARIES} ${MRG_EXECUTABLES}
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY launch config rviz maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+file(GLOB MRG_PYTHON_NODES CONFIGURE_DEPENDS nodes/*.py scripts/*.py)
+if(MRG_PYTHON_NODES)
+  catkin_install_python(PROGRAMS ${MRG_PYTHON_NODES}
+    DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+
+# ---- Tests: gtest for the core (test/test_*.cpp), rostest for the nodes (test/rostest/*.test)
+if(CATKIN_ENABLE_TESTING)
+  find_package(GTest REQUIRED)
+  file(GLOB MRG_GTEST_SOURCES CONFIGURE_DEPENDS test/test_*.cpp)
+  foreach(test_source ${MRG_GTEST_SOURCES})
+    get_filename_component(test_name ${test_source} NAME_WE)
+    catkin_add_gtest(${test_name} ${test_source}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(${test_name} ${PROJECT_NAME}_core GTest::gtest_main)
+    target_compile_definitions(${test_name} PRIVATE
+      MRG_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  endforeach()
+
+  find_package(rostest REQUIRED)
+  file(GLOB MRG_ROSTESTS CONFIGURE_DEPENDS test/rostest/*.test)
+  foreach(rostest_file ${MRG_ROSTESTS})
+    add_rostest(${rostest_file})
+  endforeach()
+  # C++ test nodes used by the .test files (test/rostest/*.cpp); built by the `tests` target.
+  file(GLOB MRG_ROSTEST_NODES CONFIGURE_DEPENDS test/rostest/*.cpp)
+  foreach(node_source ${MRG_ROSTEST_NODES})
+    get_filename_component(node_name ${node_source} NAME_WE)
+    add_executable(${node_name} EXCLUDE_FROM_ALL ${node_source})
+    target_include_directories(${node_name} PRIVATE nodes ${catkin_INCLUDE_DIRS} ${GTEST_INCLUDE_DIRS})
+    target_link_libraries(${node_name} ${MRG_ROS_LIBRARIES} ${PROJECT_NAME}_core
+      ${catkin_LIBRARIES} GTest::gtest)
+    add_dependencies(${node_name} ${PROJECT_NAME}_generate_messages_cpp)
+    add_dependencies(tests ${node_name})
+    set_target_properties(${node_name} PROPERTIES
+      RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+  endforeach()
+endif()

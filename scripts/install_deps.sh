@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages the stack needs, only those still missing.
+# Debian 12 ships ROS 1 itself under /usr (no /opt/ros); see README "Set-up".
+set -euo pipefail
+export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
+export DEBIAN_FRONTEND=noninteractive
+
+PACKAGES=(
+  build-essential cmake catkin ros-message-generation ros-message-runtime
+  libroscpp-dev python3-rospy python3-roslaunch python3-rosmaster rosout rosbash
+  python3-rostest librostest-dev python3-rosbag librosbag-dev
+  python3-rosnode python3-rostopic python3-rosservice python3-rosparam python3-rosmsg
+  ros-std-msgs libstd-msgs-dev python3-std-msgs
+  ros-geometry-msgs libgeometry-msgs-dev python3-geometry-msgs
+  ros-nav-msgs libnav-msgs-dev python3-nav-msgs
+  ros-visualization-msgs libvisualization-msgs-dev python3-visualization-msgs
+  ros-tf2-msgs libtf2-ros-dev python3-tf2-ros libtf2-geometry-msgs-dev python3-tf2-geometry-msgs
+  ros-std-srvs libstd-srvs-dev python3-std-srvs
+  libopencv-dev libeigen3-dev libboost-dev libyaml-cpp-dev libgtest-dev libgmock-dev
+  libbenchmark-dev
+  python3-numpy python3-scipy python3-matplotlib python3-yaml
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_deps: all ${#PACKAGES[@]} Debian packages present"
+  exit 0
+fi
+if [ "$(id -u)" -ne 0 ]; then
+  echo "install_deps: missing packages (${missing[*]}); run as root or install them with apt-get" >&2
+  exit 1
+fi
+echo "install_deps: installing ${#missing[@]} missing packages: ${missing[*]}"
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends "${missing[@]}"
