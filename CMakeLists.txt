@@ -131,3 +131,14 @@ if(CATKIN_ENABLE_TESTING)
       RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
   endforeach()
 endif()
+
+# ---- Python tests (test/python/test_*.py, unittest) run by ctest with the devel environment --
+if(CATKIN_ENABLE_TESTING)
+  file(GLOB MRG_PYTHON_TESTS CONFIGURE_DEPENDS test/python/test_*.py)
+  foreach(py_test ${MRG_PYTHON_TESTS})
+    get_filename_component(py_test_name ${py_test} NAME_WE)
+    add_test(NAME python_${py_test_name}
+      COMMAND ${CATKIN_DEVEL_PREFIX}/env.sh /usr/bin/python3 ${py_test}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  endforeach()
+endif()
