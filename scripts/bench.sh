@@ -1,2 +1,36 @@
 #!/usr/bin/env bash
-echo "demo: not written yet" >&2; exit 1
+# make bench: runs every benchmark program built from test/benchmarks/ and collects their
+# tables into docs/benchmarks.md with the machine they ran on.
+set -euo pipefail
+export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
+cd "$(dirname "$0")/.."
+BUILD_DIR=${BUILD_DIR:-build}
+bin_dir="$BUILD_DIR/devel/lib/multi_robot_guidance"
+out=docs/benchmarks.md
+tmp=$(mktemp)
+trap 'rm -f "$tmp"' EXIT
+{
+  echo "# Benchmarks"
+  echo
+  echo "Written by \`make bench\` on $(date -u +%Y-%m-%d): $(nproc) cores, $(awk '/MemTotal/ {printf "%.0f GiB", $2/1048576}' /proc/meminfo) memory, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')."
+  echo "Timings are whole-program medians printed by each benchmark; peak memory is the process's maximum resident set."
+  echo
+} > "$tmp"
+found=0
+for bench in "$bin_dir"/bench_*; do
+  [ -x "$bench" ] || continue
+  found=1
+  name=$(basename "$bench")
+  echo "== $name" >&2
+  echo "## $name" >> "$tmp"
+  echo >> "$tmp"
+  "$bench" | tee -a "$tmp"
+  echo >> "$tmp"
+done
+if [ "$found" -eq 0 ]; then
+  echo "bench: no benchmark programs in $bin_dir (run make build first)" >&2
+  exit 1
+fi
+mv "$tmp" "$out"
+trap - EXIT
+echo "bench: table written to $out"
