@@ -1,0 +1,480 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <opencv2/imgcodecs.hpp>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "multi_robot_guidance/map_loader.h"
+
+using namespace mrg;
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* kGoodYaml =
+    "image: map.pgm\nresolution: 0.1\norigin: [1.0, 2.0, 0.0]\nnegate: 0\n"
+    "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+
+// Each test gets a fresh directory under the system temp folder, removed afterwards.
+class MapLoaderTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    std::random_device rd;
+    dir_ = fs::temp_directory_path() /
+           ("mrg_test_map_loader_" + std::to_string(::getpid()) + "_" + std::to_string(rd()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string write(const std::string& name, const std::string& contents) const {
+    std::ofstream out(path(name), std::ios::binary);
+    out << contents;
+    return path(name);
+  }
+  // A YAML naming `image` with the given extra/override lines appended.
+  std::string writeYaml(const std::string& name, const std::string& image,
+                        const std::string& extra = "") const {
+    return write(name, "image: " + image +
+                           "\nresolution: 0.1\norigin: [1.0, 2.0, 0.0]\nnegate: 0\n"
+                           "occupied_thresh: 0.65\nfree_thresh: 0.196\n" + extra);
+  }
+  // P5 8-bit from rows given top first.
+  static std::string p5(int w, int h, const std::vector<int>& values, int maxval = 255) {
+    std::string s = "P5\n" + std::to_string(w) + " " + std::to_string(h) + "\n" +
+                    std::to_string(maxval) + "\n";
+    for (int v : values) {
+      if (maxval > 255) s += static_cast<char>((v >> 8) & 0xff);
+      s += static_cast<char>(v & 0xff);
+    }
+    return s;
+  }
+  fs::path dir_;
+};
+
+// Loads and expects a MapLoadError whose message names `must_name` (and `also` if given).
+void expectLoadError(const std::string& yaml, const std::string& must_name,
+                     const std::string& also = "", const std::string& problem = "") {
+  try {
+    loadMap(yaml);
+    ADD_FAILURE() << "no MapLoadError for " << yaml;
+  } catch (const MapLoadError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(must_name), std::string::npos) << "message does not name " << must_name
+                                                      << ": " << msg;
+    if (!also.empty()) {
+      EXPECT_NE(msg.find(also), std::string::npos) << "message does not name " << also << ": "
+                                                   << msg;
+    }
+    if (!problem.empty()) {
+      EXPECT_NE(msg.find(problem), std::string::npos) << "message does not say '" << problem
+                                                      << "': " << msg;
+    }
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "wrong exception type for " << yaml << ": " << e.what();
+  }
+}
+
+// 3 x 2 image, rows top first: free, occupied, unknown / occupied, free, free.
+const std::vector<int> kSmall = {254, 0, 205, 0, 254, 254};
+
+}  // namespace
+
+// ---- YAML errors --------------------------------------------------------------------------------
+
+TEST_F(MapLoaderTest, MissingOrUnreadableYaml) {
+  expectLoadError(path("nope.yaml"), path("nope.yaml"), "", "does not exist");
+  fs::create_directories(path("adir.yaml"));
+  expectLoadError(path("adir.yaml"), path("adir.yaml"), "", "directory");
+  if (::geteuid() != 0) {  // root reads files whatever their mode
+    write("map.pgm", p5(3, 2, kSmall));
+    const std::string yaml = writeYaml("locked.yaml", "map.pgm");
+    fs::permissions(yaml, fs::perms::none);
+    expectLoadError(yaml, yaml, "", "cannot open");
+  }
+}
+
+TEST_F(MapLoaderTest, NotYamlOrNotAMap) {
+  expectLoadError(write("bad.yaml", "image: [unclosed\nresolution: {"), path("bad.yaml"), "",
+                  "not valid YAML");
+  expectLoadError(write("list.yaml", "- 1\n- 2\n"), path("list.yaml"), "", "not a map");
+  expectLoadError(write("scalar.yaml", "hello\n"), path("scalar.yaml"), "", "not a map");
+  expectLoadError(write("empty.yaml", ""), path("empty.yaml"), "", "not a map");
+}
+
+TEST_F(MapLoaderTest, MissingFields) {
+  write("map.pgm", p5(3, 2, kSmall));
+  const std::vector<std::string> fields = {"image", "resolution", "origin", "negate",
+                                           "occupied_thresh", "free_thresh"};
+  for (const auto& field : fields) {
+    std::string text;
+    std::istringstream lines(kGoodYaml);
+    for (std::string line; std::getline(lines, line);) {
+      if (line.rfind(field + ":", 0) != 0) text += line + "\n";
+    }
+    const std::string yaml = write("missing_" + field + ".yaml", text);
+    expectLoadError(yaml, yaml, "'" + field + "'", "missing field");
+  }
+}
+
+TEST_F(MapLoaderTest, BadFieldValues) {
+  write("map.pgm", p5(3, 2, kSmall));
+  struct Case {
+    std::string yaml;
+    std::string problem;
+  };
+  const std::string origin = "origin: [1.0, 2.0, 0.0]\n";
+  const std::string th = "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  const std::vector<Case> cases = {
+      {"image: map.pgm\nresolution: abc\n" + origin + "negate: 0\n" + th, "'resolution' is not a number"},
+      {"image: map.pgm\nresolution: [1]\n" + origin + "negate: 0\n" + th, "'resolution' is not a number"},
+      {"image: map.pgm\nresolution: 0\n" + origin + "negate: 0\n" + th, "'resolution' must be > 0"},
+      {"image: map.pgm\nresolution: -0.05\n" + origin + "negate: 0\n" + th, "'resolution' must be > 0"},
+      {"image: map.pgm\nresolution: .nan\n" + origin + "negate: 0\n" + th, "'resolution' must be finite"},
+      {"image: map.pgm\nresolution: 0.1\norigin: 5\nnegate: 0\n" + th, "'origin' must be a list of 3"},
+      {"image: map.pgm\nresolution: 0.1\norigin: [1, 2]\nnegate: 0\n" + th, "'origin' must be a list of 3"},
+      {"image: map.pgm\nresolution: 0.1\norigin: [1, 2, 3, 4]\nnegate: 0\n" + th, "'origin' must be a list of 3"},
+      {"image: map.pgm\nresolution: 0.1\norigin: [1, x, 0]\nnegate: 0\n" + th, "'origin[1]' is not a number"},
+      {"image: map.pgm\nresolution: 0.1\n" + origin + "negate: maybe\n" + th, "'negate' must be 0 or 1"},
+      {"image: map.pgm\nresolution: 0.1\n" + origin + "negate: 0\noccupied_thresh: high\nfree_thresh: 0.1\n", "'occupied_thresh' is not a number"},
+      {"image: map.pgm\nresolution: 0.1\n" + origin + "negate: 0\noccupied_thresh: 1.5\nfree_thresh: 0.1\n", "'occupied_thresh' must be within [0, 1]"},
+      {"image: map.pgm\nresolution: 0.1\n" + origin + "negate: 0\noccupied_thresh: 0.6\nfree_thresh: -0.1\n", "'free_thresh' must be within [0, 1]"},
+      {"image: map.pgm\nresolution: 0.1\n" + origin + "negate: 0\noccupied_thresh: 0.5\nfree_thresh: 0.5\n", "must be below 'occupied_thresh'"},
+      {"image: map.pgm\nresolution: 0.1\n" + origin + "negate: 0\noccupied_thresh: 0.3\nfree_thresh: 0.6\n", "must be below 'occupied_thresh'"},
+      {"image: map.pgm\nresolution: 0.1\n" + origin + "negate: 0\n" + th + "mode: fancy\n", "unknown 'mode' 'fancy'"},
+      {"image: [a, b]\nresolution: 0.1\n" + origin + "negate: 0\n" + th, "'image' must be a file name"},
+  };
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const std::string yaml = write("case" + std::to_string(i) + ".yaml", cases[i].yaml);
+    SCOPED_TRACE(cases[i].yaml);
+    expectLoadError(yaml, yaml, "", cases[i].problem);
+    EXPECT_THROW(loadMapMetadata(yaml), MapLoadError);
+  }
+}
+
+// ---- Image errors -------------------------------------------------------------------------------
+
+TEST_F(MapLoaderTest, MissingImage) {
+  const std::string yaml = writeYaml("map.yaml", "absent.pgm");
+  expectLoadError(yaml, yaml, path("absent.pgm"), "does not exist");
+  const std::string yaml_png = writeYaml("map_png.yaml", "absent.png");
+  expectLoadError(yaml_png, yaml_png, path("absent.png"), "does not exist");
+}
+
+TEST_F(MapLoaderTest, BadPgmData) {
+  struct Case {
+    std::string name;
+    std::string data;
+    std::string problem;
+  };
+  std::string truncated8 = p5(3, 2, kSmall);
+  truncated8.pop_back();
+  std::string truncated16 = p5(3, 2, {65000, 0, 30000, 0, 65000, 65000}, 65535);
+  truncated16.pop_back();
+  const std::vector<Case> cases = {
+      {"magic_p6.pgm", "P6\n3 2\n255\n" + std::string(18, '\0'), "wrong magic"},
+      {"magic_text.pgm", "hello world", "wrong magic"},
+      {"magic_empty.pgm", "", "wrong magic"},
+      {"hdr_width.pgm", "P5\nabc 2\n255\n" + std::string(6, '\0'), "bad PGM header"},
+      {"hdr_noheight.pgm", "P5\n3", "bad PGM header"},
+      {"hdr_maxval0.pgm", "P5\n3 2\n0\n" + std::string(6, '\0'), "maxval"},
+      {"hdr_maxval_big.pgm", "P5\n3 2\n70000\n" + std::string(12, '\0'), "maxval"},
+      {"hdr_nospace.pgm", "P5\n3 2\n255", "bad PGM header"},
+      {"trunc8.pgm", truncated8, "truncated"},
+      {"trunc16.pgm", truncated16, "truncated"},
+      {"trunc_p2.pgm", "P2\n3 2\n255\n254 0 205 0 254\n", "truncated"},
+      {"p2_badvalue.pgm", "P2\n3 2\n255\n254 0 x 0 254 254\n", "bad pixel value"},
+      {"p2_over_max.pgm", "P2\n3 2\n100\n100 0 205 0 100 100\n", "exceeds maxval"},
+      {"zero_width.pgm", "P5\n0 2\n255\n", "zero size"},
+      {"zero_height.pgm", "P2\n3 0\n255\n", "zero size"},
+      {"corrupt.png", "\x89PNG\r\n\x1a\n garbage", "cannot decode"},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string image = write(c.name, c.data);
+    const std::string yaml = writeYaml(c.name + ".yaml", c.name);
+    expectLoadError(yaml, yaml, image, c.problem);
+    MapMetadata meta;
+    meta.resolution = 0.1;
+    try {
+      loadMapImage(image, meta);
+      ADD_FAILURE() << "loadMapImage accepted " << c.name;
+    } catch (const MapLoadError& e) {
+      EXPECT_NE(std::string(e.what()).find(image), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST_F(MapLoaderTest, MapWithoutFreeCell) {
+  write("dark.pgm", p5(3, 2, {0, 0, 205, 205, 0, 0}));
+  const std::string yaml = writeYaml("dark.yaml", "dark.pgm");
+  expectLoadError(yaml, yaml, "", "no free cell");
+  // The same image is all free once negated... except the grey cells, which stay unknown.
+  const std::string negated = write("dark_neg.yaml",
+                                    "image: dark.pgm\nresolution: 0.1\norigin: [0, 0, 0]\n"
+                                    "negate: 1\noccupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  const OccupancyGrid g = loadMap(negated);
+  EXPECT_EQ(g.countFree(), 4u);
+}
+
+// ---- Good inputs --------------------------------------------------------------------------------
+
+TEST_F(MapLoaderTest, TrinaryP5ConventionsAndWorldCoordinates) {
+  write("map.pgm", p5(3, 2, kSmall));
+  const std::string yaml = writeYaml("map.yaml", "map.pgm");
+  const OccupancyGrid g = loadMap(yaml);
+  ASSERT_EQ(g.width, 3);
+  ASSERT_EQ(g.height, 2);
+  EXPECT_DOUBLE_EQ(g.resolution, 0.1);
+  EXPECT_DOUBLE_EQ(g.origin_x, 1.0);
+  EXPECT_DOUBLE_EQ(g.origin_y, 2.0);
+  // Image row 0 (top) lands in data row height-1.
+  EXPECT_EQ(g.at(0, 1), kCellFree);
+  EXPECT_EQ(g.at(1, 1), kCellOccupied);
+  EXPECT_EQ(g.at(2, 1), kCellUnknown);
+  EXPECT_EQ(g.at(0, 0), kCellOccupied);
+  EXPECT_EQ(g.at(1, 0), kCellFree);
+  EXPECT_EQ(g.at(2, 0), kCellFree);
+  // The pixel at image row 0, col 0 is cell (0, height-1); its centre in world metres:
+  const Point2 p = g.cellToWorld(0, g.height - 1);
+  EXPECT_NEAR(p.x, 1.0 + 0.05, 1e-12);
+  EXPECT_NEAR(p.y, 2.0 + 0.15, 1e-12);
+  EXPECT_EQ(g.worldToCell(1.05, 2.15), (Cell{0, 1}));
+  // The origin is the lower-left corner of cell (0, 0) = image row height-1, col 0.
+  EXPECT_EQ(g.worldToCell(1.0001, 2.0001), (Cell{0, 0}));
+  EXPECT_EQ(g.worldToCell(1.2999, 2.1999), (Cell{2, 1}));
+  EXPECT_FALSE(g.inBounds(g.worldToCell(0.99, 2.05)));
+}
+
+TEST_F(MapLoaderTest, ThresholdsAreStrictLikeMapServer) {
+  // p = (255 - v) / 255: v = 205 gives p = 0.19608 (> 0.196, unknown), v = 206 gives 0.1922
+  // (free); occupied needs p > 0.65: v = 89 gives 0.6510 (occupied), v = 90 gives 0.6471.
+  write("t.pgm", p5(4, 1, {205, 206, 89, 90}));
+  const OccupancyGrid g = loadMap(writeYaml("t.yaml", "t.pgm"));
+  EXPECT_EQ(g.at(0, 0), kCellUnknown);
+  EXPECT_EQ(g.at(1, 0), kCellFree);
+  EXPECT_EQ(g.at(2, 0), kCellOccupied);
+  EXPECT_EQ(g.at(3, 0), kCellUnknown);
+}
+
+TEST_F(MapLoaderTest, SixteenBitPgmUsesMaxvalBigEndian) {
+  // maxval 1000: 990 -> p = 0.01 free; 0 -> occupied; 500 -> p = 0.5 unknown;
+  // 0x0300 = 768 -> p = 0.232 unknown, misread little-endian it would be 3 -> occupied.
+  write("m16.pgm", p5(4, 1, {990, 0, 500, 768}, 1000));
+  const OccupancyGrid g = loadMap(writeYaml("m16.yaml", "m16.pgm"));
+  EXPECT_EQ(g.at(0, 0), kCellFree);
+  EXPECT_EQ(g.at(1, 0), kCellOccupied);
+  EXPECT_EQ(g.at(2, 0), kCellUnknown);
+  EXPECT_EQ(g.at(3, 0), kCellUnknown);
+  // 65535 full scale
+  write("m16b.pgm", p5(2, 1, {65535, 0x0100}, 65535));
+  const OccupancyGrid h = loadMap(writeYaml("m16b.yaml", "m16b.pgm"));
+  EXPECT_EQ(h.at(0, 0), kCellFree);
+  EXPECT_EQ(h.at(1, 0), kCellOccupied);
+}
+
+TEST_F(MapLoaderTest, AsciiP2WithComments) {
+  write("a.pgm", "P2\n# a comment\n3 2 # trailing\n255\n254 0 205\n0 254\n254\n");
+  const OccupancyGrid g = loadMap(writeYaml("a.yaml", "a.pgm"));
+  write("map.pgm", p5(3, 2, kSmall));
+  const OccupancyGrid ref = loadMap(writeYaml("map.yaml", "map.pgm"));
+  EXPECT_EQ(g.data, ref.data);
+}
+
+TEST_F(MapLoaderTest, PgmHeaderCommentsAndSmallMaxval) {
+  // maxval 15: 15 is white (free), 0 black, 8 grey (p = 0.467 unknown).
+  write("c.pgm", "P5\n# CREATOR: test\n2 1\n# another\n15\n" + std::string("\x0f\x08", 2));
+  const OccupancyGrid g = loadMap(writeYaml("c.yaml", "c.pgm"));
+  EXPECT_EQ(g.at(0, 0), kCellFree);
+  EXPECT_EQ(g.at(1, 0), kCellUnknown);
+}
+
+TEST_F(MapLoaderTest, PngGreyColourAndAlpha) {
+  cv::Mat grey(2, 3, CV_8UC1);
+  for (int i = 0; i < 6; ++i) grey.at<uint8_t>(i / 3, i % 3) = static_cast<uint8_t>(kSmall[i]);
+  ASSERT_TRUE(cv::imwrite(path("g.png"), grey));
+  write("map.pgm", p5(3, 2, kSmall));
+  const OccupancyGrid ref = loadMap(writeYaml("map.yaml", "map.pgm"));
+  EXPECT_EQ(loadMap(writeYaml("g.yaml", "g.png")).data, ref.data);
+
+  // Colour: the mean of the channels counts. (254,254,254) free; (0,0,255) mean 85 -> p = 0.667
+  // occupied; (255,255,0) mean 170 -> p = 0.333 unknown.
+  cv::Mat colour(1, 3, CV_8UC3);
+  colour.at<cv::Vec3b>(0, 0) = {254, 254, 254};
+  colour.at<cv::Vec3b>(0, 1) = {0, 0, 255};
+  colour.at<cv::Vec3b>(0, 2) = {255, 255, 0};
+  ASSERT_TRUE(cv::imwrite(path("c.png"), colour));
+  const OccupancyGrid c = loadMap(writeYaml("c.yaml", "c.png"));
+  EXPECT_EQ(c.at(0, 0), kCellFree);
+  EXPECT_EQ(c.at(1, 0), kCellOccupied);
+  EXPECT_EQ(c.at(2, 0), kCellUnknown);
+
+  // Alpha: a fully transparent pixel is unknown whatever its colour; opaque ones as usual.
+  cv::Mat rgba(1, 3, CV_8UC4);
+  rgba.at<cv::Vec4b>(0, 0) = {255, 255, 255, 255};
+  rgba.at<cv::Vec4b>(0, 1) = {255, 255, 255, 0};
+  rgba.at<cv::Vec4b>(0, 2) = {0, 0, 0, 255};
+  ASSERT_TRUE(cv::imwrite(path("a.png"), rgba));
+  const OccupancyGrid a = loadMap(writeYaml("a.yaml", "a.png"));
+  EXPECT_EQ(a.at(0, 0), kCellFree);
+  EXPECT_EQ(a.at(1, 0), kCellUnknown);
+  EXPECT_EQ(a.at(2, 0), kCellOccupied);
+
+  // 16-bit PNG uses 65535 as full scale.
+  cv::Mat deep(1, 2, CV_16UC1);
+  deep.at<uint16_t>(0, 0) = 65535;
+  deep.at<uint16_t>(0, 1) = 30000;  // p = 0.542 unknown
+  ASSERT_TRUE(cv::imwrite(path("d.png"), deep));
+  const OccupancyGrid d = loadMap(writeYaml("d.yaml", "d.png"));
+  EXPECT_EQ(d.at(0, 0), kCellFree);
+  EXPECT_EQ(d.at(1, 0), kCellUnknown);
+}
+
+TEST_F(MapLoaderTest, ScaleAndRawModes) {
+  // free_thresh 0.2, occupied_thresh 0.7: v = 255 free; 0 occupied; p = 0.45 -> ratio 0.5 -> 50
+  // (v = 140.25, use 140: p = 0.45098, ratio 0.50196, 99 * ratio = 49.69 -> 50);
+  // v = 203: p = 0.2039, ratio 0.0078 -> 0.77 -> 1 (in-between never reads as free).
+  write("s.pgm", p5(4, 1, {255, 0, 140, 203}));
+  const std::string th = "occupied_thresh: 0.7\nfree_thresh: 0.2\n";
+  const std::string base = "image: s.pgm\nresolution: 0.5\norigin: [0, 0, 0]\n";
+  const OccupancyGrid s = loadMap(write("s.yaml", base + "negate: 0\n" + th + "mode: scale\n"));
+  EXPECT_EQ(s.at(0, 0), kCellFree);
+  EXPECT_EQ(s.at(1, 0), kCellOccupied);
+  EXPECT_EQ(s.at(2, 0), 50);
+  EXPECT_EQ(s.at(3, 0), 1);
+  const OccupancyGrid t = loadMap(write("t.yaml", base + "negate: 0\n" + th + "mode: trinary\n"));
+  EXPECT_EQ(t.at(2, 0), kCellUnknown);
+  EXPECT_EQ(t.at(3, 0), kCellUnknown);
+
+  // Raw: the grey value itself (negated first when negate is set); int8 wraps above 127.
+  write("r.pgm", p5(5, 1, {0, 100, 127, 200, 255}));
+  const std::string rbase = "image: r.pgm\nresolution: 0.5\norigin: [0, 0, 0]\n";
+  const OccupancyGrid r = loadMap(write("r.yaml", rbase + "negate: 0\n" + th + "mode: raw\n"));
+  EXPECT_EQ(r.at(0, 0), 0);
+  EXPECT_EQ(r.at(1, 0), 100);
+  EXPECT_EQ(r.at(2, 0), 127);
+  EXPECT_EQ(r.at(3, 0), static_cast<int8_t>(static_cast<uint8_t>(200)));
+  const OccupancyGrid rn = loadMap(write("rn.yaml", rbase + "negate: 1\n" + th + "mode: raw\n"));
+  EXPECT_EQ(rn.at(0, 0), static_cast<int8_t>(static_cast<uint8_t>(255)));
+  EXPECT_EQ(rn.at(1, 0), static_cast<int8_t>(static_cast<uint8_t>(155)));
+  EXPECT_EQ(rn.at(2, 0), static_cast<int8_t>(static_cast<uint8_t>(128)));
+  EXPECT_EQ(rn.at(3, 0), 55);
+  EXPECT_EQ(rn.at(4, 0), 0);
+  EXPECT_EQ(r.at(4, 0), -1);
+}
+
+TEST_F(MapLoaderTest, NegateSwapsBlackAndWhite) {
+  write("n.pgm", p5(3, 1, {0, 255, 128}));
+  const OccupancyGrid g =
+      loadMap(write("n.yaml", "image: n.pgm\nresolution: 1\norigin: [0, 0, 0]\nnegate: true\n"
+                              "occupied_thresh: 0.65\nfree_thresh: 0.196\n"));
+  EXPECT_EQ(g.at(0, 0), kCellFree);
+  EXPECT_EQ(g.at(1, 0), kCellOccupied);
+  EXPECT_EQ(g.at(2, 0), kCellUnknown);
+}
+
+TEST_F(MapLoaderTest, ImagePathRelativeToYamlOrAbsolute) {
+  fs::create_directories(path("sub/img"));
+  write("sub/img/m.pgm", p5(3, 2, kSmall));
+  const OccupancyGrid rel = loadMap(writeYaml("sub/rel.yaml", "img/m.pgm"));
+  const OccupancyGrid abs = loadMap(writeYaml("abs.yaml", path("sub/img/m.pgm")));
+  EXPECT_EQ(rel.data, abs.data);
+  EXPECT_EQ(rel.width, 3);
+  const MapMetadata meta = loadMapMetadata(path("sub/rel.yaml"));
+  EXPECT_EQ(meta.image, "img/m.pgm");
+  EXPECT_EQ(meta.mode, "trinary");
+}
+
+TEST_F(MapLoaderTest, SaveAndLoadRoundTrip) {
+  OccupancyGrid g;
+  g.width = 5;
+  g.height = 3;
+  g.resolution = 0.05;
+  g.origin_x = -1.65;
+  g.origin_y = -1.55;
+  g.origin_yaw = 0.25;
+  g.data = {0, 0, 100, -1, 0, 100, 0, 0, -1, 0, -1, -1, 0, 100, 0};
+  const std::string yaml = path("saved.yaml");
+  saveMap(g, yaml);
+  EXPECT_TRUE(fs::exists(path("saved.pgm")));
+  // No temporary files are left beside the outputs.
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    (void)entry;
+    ++files;
+  }
+  EXPECT_EQ(files, 2);
+  const OccupancyGrid back = loadMap(yaml);
+  EXPECT_EQ(back.width, g.width);
+  EXPECT_EQ(back.height, g.height);
+  EXPECT_DOUBLE_EQ(back.resolution, g.resolution);
+  EXPECT_DOUBLE_EQ(back.origin_x, g.origin_x);
+  EXPECT_DOUBLE_EQ(back.origin_y, g.origin_y);
+  EXPECT_DOUBLE_EQ(back.origin_yaw, g.origin_yaw);
+  EXPECT_EQ(back.data, g.data);
+  // Pixel values as map_saver writes them; row 0 of the image is the top row (y = 2).
+  std::ifstream in(path("saved.pgm"), std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string header = "P5\n5 3\n255\n";
+  ASSERT_EQ(bytes.size(), header.size() + 15);
+  EXPECT_EQ(bytes.substr(0, header.size()), header);
+  const auto px = [&](int i) { return static_cast<unsigned char>(bytes[header.size() + i]); };
+  EXPECT_EQ(px(0), 205);  // (0, 2) unknown
+  EXPECT_EQ(px(1), 205);
+  EXPECT_EQ(px(2), 254);  // (2, 2) free
+  EXPECT_EQ(px(3), 0);    // (3, 2) occupied
+  EXPECT_EQ(px(10), 254);  // (0, 0) free
+  EXPECT_EQ(px(12), 0);    // (2, 0) occupied
+
+  // Saving a bad grid throws and writes nothing.
+  OccupancyGrid bad = g;
+  bad.data.pop_back();
+  EXPECT_THROW(saveMap(bad, path("bad.yaml")), MapLoadError);
+  EXPECT_FALSE(fs::exists(path("bad.yaml")));
+  EXPECT_FALSE(fs::exists(path("bad.pgm")));
+  EXPECT_THROW(saveMap(g, path("no_such_dir/x.yaml")), MapLoadError);
+}
+
+// ---- The paper's maps and two real SLAM maps, when the reference folder is present ---------
+
+TEST(MapLoaderReference, LoadsReferenceMapsWithTheirSizes) {
+  const std::string ref = MRG_SOURCE_DIR "/../shared/reference";
+  if (!fs::is_directory(ref)) {
+    GTEST_SKIP() << "reference data not found at " << ref << " (only on the development machine)";
+  }
+  struct Expected {
+    std::string file;
+    int width, height;
+    double resolution;
+  };
+  const std::vector<Expected> maps = {
+      {"maps/map1.yaml", 936, 936, 0.05}, {"maps/map2.yaml", 936, 936, 0.05},
+      {"maps/map3.yaml", 999, 999, 0.05}, {"maps/fig1.yaml", 592, 368, 0.05},
+      {"real/intel.yaml", 579, 581, 0.1}, {"real/willow.yaml", 1165, 945, 0.05},
+  };
+  for (const auto& m : maps) {
+    SCOPED_TRACE(m.file);
+    const OccupancyGrid g = loadMap(ref + "/" + m.file);
+    EXPECT_EQ(g.width, m.width);
+    EXPECT_EQ(g.height, m.height);
+    EXPECT_DOUBLE_EQ(g.resolution, m.resolution);
+    EXPECT_EQ(g.data.size(), static_cast<size_t>(m.width) * m.height);
+    // A real map: a good share of free cells, and walls.
+    EXPECT_GT(g.countFree(), g.data.size() / 20);
+    EXPECT_GT(std::count(g.data.begin(), g.data.end(), kCellOccupied), 1000);
+  }
+  // map1's origin; the outer border of the first column is wall.
+  const OccupancyGrid map1 = loadMap(ref + "/maps/map1.yaml");
+  EXPECT_DOUBLE_EQ(map1.origin_x, -1.65);
+  EXPECT_DOUBLE_EQ(map1.origin_y, -1.55);
+}
