@@ -478,3 +478,32 @@ TEST(MapLoaderReference, LoadsReferenceMapsWithTheirSizes) {
   EXPECT_DOUBLE_EQ(map1.origin_x, -1.65);
   EXPECT_DOUBLE_EQ(map1.origin_y, -1.55);
 }
+
+// ---- The project's own maps (maps/*.yaml, drawn by scripts/draw_map.py) ---------------------
+
+TEST(MapLoaderProjectMaps, EveryCommittedMapLoads) {
+  const fs::path maps = fs::path(MRG_SOURCE_DIR) / "maps";
+  int loaded = 0;
+  for (const auto& entry : fs::directory_iterator(maps)) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    const OccupancyGrid g = loadMap(entry.path().string());
+    EXPECT_GT(g.width, 0);
+    EXPECT_DOUBLE_EQ(g.resolution, 0.05);
+    EXPECT_GT(g.countFree(), g.data.size() / 10);
+    ++loaded;
+  }
+  EXPECT_GE(loaded, 4);
+  // The corridor grid: 46.8 m square at 0.05 m; free area 46.0^2 - 36 * 5.1^2 m^2 in cells.
+  const OccupancyGrid grid = loadMap((maps / "grid.yaml").string());
+  EXPECT_EQ(grid.width, 936);
+  EXPECT_EQ(grid.height, 936);
+  EXPECT_EQ(grid.countFree(), static_cast<size_t>(std::lround((46.0 * 46.0 - 36 * 5.1 * 5.1) / 0.0025)));
+  // The first corridor crossing is at 0.4..2.6 m from the lower-left corner; a block starts at 2.6.
+  EXPECT_TRUE(grid.isFree(grid.worldToCell(1.5, 1.5)));
+  EXPECT_EQ(grid.at(grid.worldToCell(3.0, 3.0)), kCellOccupied);
+  EXPECT_EQ(grid.at(grid.worldToCell(0.2, 20.0)), kCellOccupied);  // outer wall
+  const OccupancyGrid fig1 = loadMap((maps / "fig1.yaml").string());
+  EXPECT_EQ(fig1.width, 592);
+  EXPECT_EQ(fig1.height, 368);
+}

@@ -1,0 +1,120 @@
+#!/usr/bin/python3
+"""Write a PNG preview of a map_server map (YAML + 8-bit PGM), e.g. for the docs.
+
+Usage:
+    map_preview.py MAP.yaml OUTPUT.png [--max-size PIXELS] [--scale-bar]
+
+The image is the map as drawn (free white, walls black, unknown grey), shrunk by a whole
+factor (taking the darkest pixel of each block, so thin walls stay visible) until neither side
+exceeds --max-size (default 600). --scale-bar adds a white strip under the map with a 5 m long bar.
+The PNG is written to a temporary file and renamed into place. Needs Python 3 and numpy;
+the PNG encoder is the standard library's zlib.
+"""
+import argparse
+import os
+import struct
+import sys
+import tempfile
+import zlib
+
+import numpy as np
+import yaml
+
+
+def read_pgm(path):
+    """8-bit P5 / P2 PGM -> uint8 array (row 0 = top), header comments allowed."""
+    with open(path, "rb") as handle:
+        data = handle.read()
+    if data[:2] not in (b"P5", b"P2"):
+        raise ValueError(f"{path}: not a P5/P2 PGM")
+    tokens, pos = [], 2
+    while len(tokens) < 3:
+        while pos < len(data) and data[pos:pos + 1].isspace():
+            pos += 1
+        if data[pos:pos + 1] == b"#":
+            while pos < len(data) and data[pos:pos + 1] not in (b"\n", b"\r"):
+                pos += 1
+            continue
+        start = pos
+        while pos < len(data) and not data[pos:pos + 1].isspace():
+            pos += 1
+        tokens.append(int(data[start:pos]))
+    width, height, maxval = tokens
+    if maxval > 255:
+        raise ValueError(f"{path}: only 8-bit PGM previews are supported")
+    if data[:2] == b"P5":
+        pixels = np.frombuffer(data[pos + 1:pos + 1 + width * height], dtype=np.uint8)
+    else:
+        pixels = np.array(data[pos:].split()[:width * height], dtype=np.int64)
+    if pixels.size != width * height:
+        raise ValueError(f"{path}: truncated image data")
+    pixels = pixels.reshape(height, width).astype(np.float64) * (255.0 / maxval)
+    return np.round(pixels).astype(np.uint8)
+
+
+def png_bytes(grey):
+    """Greyscale 8-bit PNG of a uint8 array."""
+    height, width = grey.shape
+    raw = b"".join(b"\x00" + grey[row].tobytes() for row in range(height))
+
+    def chunk(kind, payload):
+        body = kind + payload
+        return struct.pack(">I", len(payload)) + body + struct.pack(">I", zlib.crc32(body))
+
+    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", width, height, 8, 0, 0, 0, 0))
+            + chunk(b"IDAT", zlib.compress(raw, 9)) + chunk(b"IEND", b""))
+
+
+def shrink(grey, factor):
+    """Darkest pixel of each factor x factor block (edges padded with white)."""
+    if factor <= 1:
+        return grey
+    height, width = grey.shape
+    ph, pw = -height % factor, -width % factor
+    padded = np.pad(grey, ((0, ph), (0, pw)), constant_values=255)
+    return padded.reshape(padded.shape[0] // factor, factor,
+                          padded.shape[1] // factor, factor).min(axis=(1, 3))
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("map_yaml")
+    parser.add_argument("output_png")
+    parser.add_argument("--max-size", type=int, default=600)
+    parser.add_argument("--scale-bar", action="store_true")
+    args = parser.parse_args(argv[1:])
+    try:
+        with open(args.map_yaml, "r", encoding="utf-8") as handle:
+            meta = yaml.safe_load(handle)
+        image = meta["image"]
+        if not os.path.isabs(image):
+            image = os.path.join(os.path.dirname(args.map_yaml), image)
+        grey = read_pgm(image)
+        resolution = float(meta["resolution"])
+    except (OSError, ValueError, KeyError, TypeError, yaml.YAMLError) as err:
+        print(f"{args.map_yaml}: cannot read map: {err}", file=sys.stderr)
+        return 1
+    factor = max(1, -(-max(grey.shape) // max(1, args.max_size)))
+    small = shrink(grey, factor).copy()
+    if args.scale_bar:
+        # A white strip under the map holding a 5 m bar.
+        bar = int(round(5.0 / (resolution * factor)))
+        strip = np.full((12, small.shape[1]), 255, dtype=np.uint8)
+        strip[5:8, 4:4 + bar] = 0
+        small = np.vstack([small, strip])
+    folder = os.path.dirname(os.path.abspath(args.output_png))
+    fd, tmp = tempfile.mkstemp(prefix=".preview.", suffix=".tmp", dir=folder)
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(png_bytes(small))
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, args.output_png)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -1,0 +1,166 @@
+#!/usr/bin/python3
+"""The project's maps: regenerated from their descriptions they are byte-identical to the
+committed files, and each has the free space its geometry says it should have."""
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+import scipy.ndimage as ndimage
+import yaml
+
+REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+MAPS = os.path.join(REPO, "maps")
+SCRIPTS = os.path.join(REPO, "scripts")
+PYTHON = "/usr/bin/python3"
+sys.path.insert(0, SCRIPTS)
+import map_preview  # noqa: E402  (PGM reader)
+
+CELL_AREA = 0.05 * 0.05
+
+
+def grid_free_area():
+    """46.8 m square, 0.4 m walls, 36 blocks of 5.1 m."""
+    return 46.0 * 46.0 - 36 * 5.1 * 5.1
+
+
+def disc_strip_area(r, half_width):
+    """Area of a disc of radius r inside a strip |x| <= half_width through its centre."""
+    a = half_width
+    return 2.0 * (a * math.sqrt(r * r - a * a) + r * r * math.asin(a / r))
+
+
+# name -> (width, height in cells, expected free area in m^2, tolerance in m^2)
+EXPECTED = {
+    "grid": (936, 936, grid_free_area(), 0.01),
+    # 21 barricades, each filling a 2.2 m x 5.1 m corridor segment.
+    "barricades": (936, 936, grid_free_area() - 21 * 2.2 * 5.1, 0.01),
+    # + the square hall (4 blocks), + the wide hall (2 blocks) less its 6 m x 0.4 m round-ended
+    # wall, + the rotunda: its 12.4 m square lost its corridors (12.4^2 - 4 blocks) and gained
+    # the disc of 4.6 m joined with the corridor cross.
+    "open_spaces": (936, 936,
+                    grid_free_area() + 4 * 5.1 ** 2 + 2 * 5.1 ** 2 - (6 * 0.4 + math.pi * 0.2 ** 2)
+                    - (12.4 ** 2 - 4 * 5.1 ** 2)
+                    + (math.pi * 4.6 ** 2 + (2 * 2.2 * 12.4 - 2.2 ** 2)
+                       - (2 * disc_strip_area(4.6, 1.1) - 2.2 ** 2)),
+                    1.0),
+    # 28.8 m x 17.6 m inside the walls, three solid blocks, three rooms (0.3 m walls, 1.4 m doors).
+    "fig1": (592, 368,
+             28.8 * 17.6 - 2 * 4.45 * 5.0 - 4.45 * 6.0
+             - 2 * (4.45 * 5.0 - 3.85 * 4.4 - 1.4 * 0.3) - (4.45 * 6.0 - 3.85 * 5.4 - 1.4 * 0.3),
+             0.01),
+}
+
+
+def load_pixels(yaml_path):
+    with open(yaml_path, "r", encoding="utf-8") as handle:
+        meta = yaml.safe_load(handle)
+    return meta, map_preview.read_pgm(os.path.join(os.path.dirname(yaml_path), meta["image"]))
+
+
+def read_bytes(path):
+    with open(path, "rb") as handle:
+        return handle.read()
+
+
+class DrawnMaps(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.mkdtemp(prefix="mrg_test_maps_")
+
+    def tearDown(self):
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+    def draw(self, description, output):
+        return subprocess.run([PYTHON, os.path.join(SCRIPTS, "draw_map.py"), description, output],
+                              capture_output=True, text=True)
+
+    def test_regenerated_maps_are_byte_identical(self):
+        for name in EXPECTED:
+            with self.subTest(map=name):
+                out = os.path.join(self.tmp, name + ".yaml")
+                result = self.draw(os.path.join(MAPS, "descriptions", name + ".txt"), out)
+                self.assertEqual(result.returncode, 0, result.stderr)
+                self.assertEqual(read_bytes(out), read_bytes(os.path.join(MAPS, name + ".yaml")))
+                self.assertEqual(read_bytes(os.path.join(self.tmp, name + ".pgm")),
+                                 read_bytes(os.path.join(MAPS, name + ".pgm")))
+        leftovers = [f for f in os.listdir(self.tmp) if f.startswith(".")]
+        self.assertEqual(leftovers, [], "temporary files left behind")
+
+    def test_free_space_has_the_expected_size_and_is_connected(self):
+        for name, (width, height, area, tolerance) in EXPECTED.items():
+            with self.subTest(map=name):
+                meta, pixels = load_pixels(os.path.join(MAPS, name + ".yaml"))
+                self.assertEqual(meta["resolution"], 0.05)
+                self.assertEqual(pixels.shape, (height, width))
+                self.assertTrue(set(np.unique(pixels)) <= {0, 254}, "only walls and free space")
+                free = pixels == 254
+                self.assertAlmostEqual(free.sum() * CELL_AREA, area, delta=tolerance)
+                _, components = ndimage.label(free)  # 4-connected
+                self.assertEqual(components, 1, "all free space is reachable")
+                # The outer walls are closed: every border pixel is a wall.
+                self.assertTrue((pixels[0] == 0).all() and (pixels[-1] == 0).all())
+                self.assertTrue((pixels[:, 0] == 0).all() and (pixels[:, -1] == 0).all())
+
+    def test_grid_corridors_are_2_2_m_wide(self):
+        _, pixels = load_pixels(os.path.join(MAPS, "grid.yaml"))
+        free = pixels == 254
+        # A horizontal scan line through block row 2 (y = 19.75 m) meets 7 corridors of 44 cells.
+        row = pixels.shape[0] - 1 - int(19.75 / 0.05)
+        line = free[row]
+        edges = np.flatnonzero(np.diff(line.astype(np.int8)))
+        runs = (edges[1::2] - edges[0::2]).tolist()
+        self.assertEqual(runs, [44] * 7)
+
+    def test_bad_description_is_reported_and_nothing_written(self):
+        cases = {
+            "unknown.txt": ("size 10 10\nresolution 0.1\nbanana 1 2\n", ":3:", "unknown command"),
+            "args.txt": ("size 10 10\nresolution 0.1\nwall rect 1 2 3\n", ":3:", "expected 4 numbers"),
+            "nan.txt": ("size 10 10\nresolution 0.1\nwall disc 1 x 3\n", ":3:", "not a number"),
+            "order.txt": ("border 0.3\nsize 10 10\n", ":1:", "must come before"),
+            "res.txt": ("size 10 10\nresolution 0\n", ":2:", "resolution must be > 0"),
+            "shape.txt": ("size 10 10\nresolution 0.1\nfree star 1 1 1\n", ":3:", "needs a shape"),
+            "allwall.txt": ("size 1 1\nresolution 0.1\nfill wall\n", "", "no free cell"),
+        }
+        for name, (text, where, problem) in cases.items():
+            with self.subTest(case=name):
+                description = os.path.join(self.tmp, name)
+                with open(description, "w", encoding="utf-8") as handle:
+                    handle.write(text)
+                out = os.path.join(self.tmp, "out.yaml")
+                result = self.draw(description, out)
+                self.assertEqual(result.returncode, 1)
+                self.assertIn(description + where, result.stderr)
+                self.assertIn(problem, result.stderr)
+                self.assertFalse(os.path.exists(out))
+                self.assertFalse(os.path.exists(os.path.join(self.tmp, "out.pgm")))
+        result = self.draw(os.path.join(self.tmp, "missing.txt"), os.path.join(self.tmp, "o.yaml"))
+        self.assertEqual(result.returncode, 1)
+        self.assertIn("missing.txt", result.stderr)
+
+    def test_shapes_paint_the_cells_whose_centres_they_contain(self):
+        description = os.path.join(self.tmp, "shapes.txt")
+        with open(description, "w", encoding="utf-8") as handle:
+            handle.write("size 2 1  # 20 x 10 cells\nresolution 0.1\norigin -1 -0.5 0\n"
+                         "wall rect 0 0 0.3 0.2\n"      # cells x 0..2, y 0..1
+                         "unknown disc 1.5 0.5 0.1\n"   # the 4 cells around (1.5, 0.5)
+                         "wall line 0.5 0.95 1.0 0.95 0.08\n")  # top row, x 5..9
+        out = os.path.join(self.tmp, "shapes.yaml")
+        self.assertEqual(self.draw(description, out).returncode, 0)
+        meta, pixels = load_pixels(out)
+        self.assertEqual(meta["origin"], [-1, -0.5, 0])
+        bottom_up = pixels[::-1]
+        self.assertEqual(bottom_up.shape, (10, 20))
+        walls = np.argwhere(bottom_up == 0)
+        self.assertEqual(sorted(map(tuple, walls[walls[:, 0] < 5])),
+                         [(y, x) for y in (0, 1) for x in (0, 1, 2)])
+        self.assertEqual(sorted(map(tuple, walls[walls[:, 0] >= 5])), [(9, x) for x in range(5, 10)])
+        self.assertEqual(sorted(map(tuple, np.argwhere(bottom_up == 205))),
+                         [(4, 14), (4, 15), (5, 14), (5, 15)])
+
+
+if __name__ == "__main__":
+    unittest.main()
