@@ -19,7 +19,8 @@ struct GraphBuildError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The paper's values are the defaults; docs/graph_generation.md says why any differ.
+// The paper's values are the defaults; docs/graph_generation.md says why any differ. The
+// fields after `unknown_blocks_sight` are choices the paper leaves out and the authors' code made.
 struct GraphBuilderParams {
   double min_clearance = 0.3;           // m: no Voronoi point nearer an obstacle than this
   double critical_epsilon = 0.25;       // m: neighbourhood for critical points
@@ -29,6 +30,21 @@ struct GraphBuilderParams {
   double edge_merge_factor = 1.05;      // pass 5
   int seed = 0;                         // pass 4 tie-breaking among equally good points
   bool unknown_blocks_sight = true;     // visibility through unknown cells
+
+  // Voronoi: two nearest obstacles are basis points on different walls when they span at
+  // least this angle at the cell (a square corner spans 90 degrees: not a wall-to-wall edge).
+  double voronoi_basis_angle = 1.7453292519943295;  // rad (100 degrees)
+  // Critical points: clearance below this share of the neighbourhood's mean clearance (drops
+  // the plateaus of corridors of constant width).
+  double critical_clearance_ratio = 0.999;
+  // Critical points: two basis points on opposite sides, pi +- this.
+  double critical_opposite_tolerance = 0.2617993877991494;  // rad (pi / 12)
+  // Pass 1 splits a large region only when it has at least this many neighbours.
+  int split_min_neighbours = 3;
+  // Pass 3 merges close vertices only along edges (else any two close vertices).
+  bool merge_along_edges_only = true;
+  // Worker threads for the distance transform (0: as many as the machine has cores).
+  int threads = 0;
 
   // Every field, for flags and ROS parameters (see parameters.h). Pointers refer to *this.
   std::vector<ParamField> fields();
@@ -64,5 +80,28 @@ using BuildProgress = std::function<void(const std::string&)>;
 // min_clearance (the message says so and gives the widest clearance found).
 GraphBuildResult buildTopologicalGraph(const OccupancyGrid& grid, const GraphBuilderParams& params,
                                        const BuildProgress& progress = {});
+
+// The refinement passes on their own (buildTopologicalGraph runs them in this order after
+// pass 1, which needs the regions). Each returns a new graph; vertex order is kept where
+// vertices survive.
+
+// Pass 2: removes every vertex with exactly two neighbours that see each other (isVisible),
+// joining the two; repeated until no vertex qualifies, so straight chains shrink to their ends.
+Graph removeDegreeTwoVertices(const Graph& g, const OccupancyGrid& grid,
+                              const VisibilityOptions& visibility);
+// Pass 3: merges vertices closer than `distance` (strictly) into one at their mean position
+// (or at the member nearest that mean when the mean is not a free cell); groups are the
+// connected components of the edges shorter than `distance` (along_edges_only) or of all close
+// pairs. Sizes add up; edges between groups are kept.
+Graph mergeCloseVertices(const Graph& g, const OccupancyGrid& grid, double distance,
+                         bool along_edges_only);
+// Pass 4: moves each vertex in id order to the free cell centre within `epsilon` (m) of it that
+// sees the most vertices; it stays unless a point sees strictly more. Ties among the best points
+// are broken by a generator seeded with `seed`, so the result is deterministic per seed.
+Graph nudgeVertices(const Graph& g, const OccupancyGrid& grid, double epsilon, int seed,
+                    const VisibilityOptions& visibility);
+// Pass 5: for each edge uv in order (u < v ascending), removes it when
+// pathDist(u, v) without it <= factor * euclidDist(u, v).
+Graph removeRedundantEdges(const Graph& g, double factor);
 
 }  // namespace mrg
