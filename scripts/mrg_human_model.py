@@ -382,13 +382,19 @@ class HumanModel:
     def visible_nodes(self, v):
         return [int(u) for u in np.flatnonzero(self.visible[v])]
 
-    def attracting_node(self, cur, vis_robot, goal):
-        """The node that draws the person as in Case 1: the tracked robot, else (Experiment 2's
-        goal_attracts) the goal when it is visible and not the current node."""
-        if vis_robot != NO_VERTEX:
+    def attracting_node(self, cur, cur_dir, vis_robot, goal):
+        """The node that draws the person as in Case 1: the tracked robot when it lies inside
+        the visibility cone; else (Experiment 2's goal_attracts) the goal when it is visible,
+        not the current node, and inside the cone; else NO_VERTEX (Case 2)."""
+        cur_angle = bin_center_angle(cur_dir)
+        cone = self.params.visibility_cone
+        g = self.graph
+        if vis_robot != NO_VERTEX and vis_robot != cur and \
+                abs_angle_diff(g.node_angle(cur, vis_robot), cur_angle) < cone:
             return vis_robot
-        if (self.params.goal_attracts and goal is not None and goal != cur and goal >= 0 and
-                self.visible[cur, goal]):
+        if (self.params.goal_attracts and goal is not None and goal >= 0 and goal != cur and
+                self.visible[cur, goal] and
+                abs_angle_diff(g.node_angle(cur, goal), cur_angle) < cone):
             return goal
         return NO_VERTEX
 
@@ -404,22 +410,21 @@ class HumanModel:
         if point_to != POINT_NONE and point_to not in adjacent:
             raise ModelError("pointToDir %d is not adjacent to %d" % (point_to, cur))
         cur_angle = bin_center_angle(cur_dir)
-        target = self.attracting_node(cur, vis_robot, goal)
-        if target != NO_VERTEX and target != cur:
+        target = self.attracting_node(cur, cur_dir, vis_robot, goal)
+        if target != NO_VERTEX:
+            # Case 1: the first adjacent node with the smallest angle difference to the target
             exp_dir = g.node_angle(cur, target)
-            if abs_angle_diff(exp_dir, cur_angle) < self.params.visibility_cone:
-                # Case 1: the first adjacent node with the smallest angle difference
-                best, best_diff = None, math.inf
-                for w in adjacent:
-                    d = abs_angle_diff(exp_dir, g.node_angle(cur, w))
-                    if d < best_diff:
-                        best, best_diff = w, d
-                follow = self.params.robot_follow_probability
-                probs = {w: (1.0 - follow) / n for w in adjacent}
-                probs[best] += follow / 2.0
-                second = best if point_to == POINT_NONE else point_to
-                probs[second] += follow / 2.0
-                return [(w, probs[w]) for w in adjacent]
+            best, best_diff = None, math.inf
+            for w in adjacent:
+                d = abs_angle_diff(exp_dir, g.node_angle(cur, w))
+                if d < best_diff:
+                    best, best_diff = w, d
+            follow = self.params.robot_follow_probability
+            probs = {w: (1.0 - follow) / n for w in adjacent}
+            probs[best] += follow / 2.0
+            second = best if point_to == POINT_NONE else point_to  # confusing case: split
+            probs[second] += follow / 2.0
+            return [(w, probs[w]) for w in adjacent]
         # Case 2
         exp_dir = g.node_angle(cur, point_to) if point_to >= 0 else cur_angle
         two_var = 2.0 * self.params.gaussian_variance

@@ -150,6 +150,14 @@ class Case1(unittest.TestCase):
         attracted = as_dict(model(hm.ModelParams(goal_attracts=True)).motion(
             0, 0, hm.NO_VERTEX, hm.POINT_NONE, goal=5))
         self.assertAlmostEqual(attracted[E], 0.9925, places=14)
+        # a robot visible but outside the cone (at 4, west, heading NE) does not hide the goal
+        # inside the cone (5, east, pi/4 from NE)
+        both = as_dict(model(hm.ModelParams(goal_attracts=True)).motion(0, 2, 4, hm.POINT_NONE, goal=5))
+        self.assertAlmostEqual(both[E], 0.9925, places=14)
+        # the goal outside the cone does not attract (heading W)
+        behind = as_dict(model(hm.ModelParams(goal_attracts=True)).motion(
+            0, 8, hm.NO_VERTEX, hm.POINT_NONE, goal=5))
+        self.assertAlmostEqual(behind[W], 0.9249960522714799, places=12)
 
     def test_bad_inputs(self):
         with self.assertRaises(hm.ModelError):
