@@ -18,7 +18,7 @@ PACKAGES=(
   ros-std-srvs libstd-srvs-dev python3-std-srvs
   libopencv-dev libeigen3-dev libboost-dev libyaml-cpp-dev libgtest-dev libgmock-dev
   libbenchmark-dev
-  python3-numpy python3-scipy python3-matplotlib python3-yaml
+  python3-numpy python3-scipy python3-matplotlib python3-yaml python3-distributed python3-dask
 )
 
 missing=()
