@@ -1,8 +1,15 @@
 # The controller's MDP state after it has acted on a location (published latched).
 std_msgs/Header header
 uint32 episode
-# seq_in_episode of the PersonLocation this state answers (so the person can wait for it).
+# seq_in_episode of the PersonLocation this state answers (so the person can wait for it); for
+# locations taken from poses (person_pose, tf) the controller's own count of node changes.
 uint32 location_seq
+# Location messages answered in this episode so far, ignored ones included (0: the state
+# published by start_episode).
+uint32 locations_processed
+# RobotPlacement messages published in this episode so far: a subscriber that has received this
+# many has every placement this state follows from.
+uint32 events_published
 string policy
 int32 goal
 int32 cur_node
@@ -15,5 +22,7 @@ int32 point_to
 int32 robots_left
 int32 robots_available
 bool at_goal
+# True while the episode runs (started, goal not reached, not stopped).
+bool active
 # Minus the VI value of the state (metres still expected to walk); NaN for the heuristic.
 float64 expected_distance
