@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "multi_robot_guidance/atomic_file.h"
+#include "multi_robot_guidance/parameters.h"
 
 namespace mrg {
 namespace {
@@ -33,7 +34,8 @@ constexpr size_t kOffNumVertices = 84;
 constexpr size_t kOffNumStates = 88;
 constexpr size_t kOffSolver = 96;
 constexpr size_t kOffSweeps = 104;
-constexpr size_t kOffReserved = 108;
+constexpr size_t kOffFlags = 108;  // bit 0: the solve stopped at max_sweeps
+constexpr uint32_t kFlagNotConverged = 1;
 constexpr size_t kOffFinalResidual = 112;
 constexpr size_t kOffPayloadChecksum = 120;
 constexpr size_t kOffSolveSeconds = 128;
@@ -106,7 +108,7 @@ std::string encodeHeader(const PolicyFileHeader& h) {
   putU64(p + kOffNumStates, h.num_states);
   std::memcpy(p + kOffSolver, h.solver.data(), h.solver.size());
   putU32(p + kOffSweeps, static_cast<uint32_t>(h.sweeps));
-  putU32(p + kOffReserved, 0);
+  putU32(p + kOffFlags, h.converged ? 0u : kFlagNotConverged);
   putF64(p + kOffFinalResidual, h.final_residual);
   putU64(p + kOffPayloadChecksum, h.payload_checksum);
   putF64(p + kOffSolveSeconds, h.solve_seconds);
@@ -170,6 +172,7 @@ PolicyFileHeader decodeHeader(const unsigned char* p, size_t available, uint64_t
   const char* name = reinterpret_cast<const char*>(p + kOffSolver);
   h.solver.assign(name, strnlen(name, kSolverNameSize));
   h.sweeps = static_cast<int32_t>(getU32(p + kOffSweeps));
+  h.converged = (getU32(p + kOffFlags) & kFlagNotConverged) == 0;
   h.final_residual = getF64(p + kOffFinalResidual);
   h.payload_checksum = getU64(p + kOffPayloadChecksum);
   h.solve_seconds = getF64(p + kOffSolveSeconds);
@@ -269,12 +272,17 @@ uint64_t visibilityHash(const VisibilityTable& visibility) {
 }
 
 uint64_t solverParamsHash(const ValueIterationParams& params) {
-  unsigned char bytes[28];
-  putF64(bytes, params.gamma);
-  putF64(bytes + 8, params.epsilon);
-  putF64(bytes + 16, params.value_floor);
-  putU32(bytes + 24, static_cast<uint32_t>(params.max_sweeps));
-  return fnv1a64(bytes, sizeof bytes);
+  // Every field of the solver's parameter list (name and value), so that a field added to
+  // ValueIterationParams later changes the hash without a change here.
+  ValueIterationParams copy = params;
+  uint64_t h = fnv1a64("vi", 2);
+  for (const ParamField& f : copy.fields()) {
+    h = fnv1a64(f.name.data(), f.name.size(), h);
+    unsigned char value[8];
+    putF64(value, f.number());
+    h = fnv1a64(value, sizeof value, h);
+  }
+  return h;
 }
 
 std::string hashToHex(uint64_t hash) {

@@ -130,12 +130,21 @@ TEST_F(PolicyFileTest, RoundTripKeepsValuesActionsAndHeader) {
   EXPECT_EQ(h.num_vertices, 4u);
   EXPECT_DOUBLE_EQ(h.epsilon, 0.05);
   EXPECT_DOUBLE_EQ(h.solved_at_unix, 1.7e9);
+  EXPECT_TRUE(h.converged);
 
   const PolicyFileHeader only = readPolicyFileHeader(path_);
   EXPECT_EQ(only.payload_checksum, h.payload_checksum);
   EXPECT_EQ(only.num_states, 1000u);
   EXPECT_TRUE(policyFileMismatch(only, expected_, path_).empty());
   EXPECT_TRUE(policyFileIntact(path_));
+}
+
+TEST_F(PolicyFileTest, NotConvergedFlagRoundTrips) {
+  header_.converged = false;
+  savePolicyFile(path_, header_, solution_);
+  PolicyFileHeader h;
+  loadPolicyFile(path_, expected_, &h);
+  EXPECT_FALSE(h.converged);
 }
 
 TEST_F(PolicyFileTest, EmptySolutionRoundTrips) {
@@ -340,6 +349,9 @@ TEST(PolicyFileHashes, SolverHashFollowsEveryParameter) {
   EXPECT_NE(solverParamsHash(b), base);
   b = a;
   b.max_sweeps = 10;
+  EXPECT_NE(solverParamsHash(b), base);
+  b = a;
+  b.in_place = !a.in_place;  // same fixed point within epsilon, not the same values
   EXPECT_NE(solverParamsHash(b), base);
   EXPECT_EQ(hashToHex(0x1f), "0x000000000000001f");
 }

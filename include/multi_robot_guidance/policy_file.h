@@ -5,8 +5,8 @@
 //
 // Layout (format version 1; docs/policy_files.md has the table):
 //   bytes [0, 128)    deterministic header: magic, version, sizes, hashes, solver parameters,
-//                     goal, maxRobots, state count, solver name, sweeps, final residual,
-//                     payload checksum
+//                     goal, maxRobots, state count, solver name, sweeps, flags (converged),
+//                     final residual, payload checksum
 //   bytes [128, 144)  timing region: solve seconds, wall-clock time of the solve (the only bytes
 //                     that differ between two solves of the same problem)
 //   bytes [144, 152)  checksum of the timing region
@@ -69,6 +69,7 @@ struct PolicyFileHeader {
   uint32_t num_vertices = 0;
   std::string solver = "vi";     // up to 8 characters
   int32_t sweeps = 0;
+  bool converged = true;         // false when max_sweeps stopped the solve first
   double final_residual = 0.0;
   uint64_t payload_checksum = 0; // FNV-1a 64 of the payload bytes
   // Timing region: not covered by the header checksum, excluded from comparisons.
@@ -94,6 +95,7 @@ struct PolicyFileExpectation {
 // FNV-1a 64 (the hash Graph::hash uses), exposed for the index and the tests.
 uint64_t fnv1a64(const void* data, size_t size, uint64_t seed = 0xcbf29ce484222325ULL);
 uint64_t visibilityHash(const VisibilityTable& visibility);
+// Over every field of ValueIterationParams::fields() (names and values).
 uint64_t solverParamsHash(const ValueIterationParams& params);
 // "0x" + 16 lower-case hex digits.
 std::string hashToHex(uint64_t hash);
@@ -170,6 +172,7 @@ inline PolicyFileHeader makePolicyFileHeader(const GuidanceModel& model,
   h.num_vertices = static_cast<uint32_t>(model.graph().numVertices());
   h.solver = "vi";
   h.sweeps = solution.stats.sweeps;
+  h.converged = solution.stats.converged;
   h.final_residual = solution.stats.final_residual;
   h.solve_seconds = solution.stats.seconds;
   h.solved_at_unix = unixTimeNow();
