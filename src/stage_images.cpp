@@ -118,11 +118,16 @@ void drawRegions(MapCanvas& canvas, const std::vector<int>& region_of_cell, doub
   const size_t n = static_cast<size_t>(canvas.grid_width) * static_cast<size_t>(canvas.grid_height);
   if (region_of_cell.size() != n) return;  // no region data (e.g. a hand-made result)
   alpha = std::clamp(alpha, 0.0, 1.0);
+  const int max_region = region_of_cell.empty()
+                             ? -1
+                             : *std::max_element(region_of_cell.begin(), region_of_cell.end());
+  std::vector<cv::Vec3b> colours;  // regionColour is a colour-space conversion: once per region
+  for (int id = 0; id <= max_region; ++id) colours.push_back(regionColour(id));
   for (int y = 0; y < canvas.grid_height; ++y) {
     for (int x = 0; x < canvas.grid_width; ++x) {
       const int region = region_of_cell[static_cast<size_t>(y) * canvas.grid_width + x];
       if (region < 0) continue;
-      const cv::Vec3b colour = regionColour(region);
+      const cv::Vec3b colour = colours[static_cast<size_t>(region)];
       const cv::Point p = canvas.pixelOf(Cell{x, y});
       const cv::Vec3b under = canvas.image.at<cv::Vec3b>(p.y, p.x);
       cv::Vec3b mixed;
