@@ -1,13 +1,21 @@
 #include "multi_robot_guidance/experiment.h"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <fstream>
 #include <limits>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <set>
 #include <sstream>
+#include <thread>
+
+#include "multi_robot_guidance/heuristic_policy.h"
 
 namespace mrg {
 
@@ -216,6 +224,166 @@ uint64_t episodeSeed(uint64_t global_seed, int instance_id, int robots, const st
   h = splitmix64(h ^ static_cast<uint64_t>(static_cast<uint32_t>(instance_id)));
   h = splitmix64(h ^ static_cast<uint64_t>(static_cast<uint32_t>(robots)));
   return splitmix64(h ^ name_hash);
+}
+
+// ---- Episodes: simulation -----------------------------------------------------------------------
+
+EpisodeOutcome simulateEpisode(const GuidanceModel& model, const Policy& policy, const State& start,
+                               std::mt19937_64& rng, const EpisodeOptions& options,
+                               std::vector<EpisodeEvent>* trace) {
+  const VertexId goal = policy.goal();
+  const Graph& graph = model.graph();
+  EpisodeOutcome outcome;
+  State s = start;
+  int actions_since_move = 0;
+  while (s.cur_node != goal) {
+    const Action a = policy.act(s);
+    if (a.type != ActionType::Wait) {
+      if (++actions_since_move > options.max_actions_between_moves) {
+        throw std::logic_error("simulateEpisode: policy '" + policy.name() + "' took more than " +
+                               std::to_string(options.max_actions_between_moves) +
+                               " actions without waiting, at " + toString(s));
+      }
+      if (a.type == ActionType::PlaceRobot) ++outcome.robots_placed;
+      if (trace) trace->push_back(EpisodeEvent{s, a, kNoVertex, outcome.distance});
+      s = model.applyDeterministic(s, a);
+      continue;
+    }
+    actions_since_move = 0;
+    const VertexId next = sampleMotion(model.humanMotion(s, goal), rng);
+    outcome.distance += euclidDist(graph, s.cur_node, next);
+    ++outcome.steps;
+    if (trace) trace->push_back(EpisodeEvent{s, a, next, outcome.distance});
+    s = model.moveTo(s, next);
+    if (s.cur_node != goal && outcome.distance >= options.distance_cap) {
+      outcome.capped = true;
+      break;
+    }
+  }
+  outcome.reached_goal = s.cur_node == goal;
+  return outcome;
+}
+
+// ---- Experiment 1 ---------------------------------------------------------------------------------
+
+Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<ProblemInstance>& instances,
+                                 const Experiment1Options& options,
+                                 const Experiment1ProgressCallback& progress) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const Graph& graph = model.graph();
+  if (options.min_robots < 0 || options.max_robots < options.min_robots) {
+    throw std::invalid_argument("runExperiment1: robot counts " + std::to_string(options.min_robots) + ".." +
+                                std::to_string(options.max_robots) + " are not a range");
+  }
+  if (options.max_robots > model.maxRobots()) {
+    throw std::invalid_argument("runExperiment1: " + std::to_string(options.max_robots) +
+                                " robots asked, the model has maxRobots = " + std::to_string(model.maxRobots()));
+  }
+  for (const auto& inst : instances) {
+    if (!graph.contains(inst.start_node) || !graph.contains(inst.goal_node) || inst.start_node == inst.goal_node ||
+        inst.start_dir < 0 || inst.start_dir >= kNumDirections) {
+      throw std::invalid_argument("runExperiment1: instance " + std::to_string(inst.id) + " (start " +
+                                  std::to_string(inst.start_node) + ", dir " + std::to_string(inst.start_dir) +
+                                  ", goal " + std::to_string(inst.goal_node) + ") does not fit the graph of " +
+                                  std::to_string(graph.numVertices()) + " vertices");
+    }
+  }
+
+  Experiment1Result result;
+  result.min_robots = options.min_robots;
+  result.max_robots = options.max_robots;
+  result.runs.resize(instances.size());
+  std::map<VertexId, std::vector<size_t>> by_goal;
+  for (size_t i = 0; i < instances.size(); ++i) by_goal[instances[i].goal_node].push_back(i);
+  std::vector<std::pair<VertexId, std::vector<size_t>>> goals(by_goal.begin(), by_goal.end());
+
+  std::mutex mutex;  // guards the progress counters, the callback and the first error
+  size_t done = 0;
+  std::exception_ptr error;
+  std::atomic<size_t> next_goal{0};
+  std::atomic<bool> stop{false};
+  double vi_seconds = 0.0;
+
+  auto work = [&]() {
+    while (!stop) {
+      const size_t g = next_goal++;
+      if (g >= goals.size()) return;
+      try {
+        const VertexId goal = goals[g].first;
+        std::unique_ptr<ValueIterationPolicy> vi;
+        if (options.run_vi) {
+          auto solution = std::make_shared<ValueIterationSolution>(solveValueIteration(model, goal, options.vi));
+          {
+            std::lock_guard<std::mutex> lock(mutex);
+            vi_seconds += solution->stats.seconds;
+            ++result.goals_solved;
+          }
+          vi = std::make_unique<ValueIterationPolicy>(model, solution);
+        }
+        std::unique_ptr<HeuristicPolicy> heuristic;
+        if (options.run_heuristic) heuristic = std::make_unique<HeuristicPolicy>(model, goal);
+        const std::vector<double> to_goal = shortestPathDistances(graph, goal);
+        for (size_t index : goals[g].second) {
+          if (stop) return;
+          const ProblemInstance& inst = instances[index];
+          InstanceRuns runs;
+          runs.instance = inst;
+          runs.path_distance = to_goal[static_cast<size_t>(inst.start_node)];
+          if (!(runs.path_distance > 0.0) || std::isinf(runs.path_distance)) {
+            throw std::invalid_argument("runExperiment1: instance " + std::to_string(inst.id) +
+                                        ": the goal cannot be reached from the start");
+          }
+          for (int k = options.min_robots; k <= options.max_robots; ++k) {
+            const State start = model.startState(inst.start_node, inst.start_dir, k);
+            if (vi) {
+              std::mt19937_64 rng(episodeSeed(options.seed, inst.id, k, vi->name()));
+              runs.vi.push_back(simulateEpisode(model, *vi, start, rng, options.episode));
+              runs.vi_expected.push_back(vi->expectedDistance(start));
+            }
+            if (heuristic) {
+              std::mt19937_64 rng(episodeSeed(options.seed, inst.id, k, heuristic->name()));
+              runs.heuristic.push_back(simulateEpisode(model, *heuristic, start, rng, options.episode));
+            }
+          }
+          result.runs[index] = std::move(runs);
+          std::lock_guard<std::mutex> lock(mutex);
+          ++done;
+          if (progress) {
+            Experiment1Progress p;
+            p.done = done;
+            p.total = instances.size();
+            p.goals_solved = result.goals_solved;
+            p.elapsed_seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+            p.remaining_seconds = p.elapsed_seconds / static_cast<double>(done) *
+                                  static_cast<double>(p.total - done);
+            progress(p);
+          }
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!error) error = std::current_exception();
+        stop = true;
+        return;
+      }
+    }
+  };
+
+  int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::max(1, std::min<int>(threads, static_cast<int>(goals.size())));
+  if (threads == 1) {
+    work();
+  } else {
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(work);
+    for (auto& t : pool) t.join();
+  }
+  if (error) std::rethrow_exception(error);
+  result.vi_seconds = vi_seconds;
+  result.summary = summarizeExperiment1(result.runs, options.min_robots, options.max_robots, options.run_vi,
+                                        options.run_heuristic);
+  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
 }
 
 // ---- Statistics and tables ----------------------------------------------------------------------

@@ -3,9 +3,12 @@
 
 #include <cmath>
 #include <map>
+#include <memory>
 #include <set>
 
 #include "multi_robot_guidance/experiment.h"
+#include "multi_robot_guidance/heuristic_policy.h"
+#include "multi_robot_guidance/value_iteration.h"
 
 using namespace mrg;
 
@@ -179,4 +182,215 @@ TEST(Format, Durations) {
   EXPECT_EQ(formatDuration(185), "3m 05s");
   EXPECT_EQ(formatDuration(3725), "1h 02m");
   EXPECT_EQ(formatDuration(std::nan("")), "?");
+}
+
+// ---- Episodes and Experiment 1 on small synthetic worlds ------------------------------------------
+
+namespace {
+
+// An all-free grid covering [-1, 7] x [-1, 7] at 0.1 m: every node sees every other.
+OccupancyGrid openGrid() {
+  OccupancyGrid grid;
+  grid.width = 80;
+  grid.height = 80;
+  grid.resolution = 0.1;
+  grid.origin_x = -1.0;
+  grid.origin_y = -1.0;
+  grid.data.assign(static_cast<size_t>(grid.width * grid.height), kCellFree);
+  return grid;
+}
+
+// A T: 0 (0,0) - 1 (2,0) - 2 (4,0) along +x, and the branch 1 - 3 (2,2).
+Graph teeGraph() {
+  Graph g;
+  g.addVertex(0, 0);
+  g.addVertex(2, 0);
+  g.addVertex(4, 0);
+  g.addVertex(2, 2);
+  g.addEdge(0, 1);
+  g.addEdge(1, 2);
+  g.addEdge(1, 3);
+  return g;
+}
+
+// A model in which the person's moves are certain up to ~1e-50: Case 1 gives all its mass to
+// the robot's direction, Case 2 is a very narrow Gaussian with no uniform share.
+ModelParams certainParams() {
+  ModelParams p;
+  p.robot_follow_probability = 1.0;
+  p.gaussian_share = 1.0;
+  p.gaussian_variance = 0.01;
+  return p;
+}
+
+// 3 x 3 grid of nodes 3 m apart, 4-connected.
+Graph gridGraph() {
+  Graph g;
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 3; ++x) g.addVertex(3.0 * x, 3.0 * y);
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 3; ++x) {
+      if (x < 2) g.addEdge(3 * y + x, 3 * y + x + 1);
+      if (y < 2) g.addEdge(3 * y + x, 3 * (y + 1) + x);
+    }
+  return g;
+}
+
+}  // namespace
+
+TEST(Episode, CertainTeeWithOneRobotWalksTheShortestPath) {
+  const GuidanceModel model(teeGraph(), openGrid(), certainParams(), 2);
+  const HeuristicPolicy heuristic(model, 3);
+  const auto solution = std::make_shared<ValueIterationSolution>(solveValueIteration(model, 3));
+  const ValueIterationPolicy vi(model, solution);
+  for (const Policy* policy : {static_cast<const Policy*>(&heuristic), static_cast<const Policy*>(&vi)}) {
+    for (int robots : {1, 2}) {
+      std::mt19937_64 rng(5);
+      std::vector<EpisodeEvent> trace;
+      const EpisodeOutcome out = simulateEpisode(model, *policy, model.startState(0, 0, robots), rng, {}, &trace);
+      EXPECT_TRUE(out.reached_goal) << policy->name();
+      EXPECT_FALSE(out.capped);
+      EXPECT_DOUBLE_EQ(out.distance, 4.0) << policy->name() << " " << robots;
+      EXPECT_EQ(out.steps, 2);
+      EXPECT_GE(out.robots_placed, 1);
+      // 0 -> 1 -> 3: the last event is the move into the goal
+      ASSERT_FALSE(trace.empty());
+      EXPECT_EQ(trace.back().moved_to, 3);
+      EXPECT_DOUBLE_EQ(trace.back().distance, 4.0);
+    }
+  }
+  // The heuristic's exact sequence: place at 1, wait (to 1), point to 3, wait (to 3).
+  std::mt19937_64 rng(5);
+  std::vector<EpisodeEvent> trace;
+  simulateEpisode(model, heuristic, model.startState(0, 0, 1), rng, {}, &trace);
+  ASSERT_EQ(trace.size(), 4u);
+  EXPECT_EQ(trace[0].action, (Action{ActionType::PlaceRobot, 1}));
+  EXPECT_EQ(trace[1].action.type, ActionType::Wait);
+  EXPECT_EQ(trace[1].moved_to, 1);
+  EXPECT_EQ(trace[2].action, (Action{ActionType::DirectHuman, 3}));
+  EXPECT_EQ(trace[3].moved_to, 3);
+}
+
+TEST(Episode, WithoutRobotsThePersonPacesUntilTheCap) {
+  // No robot: east to 2, back west to 0, ... 2 m a step; 300 m is reached exactly at step 150.
+  const GuidanceModel model(teeGraph(), openGrid(), certainParams(), 1);
+  const HeuristicPolicy heuristic(model, 3);
+  std::mt19937_64 rng(1);
+  EpisodeOutcome out = simulateEpisode(model, heuristic, model.startState(0, 0, 0), rng);
+  EXPECT_TRUE(out.capped);
+  EXPECT_FALSE(out.reached_goal);
+  EXPECT_DOUBLE_EQ(out.distance, 300.0);
+  EXPECT_EQ(out.steps, 150);
+  // A cap that is not a multiple of the step: the crossing step counts.
+  EpisodeOptions options;
+  options.distance_cap = 9.0;
+  out = simulateEpisode(model, heuristic, model.startState(0, 0, 0), rng, options);
+  EXPECT_DOUBLE_EQ(out.distance, 10.0);
+  EXPECT_EQ(out.steps, 5);
+  EXPECT_TRUE(out.capped);
+}
+
+TEST(Episode, PolicyThatNeverWaitsIsAnError) {
+  const GuidanceModel model(teeGraph(), openGrid(), certainParams(), 1);
+  const HeuristicPolicy heuristic(model, 3);
+  EpisodeOptions options;
+  options.max_actions_between_moves = 0;  // the heuristic's first placement is already too many
+  std::mt19937_64 rng(1);
+  EXPECT_THROW(simulateEpisode(model, heuristic, model.startState(0, 0, 1), rng, options), std::logic_error);
+}
+
+TEST(Episode, SimulatedMeanMatchesTheValueIterationExpectation) {
+  // Default (stochastic) model: the mean distance of many VI episodes is minus V(start) (V is
+  // within epsilon = 0.05 m of the fixed point; the 300 m cap is far above these distances).
+  const GuidanceModel model(gridGraph(), openGrid(), ModelParams{}, 2);
+  const auto solution = std::make_shared<ValueIterationSolution>(solveValueIteration(model, 8));
+  const ValueIterationPolicy vi(model, solution);
+  for (int robots : {0, 1, 2}) {
+    const State start = model.startState(0, 8, robots);  // heading away from the goal
+    std::vector<double> distances;
+    for (int i = 0; i < 4000; ++i) {
+      std::mt19937_64 rng(episodeSeed(11, i, robots, "vi"));
+      distances.push_back(simulateEpisode(model, vi, start, rng).distance);
+    }
+    const SampleStats s = sampleStats(distances);
+    const double expected = vi.expectedDistance(start);
+    EXPECT_NEAR(s.mean, expected, 4 * s.standard_error + 0.05)
+        << robots << " robots: mean " << s.mean << " s.e. " << s.standard_error;
+    EXPECT_GT(s.standard_error, 0.0);
+  }
+}
+
+TEST(Experiment1, DeterministicForASeedWhateverTheThreads) {
+  const GuidanceModel model(gridGraph(), openGrid(), ModelParams{}, 3);
+  const auto instances = randomInstances(model.graph(), 40, 2024);
+  Experiment1Options options;
+  options.max_robots = 3;
+  options.seed = 9;
+  options.threads = 1;
+  std::vector<Experiment1Progress> reports;
+  const Experiment1Result one = runExperiment1(model, instances, options,
+                                               [&](const Experiment1Progress& p) { reports.push_back(p); });
+  options.threads = 3;
+  const Experiment1Result three = runExperiment1(model, instances, options);
+  options.seed = 10;
+  const Experiment1Result other = runExperiment1(model, instances, options);
+
+  ASSERT_EQ(one.runs.size(), 40u);
+  bool other_differs = false;
+  for (size_t i = 0; i < one.runs.size(); ++i) {
+    EXPECT_EQ(one.runs[i].instance.id, instances[i].id);
+    EXPECT_DOUBLE_EQ(one.runs[i].path_distance, pathDist(model.graph(), instances[i].start_node, instances[i].goal_node));
+    ASSERT_EQ(one.runs[i].vi.size(), 3u);
+    ASSERT_EQ(one.runs[i].heuristic.size(), 3u);
+    for (size_t k = 0; k < 3; ++k) {
+      EXPECT_EQ(one.runs[i].vi[k].distance, three.runs[i].vi[k].distance);
+      EXPECT_EQ(one.runs[i].heuristic[k].distance, three.runs[i].heuristic[k].distance);
+      EXPECT_EQ(one.runs[i].vi_expected[k], three.runs[i].vi_expected[k]);
+      other_differs |= one.runs[i].vi[k].distance != other.runs[i].vi[k].distance;
+    }
+  }
+  EXPECT_TRUE(other_differs);
+  // One solve per goal; progress once per instance, ending at the total.
+  std::set<VertexId> goals;
+  for (const auto& inst : instances) goals.insert(inst.goal_node);
+  EXPECT_EQ(one.goals_solved, goals.size());
+  ASSERT_EQ(reports.size(), 40u);
+  EXPECT_EQ(reports.back().done, 40u);
+  EXPECT_EQ(reports.back().total, 40u);
+  EXPECT_DOUBLE_EQ(reports.back().remaining_seconds, 0.0);
+  // Summary per robot count; VI is optimal for this very model, so never much worse on average.
+  ASSERT_EQ(one.summary.size(), 3u);
+  for (const auto& s : one.summary) {
+    EXPECT_EQ(s.vi.n, 40u);
+    EXPECT_GE(s.vi.mean, 1.0);
+    EXPECT_GE(s.heuristic.mean, 1.0);
+    EXPECT_LT(s.vi_expected.mean, s.heuristic.mean + 3 * s.heuristic.standard_error);
+  }
+}
+
+TEST(Experiment1, ExpectedDistancesMatchTheSolver) {
+  const GuidanceModel model(gridGraph(), openGrid(), ModelParams{}, 2);
+  const auto instances = randomInstances(model.graph(), 12, 3);
+  Experiment1Options options;
+  options.max_robots = 2;
+  options.run_heuristic = false;
+  const Experiment1Result result = runExperiment1(model, instances, options);
+  std::vector<ExpectedDistanceQuery> queries;
+  for (const auto& inst : instances) queries.push_back({inst.start_node, inst.start_dir, inst.goal_node});
+  const auto expected = expectedDistances(model, queries, ValueIterationParams{}, 1);
+  for (size_t i = 0; i < instances.size(); ++i) {
+    EXPECT_TRUE(result.runs[i].heuristic.empty());
+    for (size_t k = 0; k < 2; ++k) EXPECT_NEAR(result.runs[i].vi_expected[k], expected[i][k], 1e-9);
+  }
+  EXPECT_TRUE(result.summary[0].heuristic.n == 0 && std::isnan(result.summary[0].ratio));
+}
+
+TEST(Experiment1, RejectsBadOptionsAndInstances) {
+  const GuidanceModel model(gridGraph(), openGrid(), ModelParams{}, 2);
+  Experiment1Options options;
+  options.max_robots = 3;  // more than the model's maxRobots
+  EXPECT_THROW(runExperiment1(model, randomInstances(model.graph(), 2, 1), options), std::invalid_argument);
+  options.max_robots = 2;
+  EXPECT_THROW(runExperiment1(model, {ProblemInstance{0, 0, 0, 42}}, options), std::invalid_argument);
+  EXPECT_THROW(runExperiment1(model, {ProblemInstance{0, 4, 0, 4}}, options), std::invalid_argument);
 }
