@@ -439,7 +439,7 @@ std::vector<ParamField> GraphBuilderParams::fields() {
       ParamField::flagField("merge_along_edges_only",
                             "pass 3 merges close vertices only when an edge joins them",
                             &merge_along_edges_only),
-      ParamField::integerField("threads", "worker threads for the distance transform (0: one per core)",
+      ParamField::integerField("threads", "worker threads for the distance transform and Voronoi scan (0: one per core)",
                                &threads, 0.0, 256.0),
   };
 }
@@ -552,21 +552,31 @@ Graph nudgeVertices(const Graph& g, const OccupancyGrid& grid, double epsilon, i
   std::mt19937 rng(static_cast<uint32_t>(seed));
   const int reach = static_cast<int>(std::floor(epsilon / grid.resolution + 1e-9)) + 1;
   std::vector<Point2> best_points;
+  std::vector<VertexId> order;
   for (size_t v = 0; v < n; ++v) {
     const Point2 current = out.position(static_cast<VertexId>(v));
-    // How many other vertices `p` sees; gives up (returns -1) once it cannot reach `needed`.
+    // The others, those hidden from the current position first: lines to hidden vertices stop
+    // early at the first wall, so a point that sees none of them more is given up cheaply.
+    std::vector<VertexId> hidden, seen_now;
+    for (size_t k = 0; k < n; ++k) {
+      if (k == v) continue;
+      const Point2 other = out.position(static_cast<VertexId>(k));
+      (isVisible(grid, current, other, visibility) ? seen_now : hidden).push_back(static_cast<VertexId>(k));
+    }
+    const int base = static_cast<int>(seen_now.size());
+    order = hidden;
+    order.insert(order.end(), seen_now.begin(), seen_now.end());
+    // How many others `p` sees, or -1 as soon as it cannot reach `needed`.
     auto seen_from = [&](const Point2& p, int needed) {
       int seen = 0;
-      int left = static_cast<int>(n) - 1;
-      for (size_t k = 0; k < n; ++k) {
-        if (k == v) continue;
+      int left = static_cast<int>(order.size());
+      for (VertexId k : order) {
         --left;
-        if (isVisible(grid, p, out.position(static_cast<VertexId>(k)), visibility)) ++seen;
+        if (isVisible(grid, p, out.position(k), visibility)) ++seen;
         if (seen + left < needed) return -1;
       }
       return seen;
     };
-    const int base = seen_from(current, 0);
     int best = base;
     best_points.clear();
     const Cell centre = grid.worldToCell(current);
@@ -577,7 +587,7 @@ Graph nudgeVertices(const Graph& g, const OccupancyGrid& grid, double epsilon, i
         const Point2 p = grid.cellToWorld(c);
         if (std::hypot(p.x - current.x, p.y - current.y) > epsilon + 1e-9) continue;
         const int seen = seen_from(p, std::max(best, base + 1));
-        if (seen < 0 || seen <= base) continue;
+        if (seen <= base) continue;  // also -1: cannot beat the current position or the best
         if (seen > best) {
           best = seen;
           best_points.clear();
@@ -633,6 +643,7 @@ GraphBuildResult buildTopologicalGraph(const OccupancyGrid& grid, const GraphBui
   VoronoiOptions voronoi_options;
   voronoi_options.min_clearance = params.min_clearance;
   voronoi_options.min_basis_angle = params.voronoi_basis_angle;
+  voronoi_options.threads = threadCount(params.threads);
   result.voronoi = findVoronoiPoints(grid, field, voronoi_options);
   note("voronoi: " + std::to_string(result.voronoi.size()) + " points (widest clearance " + metres(widest) + " m)");
 

@@ -13,11 +13,11 @@ double DistanceField::distanceCells(size_t index) const {
 
 namespace {
 
-// Runs body(begin, end) over [0, n) split into `threads` contiguous parts.
+// Runs body(begin, end, part) over [0, n) split into `threads` contiguous parts, part 0 first.
 template <typename Body>
 void parallelFor(int n, unsigned threads, const Body& body) {
   if (threads <= 1 || n < 64) {
-    body(0, n);
+    body(0, n, 0u);
     return;
   }
   std::vector<std::thread> workers;
@@ -25,7 +25,7 @@ void parallelFor(int n, unsigned threads, const Body& body) {
   for (int t = 0; t < parts; ++t) {
     const int begin = static_cast<int>(static_cast<long long>(n) * t / parts);
     const int end = static_cast<int>(static_cast<long long>(n) * (t + 1) / parts);
-    workers.emplace_back([&body, begin, end] { body(begin, end); });
+    workers.emplace_back([&body, begin, end, t] { body(begin, end, static_cast<unsigned>(t)); });
   }
   for (auto& w : workers) w.join();
 }
@@ -81,7 +81,7 @@ DistanceField computeDistanceField(const OccupancyGrid& grid, unsigned threads) 
   // Column pass: per cell the nearest obstacle in its own column, counting the rows -1 and h
   // (outside the map) as obstacles.
   std::vector<int> column_distance(n), column_obstacle_y(n);
-  parallelFor(w, threads, [&](int x_begin, int x_end) {
+  parallelFor(w, threads, [&](int x_begin, int x_end, unsigned) {
     for (int x = x_begin; x < x_end; ++x) {
       int last = -1;  // the wall below the map
       for (int y = 0; y < h; ++y) {
@@ -103,7 +103,7 @@ DistanceField computeDistanceField(const OccupancyGrid& grid, unsigned threads) 
   });
 
   // Row pass over the sites x = -1 .. w (the columns outside the map are walls: f = 0).
-  parallelFor(h, threads, [&](int y_begin, int y_end) {
+  parallelFor(h, threads, [&](int y_begin, int y_end, unsigned) {
     const int sites = w + 2;
     std::vector<int64_t> f(sites), d(sites);
     std::vector<int> arg(sites), v(sites);
@@ -141,9 +141,8 @@ double widestClearance(const OccupancyGrid& grid, const DistanceField& field) {
 
 std::vector<VoronoiPoint> findVoronoiPoints(const OccupancyGrid& grid, const DistanceField& field,
                                             const VoronoiOptions& options) {
-  std::vector<VoronoiPoint> points;
   const int w = grid.width, h = grid.height;
-  if (w <= 0 || h <= 0 || grid.resolution <= 0) return points;
+  if (w <= 0 || h <= 0 || grid.resolution <= 0) return {};
   const double min_cells = options.min_clearance / grid.resolution;
   // Strictly further than min_clearance (as the authors' inflation by ceil(0.3 m / res) cells);
   // the epsilon keeps 0.3 / 0.05 = 5.999.. from admitting cells at exactly 6 cells.
@@ -157,50 +156,65 @@ std::vector<VoronoiPoint> findVoronoiPoints(const OccupancyGrid& grid, const Dis
     Cell cell;
     double distance;
   };
-  std::vector<Candidate> candidates;
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const size_t i = static_cast<size_t>(y) * w + x;
-      if (grid.data[i] != kCellFree || field.squared_distance[i] <= min_squared) continue;
-      const Cell a = field.nearest[i];
-      const double ax = a.x - x, ay = a.y - y;
-      const double da = std::sqrt(static_cast<double>(field.squared_distance[i]));
-      candidates.clear();
-      for (int k = 0; k < 8; ++k) {
-        const int qx = x + kDx[k], qy = y + kDy[k];
-        if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
-        const Cell b = field.nearest[static_cast<size_t>(qy) * w + qx];
-        if (b == a) continue;
-        const double bx = b.x - x, by = b.y - y;
-        const double db = std::hypot(bx, by);
-        if (db - da > options.equidistance_tolerance) continue;
-        const double cos_angle = (ax * bx + ay * by) / (da * db);
-        if (cos_angle > cos_max) continue;  // too small an angle: the same wall
-        candidates.push_back({b, db});
-      }
-      if (candidates.empty()) continue;
-      std::sort(candidates.begin(), candidates.end(), [](const Candidate& p, const Candidate& q) {
-        if (p.distance != q.distance) return p.distance < q.distance;
-        if (p.cell.y != q.cell.y) return p.cell.y < q.cell.y;
-        return p.cell.x < q.cell.x;
-      });
-      VoronoiPoint vp;
-      vp.cell = Cell{x, y};
-      vp.clearance = da * grid.resolution;
-      vp.basis.push_back(a);
-      for (const Candidate& c : candidates) {
-        bool distinct = true;
-        for (const Cell& existing : vp.basis) {
-          const double ex = c.cell.x - existing.x, ey = c.cell.y - existing.y;
-          if (ex * ex + ey * ey < same_basis_squared) {
-            distinct = false;
-            break;
-          }
+  // Rows are independent: each worker scans a band of rows, the bands are joined in order.
+  const unsigned workers = std::max(1u, std::min(options.threads, 16u));
+  std::vector<std::vector<VoronoiPoint>> bands(workers);
+  parallelFor(h, workers, [&](int y_begin, int y_end, unsigned band) {
+    std::vector<VoronoiPoint>& points = bands[band];
+    std::vector<Candidate> candidates;
+    for (int y = y_begin; y < y_end; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const size_t i = static_cast<size_t>(y) * w + x;
+        const int32_t own_squared = field.squared_distance[i];
+        if (grid.data[i] != kCellFree || own_squared <= min_squared) continue;
+        const Cell a = field.nearest[i];
+        const long long ax = a.x - x, ay = a.y - y;
+        const double da = std::sqrt(static_cast<double>(own_squared));
+        // |p - b| <= da + tolerance, squared, as an exact integer bound first.
+        const double reach = da + options.equidistance_tolerance;
+        const double reach_squared = reach * reach;
+        candidates.clear();
+        for (int k = 0; k < 8; ++k) {
+          const int qx = x + kDx[k], qy = y + kDy[k];
+          if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
+          const Cell b = field.nearest[static_cast<size_t>(qy) * w + qx];
+          if (b == a) continue;
+          const long long bx = b.x - x, by = b.y - y;
+          const long long b_squared = bx * bx + by * by;
+          if (static_cast<double>(b_squared) > reach_squared) continue;
+          const double db = std::sqrt(static_cast<double>(b_squared));
+          // Too small an angle between the two: the same wall.
+          if (static_cast<double>(ax * bx + ay * by) > cos_max * da * db) continue;
+          candidates.push_back({b, db});
         }
-        if (distinct) vp.basis.push_back(c.cell);
+        if (candidates.empty()) continue;
+        std::sort(candidates.begin(), candidates.end(), [](const Candidate& p, const Candidate& q) {
+          if (p.distance != q.distance) return p.distance < q.distance;
+          if (p.cell.y != q.cell.y) return p.cell.y < q.cell.y;
+          return p.cell.x < q.cell.x;
+        });
+        VoronoiPoint vp;
+        vp.cell = Cell{x, y};
+        vp.clearance = da * grid.resolution;
+        vp.basis.push_back(a);
+        for (const Candidate& c : candidates) {
+          bool distinct = true;
+          for (const Cell& existing : vp.basis) {
+            const double ex = c.cell.x - existing.x, ey = c.cell.y - existing.y;
+            if (ex * ex + ey * ey < same_basis_squared) {
+              distinct = false;
+              break;
+            }
+          }
+          if (distinct) vp.basis.push_back(c.cell);
+        }
+        if (vp.basis.size() >= 2) points.push_back(std::move(vp));
       }
-      if (vp.basis.size() >= 2) points.push_back(std::move(vp));
     }
+  });
+  std::vector<VoronoiPoint> points;
+  for (auto& band : bands) {
+    points.insert(points.end(), std::make_move_iterator(band.begin()), std::make_move_iterator(band.end()));
   }
   return points;
 }

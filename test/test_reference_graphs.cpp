@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -44,6 +45,22 @@ TEST(CoveredShare, CountsVerticesWithAPartnerWithinTheRadius) {
   EXPECT_DOUBLE_EQ(coveredShare(a, b, 2.4), 0.0);
 }
 
+// Share of the edges of `reference` whose ends' nearest vertices in `generated` are joined there
+// (a check of the connectivity beyond the vertex positions the acceptance criterion looks at).
+double edgeShare(const Graph& reference, const Graph& generated) {
+  size_t total = 0, kept = 0;
+  for (size_t u = 0; u < reference.numVertices(); ++u) {
+    for (VertexId v : reference.adjacentNodes(static_cast<VertexId>(u))) {
+      if (static_cast<size_t>(v) < u) continue;
+      ++total;
+      const VertexId a = nearestVertex(generated, reference.position(static_cast<VertexId>(u)));
+      const VertexId b = nearestVertex(generated, reference.position(v));
+      if (generated.hasEdge(a, b)) ++kept;
+    }
+  }
+  return total == 0 ? 1.0 : static_cast<double>(kept) / static_cast<double>(total);
+}
+
 class ReferenceGraph : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ReferenceGraph, GeneratedGraphAgreesWithTheAuthors) {
@@ -62,9 +79,11 @@ TEST_P(ReferenceGraph, GeneratedGraphAgreesWithTheAuthors) {
   for (const std::string& line : result.log) log += "  " + line + "\n";
   EXPECT_GE(reference_covered, kMinShare) << GetParam() << ": reference vertices covered\n" << log;
   EXPECT_GE(generated_covered, kMinShare) << GetParam() << ": generated vertices covered\n" << log;
-  std::printf("%s: reference V=%zu E=%zu, generated V=%zu E=%zu, shares %.3f / %.3f\n", GetParam().c_str(),
-              reference.numVertices(), reference.numEdges(), generated.numVertices(), generated.numEdges(),
-              reference_covered, generated_covered);
+  const double edges_kept = edgeShare(reference, generated);
+  EXPECT_GE(edges_kept, kMinShare) << GetParam() << ": reference edges found in the generated graph\n" << log;
+  std::printf("%s: reference V=%zu E=%zu, generated V=%zu E=%zu, vertex shares %.3f / %.3f, edges %.3f\n",
+              GetParam().c_str(), reference.numVertices(), reference.numEdges(), generated.numVertices(),
+              generated.numEdges(), reference_covered, generated_covered, edges_kept);
   EXPECT_EQ(generated.connectedComponents().size(), 1u);
 }
 

@@ -41,6 +41,7 @@ struct VoronoiOptions {
   // away than its own nearest obstacle (in cells): the grid has no cell exactly on most
   // bisectors, so the diagram is the one or two cells nearest to it.
   double equidistance_tolerance = 1.0;  // cells
+  unsigned threads = 1;                 // rows are scanned in this many bands at once
 };
 
 // The Voronoi points, in grid index order: cells whose clearance exceeds min_clearance and that
