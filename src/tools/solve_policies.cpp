@@ -1,0 +1,184 @@
+// solve_policies: precomputes the value-iteration policy of every goal (or of the goals given)
+// of a map and graph into a directory: one policy file per goal and an index
+// (docs/policy_files.md). Files whose header still matches are reused. With --shard I/N only the
+// goals at sorted positions p with p % N == I are solved and an index part is written;
+// --merge-shards then merges the parts into the index a single run writes.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "multi_robot_guidance/atomic_file.h"
+#include "multi_robot_guidance/graph_io.h"
+#include "multi_robot_guidance/guidance_model.h"
+#include "multi_robot_guidance/map_loader.h"
+#include "multi_robot_guidance/parameters.h"
+#include "multi_robot_guidance/policy_solving.h"
+
+namespace fs = std::filesystem;
+using namespace mrg;
+
+namespace {
+
+void usage(std::ostream& out, ModelParams& model, ValueIterationParams& solver) {
+  out << "usage: solve_policies --map MAP.yaml --graph GRAPH.yaml --out DIR [options]\n"
+         "       solve_policies --out DIR --merge-shards\n"
+         "Solves the guidance MDP by value iteration for each goal and writes DIR/goal_<id>.policy\n"
+         "and DIR/index.yaml (docs/policy_files.md).\n"
+         "options:\n"
+         "  --goals all|3,7,12   goals to solve (default all)\n"
+         "  --max-robots N       maxRobots of the model (default 5)\n"
+         "  --model exp1|exp2    model preset the flags below start from (default exp1)\n"
+         "  --threads N          worker threads (default 0: every core)\n"
+         "  --shard I/N          solve only the goals at sorted positions p, p % N == I, and write\n"
+         "                       DIR/index.part-I-of-N.yaml\n"
+         "  --merge-shards       merge DIR/index.part-*-of-N.yaml into DIR/index.yaml\n"
+         "  --no-reuse           solve every goal again even when its file matches\n"
+         "  --quiet              no progress lines\n"
+         "model parameters:\n"
+      << describeFields(model.fields()) << "solver parameters:\n"
+      << describeFields(solver.fields());
+}
+
+std::string takeValue(const std::vector<std::string>& args, size_t& i) {
+  const std::string& flag = args[i];
+  if (i + 1 >= args.size()) throw ParameterError(flag + ": missing value");
+  return args[++i];
+}
+
+int parsePositiveInt(const std::string& flag, const std::string& text, int min) {
+  size_t used = 0;
+  int v = 0;
+  try {
+    v = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty()) throw ParameterError(flag + ": '" + text + "' is not an integer");
+  if (v < min) throw ParameterError(flag + ": must be at least " + std::to_string(min) + ", got " + text);
+  return v;
+}
+
+int run(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  // The preset comes first: the model flags then change fields of it.
+  std::string model_name = "exp1";
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--model" && i + 1 < args.size()) model_name = args[i + 1];
+    if (args[i].rfind("--model=", 0) == 0) model_name = args[i].substr(8);
+  }
+  ModelParams model_params = ModelParams::preset(model_name);
+  ValueIterationParams solver;
+  std::vector<ParamField> fields = model_params.fields();
+  for (auto& f : solver.fields()) fields.push_back(f);
+  const std::vector<std::string> rest = applyFlags(fields, args);
+
+  std::string map_file, graph_file, out_dir, goals_text = "all";
+  int max_robots = 5;
+  PolicySolveOptions options;
+  bool merge = false, quiet = false;
+  for (size_t i = 0; i < rest.size(); ++i) {
+    std::string a = rest[i];
+    // --flag=value spelling.
+    const auto eq = a.find('=');
+    std::string inline_value;
+    bool has_inline = false;
+    if (a.rfind("--", 0) == 0 && eq != std::string::npos) {
+      inline_value = a.substr(eq + 1);
+      a = a.substr(0, eq);
+      has_inline = true;
+    }
+    auto value = [&]() { return has_inline ? inline_value : takeValue(rest, i); };
+    if (a == "--help" || a == "-h") {
+      usage(std::cout, model_params, solver);
+      return 0;
+    } else if (a == "--map") {
+      map_file = value();
+    } else if (a == "--graph") {
+      graph_file = value();
+    } else if (a == "--out") {
+      out_dir = value();
+    } else if (a == "--goals") {
+      goals_text = value();
+    } else if (a == "--max-robots") {
+      max_robots = parsePositiveInt("--max-robots", value(), 1);
+    } else if (a == "--model") {
+      value();  // applied above
+    } else if (a == "--threads") {
+      options.threads = parsePositiveInt("--threads", value(), 0);
+    } else if (a == "--shard") {
+      options.shard = parseShard(value(), "--shard");
+    } else if (a == "--merge-shards") {
+      merge = true;
+    } else if (a == "--no-reuse") {
+      options.reuse = false;
+    } else if (a == "--quiet") {
+      quiet = true;
+    } else {
+      throw ParameterError("unknown argument '" + rest[i] + "' (see --help)");
+    }
+  }
+  if (out_dir.empty()) throw ParameterError("--out DIR is required (see --help)");
+
+  if (merge) {
+    const PolicyIndex index = mergePolicyIndexPartsInDir(out_dir, /*write_index=*/true);
+    std::cout << "merged " << index.entries.size() << " policies into "
+              << (fs::path(out_dir) / kPolicyIndexFileName).string() << "\n";
+    return 0;
+  }
+  if (map_file.empty()) throw ParameterError("--map MAP.yaml is required (see --help)");
+  if (graph_file.empty()) throw ParameterError("--graph GRAPH.yaml is required (see --help)");
+
+  const OccupancyGrid grid = loadMap(map_file);
+  const Graph graph = loadGraphYaml(graph_file);
+  if (graph.numVertices() == 0) throw ParameterError(graph_file + ": the graph has no vertices");
+  options.goals = parseGoalList(goals_text, graph.numVertices(), "--goals");
+  options.out_dir = out_dir;
+  options.solver = solver;
+  options.map_file = map_file;
+  options.graph_file = graph_file;
+  options.model_name = model_name;
+  // The output directory is created before the model is built, so that a path that cannot be
+  // created fails at once, before minutes of solving.
+  makeDirectories(out_dir);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const GuidanceModel model(graph, grid, model_params, max_robots);
+  const double model_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!quiet) {
+    std::printf("model: %zu vertices, max robots %d, %zu states per goal, built in %.2f s\n",
+                graph.numVertices(), max_robots, model.numStates(), model_seconds);
+    std::fflush(stdout);
+  }
+  const PolicySolveResult result = solvePolicies(model, options, [&](const GoalSolveReport& r) {
+    if (quiet) return;
+    if (r.reused) {
+      std::printf("goal %d (%zu/%zu): reused %s (%d sweeps, %.3f s when solved)\n", r.goal, r.done,
+                  r.total, fs::path(r.path).filename().c_str(), r.sweeps, r.seconds);
+    } else {
+      std::printf("goal %d (%zu/%zu): %d sweeps, %.3f s%s%s\n", r.goal, r.done, r.total, r.sweeps,
+                  r.seconds, r.resolve_reason.empty() ? "" : " (re-solved: ",
+                  r.resolve_reason.empty() ? "" : (r.resolve_reason + ")").c_str());
+    }
+    std::fflush(stdout);
+  });
+  if (!quiet) {
+    std::printf("%zu solved, %zu reused, %.2f s on %d threads; index %s\n", result.solved,
+                result.reused, result.wall_seconds, result.threads, result.index_path.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "solve_policies: " << e.what() << "\n";
+    return 1;
+  }
+}
