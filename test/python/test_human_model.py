@@ -268,5 +268,40 @@ class AgreesWithCpp(unittest.TestCase):
                 self.assertGreater(compared, 100)
 
 
+REFERENCE = os.path.normpath(os.path.join(REPO, "..", "shared", "reference"))
+
+
+class AgreesWithCppOnReferenceMap(unittest.TestCase):
+    """The paper's map 3 and the authors' graph (read from ../shared, never copied)."""
+
+    def test_map3_every_wait_state(self):
+        tool = find_print_motion()
+        if tool is None:
+            self.skipTest("the C++ print_motion tool is not built")
+        map_path = os.path.join(REFERENCE, "maps", "map3.yaml")
+        graph_path = os.path.join(REFERENCE, "graphs", "map3.yaml")
+        if not (os.path.exists(map_path) and os.path.exists(graph_path)):
+            self.skipTest("reference data not found at %s" % REFERENCE)
+        graph = hm.load_graph_yaml(graph_path)
+        grid = hm.load_map_yaml(map_path)
+        for preset, goal in (("exp1", 14), ("exp2", 43)):
+            params = hm.ModelParams.preset(preset)
+            m = hm.HumanModel(graph, hm.visibility_table(graph, grid, params.visibility_range,
+                                                         params.unknown_blocks_sight), params)
+            out = subprocess.run([tool, "--map", map_path, "--graph", graph_path, "--goal", str(goal),
+                                  "--model", preset], capture_output=True, text=True, check=True)
+            compared, cache = 0, {}
+            for line in out.stdout.splitlines():
+                if not line or line[0] == "#" or line.startswith("cur_node"):
+                    continue
+                cur, cur_dir, vis, point, nxt, prob = line.split(",")
+                key = (cur, cur_dir, vis, point)
+                if key not in cache:
+                    cache[key] = as_dict(m.motion(int(cur), int(cur_dir), int(vis), int(point), goal=goal))
+                self.assertAlmostEqual(cache[key][int(nxt)], float(prob), places=9, msg=preset + ": " + line)
+                compared += 1
+            self.assertGreater(compared, 10000)
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -1,0 +1,95 @@
+// print_motion: the C++ human motion model's distribution for every wait state of a graph, as
+// CSV (cur_node,cur_dir,vis_robot,point_to,next,probability), so that an independent
+// implementation (scripts/mrg_human_model.py, test/python/test_human_model.py) can be compared
+// with it. vis_robot -1 = NONE, point_to -2 = NONE; UNASSIGNED states (never waited in) are left
+// out.
+//
+//   print_motion --map MAP.yaml --graph GRAPH.yaml [--goal G] [--model exp1|exp2] [model flags]
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "multi_robot_guidance/graph_io.h"
+#include "multi_robot_guidance/guidance_model.h"
+#include "multi_robot_guidance/map_loader.h"
+
+using namespace mrg;
+
+namespace {
+int usage(const std::string& error) {
+  if (!error.empty()) std::cerr << "print_motion: " << error << "\n";
+  std::cerr << "usage: print_motion --map MAP.yaml --graph GRAPH.yaml [--goal G] [--model exp1|exp2]"
+               " [model flags]\n";
+  ModelParams params;
+  std::cerr << "model flags:\n" << describeFields(params.fields());
+  return 2;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  std::string map_path, graph_path, preset = "exp1";
+  VertexId goal = kNoVertex;
+  std::vector<std::string> rest;
+  for (size_t i = 0; i < args.size(); ++i) {
+    auto value = [&](const std::string& flag) -> std::string {
+      if (i + 1 >= args.size()) throw ParameterError(flag + " needs a value");
+      return args[++i];
+    };
+    try {
+      if (args[i] == "--map") map_path = value("--map");
+      else if (args[i] == "--graph") graph_path = value("--graph");
+      else if (args[i] == "--model") preset = value("--model");
+      else if (args[i] == "--goal") goal = std::stoi(value("--goal"));
+      else if (args[i] == "--help" || args[i] == "-h") return usage("");
+      else rest.push_back(args[i]);
+    } catch (const std::exception& e) {
+      return usage(e.what());
+    }
+  }
+  if (map_path.empty() || graph_path.empty()) return usage("--map and --graph are required");
+  try {
+    ModelParams params = ModelParams::preset(preset);
+    const std::vector<std::string> unknown = applyFlags(params.fields(), rest);
+    if (!unknown.empty()) return usage("unknown argument '" + unknown.front() + "'");
+    const Graph graph = loadGraphYaml(graph_path);
+    if (goal != kNoVertex && !graph.contains(goal)) {
+      return usage("--goal " + std::to_string(goal) + " is not a vertex of " + graph_path);
+    }
+    const OccupancyGrid grid = loadMap(map_path);
+    // One robot: level robotsLeft = 0 holds every (visRobotLoc, pointToDir) combination.
+    const GuidanceModel model(graph, grid, params, 1);
+    std::printf("# model %s, goal %d\ncur_node,cur_dir,vis_robot,point_to,next,probability\n",
+                preset.c_str(), goal);
+    for (VertexId v = 0; v < static_cast<VertexId>(graph.numVertices()); ++v) {
+      if (v == goal) continue;
+      std::vector<VertexId> vis{kNoVertex};
+      for (VertexId u : model.visibility().visibleNodes(v)) {
+        if (u != v) vis.push_back(u);
+      }
+      std::vector<int> points{kPointNone};
+      for (VertexId a : graph.adjacentNodes(v)) points.push_back(a);
+      for (DirectionBin d = 0; d < kNumDirections; ++d) {
+        for (VertexId r : vis) {
+          for (int p : points) {
+            State s;
+            s.cur_node = v;
+            s.cur_dir = d;
+            s.vis_robot = r;
+            s.point_to = p;
+            s.robots_left = 0;
+            if (!model.isValid(s)) continue;
+            for (const MotionOutcome& o : model.humanMotion(s, goal)) {
+              std::printf("%d,%d,%d,%d,%d,%.12g\n", v, d, r, p, o.next, o.probability);
+            }
+          }
+        }
+      }
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "print_motion: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
