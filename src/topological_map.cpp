@@ -659,6 +659,10 @@ GraphBuildResult buildTopologicalGraph(const OccupancyGrid& grid, const GraphBui
   Graph& g0 = result.stages[0];
   g0 = buildRegionGraph(grid, regions, vertex_of_region, dropped);
   result.region_of_cell = std::move(regions.region_of_cell);
+  if (g0.numVertices() == 0) {
+    throw GraphBuildError("graph builder: the critical lines left no region of free space wider than min_clearance = " +
+                          metres(params.min_clearance) + " m");
+  }
   note(countsLine("G0", g0) + dropped);
 
   int split_count = 0;

@@ -156,6 +156,21 @@ TEST(Topology, OpenHallHasACentralVoronoiSegmentAndOneVertex) {
   EXPECT_NEAR(r.graph.vertex(0).size, 186 * 106 * kRes * kRes, 1e-9);
 }
 
+TEST(Topology, TheOutsideOfTheMapBoundsFreeSpaceLikeAWall) {
+  // No wall drawn at all: 5 m x 3 m of free cells.
+  const OccupancyGrid g = makeGrid(100, 60, kCellFree);
+  const GraphBuildResult r = buildTopologicalGraph(g, GraphBuilderParams{});
+  for (const VoronoiPoint& p : r.voronoi) {
+    if (p.cell.x >= 35 && p.cell.x <= 64) {
+      EXPECT_TRUE(p.cell.y == 29 || p.cell.y == 30);
+      EXPECT_NEAR(p.clearance, 30 * kRes, 1e-9);  // to the row just outside the map
+    }
+  }
+  ASSERT_EQ(r.graph.numVertices(), 1u);
+  EXPECT_NEAR(r.graph.vertex(0).x, 2.5, 1e-9);
+  EXPECT_NEAR(r.graph.vertex(0).y, 1.5, 1e-9);
+}
+
 // Three 4 m square rooms in a row, joined by 1 m doors in 4-cell walls, all at mid height.
 OccupancyGrid threeRooms() {
   OccupancyGrid g = makeGrid(252, 84);
