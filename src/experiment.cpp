@@ -425,8 +425,8 @@ std::string experiment1InstancesCsv(const Experiment1Result& result) {
   std::ostringstream out;
   out << "id,start_node,start_dir,goal_node,path_distance";
   for (int k = result.min_robots; k <= result.max_robots; ++k) {
-    out << ",vi_distance_" << k << ",heuristic_distance_" << k << ",vi_expected_" << k << ",vi_capped_"
-        << k << ",heuristic_capped_" << k;
+    out << ",vi_distance_k" << k << ",heuristic_distance_k" << k << ",vi_expected_k" << k << ",vi_capped_k"
+        << k << ",heuristic_capped_k" << k;
   }
   out << "\n";
   for (const auto& r : result.runs) {

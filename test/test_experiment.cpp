@@ -169,8 +169,8 @@ TEST(Summary, MeansRatioTTestAndCaps) {
   result.runs = {a, b};
   result.summary = summary;
   const std::string csv = experiment1InstancesCsv(result);
-  EXPECT_NE(csv.find("id,start_node,start_dir,goal_node,path_distance,vi_distance_1,heuristic_distance_1,"
-                     "vi_expected_1,vi_capped_1,heuristic_capped_1\n"),
+  EXPECT_NE(csv.find("id,start_node,start_dir,goal_node,path_distance,vi_distance_k1,heuristic_distance_k1,"
+                     "vi_expected_k1,vi_capped_k1,heuristic_capped_k1\n"),
             std::string::npos);
   EXPECT_NE(csv.find(",20.000000,301.000000,22.000000,0,1\n"), std::string::npos);
   const std::string md = experiment1SummaryMarkdown(result, "test");

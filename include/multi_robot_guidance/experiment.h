@@ -161,8 +161,9 @@ std::vector<RobotCountSummary> summarizeExperiment1(const std::vector<InstanceRu
                                                     int max_robots, bool have_vi = true,
                                                     bool have_heuristic = true);
 
-// Output tables. Per-instance CSV: id,start_node,start_dir,goal_node,path_distance, then for each
-// k: vi_distance_k,heuristic_distance_k,vi_expected_k,vi_capped_k,heuristic_capped_k.
+// Output tables. Per-instance CSV (the reference instance files' naming): id,start_node,
+// start_dir,goal_node,path_distance, then for each k: vi_distance_kK,heuristic_distance_kK,
+// vi_expected_kK,vi_capped_kK,heuristic_capped_kK (empty where a policy was not run).
 std::string experiment1InstancesCsv(const Experiment1Result& result);
 // Per robot count: robots, means and s.e. of both policies, ratio, t, p, capped counts,
 // mean normalised expected distance.

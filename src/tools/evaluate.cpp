@@ -1,5 +1,11 @@
 // evaluate: problem instances on a map + graph -> per-instance results of the guidance policies.
 //
+// Default mode (Experiment 1 of the paper): every instance (from --instances, or --num-instances
+// random ones for --seed) is run once per policy (VI and the heuristic) for each robot count of
+// --robots, by a simulated person drawing each move from the human motion model; writes
+// instances.csv, summary.csv, summary.md and (with scripts/plot_experiment.py) exp1.png into
+// --out-dir. Progress with an estimate of the time left goes to stderr.
+//
 // --expected-only: the value-iteration expected distance (minus V of the start state) for every
 // instance and k = 1 .. --max-robots robots, from ONE solve per goal with maxRobots = --max-robots
 // (goals solved once each, in parallel over --threads), as the authors' vi_expected_k.
@@ -9,6 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <iomanip>
@@ -37,11 +44,42 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-void printUsage(std::ostream& out, mrg::ModelParams model, mrg::ValueIterationParams vi) {
-  out << "Usage: evaluate --map MAP.yaml --graph GRAPH.yaml --instances FILE.csv --out OUT.csv\n"
+void printUsage(std::ostream& out, mrg::ModelParams model, mrg::ValueIterationParams vi,
+                mrg::EpisodeOptions episode) {
+  out << "Usage: evaluate --map MAP.yaml --graph GRAPH.yaml [--instances FILE.csv | --num-instances N\n"
+         "                [--seed S]] [--robots A..B] --out-dir DIR [options] [parameters]\n"
+         "       evaluate --map MAP.yaml --graph GRAPH.yaml --instances FILE.csv --out OUT.csv\n"
          "                --expected-only [options] [parameters]\n"
          "\n"
-         "Reads problem instances (a CSV with a header naming id, start_node, start_dir, goal_node\n"
+         "Simulation (the paper's Experiment 1, default mode): each instance is run once per policy\n"
+         "(vi, heuristic) for each robot count, with one VI solve per goal (maxRobots = --max-robots)\n"
+         "shared by every count. An episode ends at the goal or once --distance-cap metres are walked\n"
+         "(the crossing step counted); distances are normalised by pathDist(start, goal). Episode\n"
+         "(instance, k, policy) draws from its own generator seeded from (--seed, id, k, policy), so\n"
+         "results do not depend on --threads. Writes into --out-dir (created if missing):\n"
+         "  instances.csv  id,start_node,start_dir,goal_node,path_distance, then per k:\n"
+         "                 vi_distance_kK,heuristic_distance_kK,vi_expected_kK,vi_capped_kK,\n"
+         "                 heuristic_capped_kK (metres; capped 1 = ended by the cap)\n"
+         "  summary.csv    per robot count: means and standard errors of the normalised distance\n"
+         "                 of both policies, heuristic/VI ratio, Student t-test t, dof, p, capped\n"
+         "                 counts, mean normalised VI expected distance\n"
+         "  summary.md     the same as a Markdown table, with the run's settings and timings\n"
+         "  exp1.png       Fig. 4-style plot (scripts/plot_experiment.py; skipped with --no-plot)\n"
+         "\n"
+         "Simulation options:\n"
+         "  --out-dir DIR       output folder (required in this mode)\n"
+         "  --instances FILE    instance CSV (columns id,start_node,start_dir,goal_node by name)\n"
+         "  --num-instances N   else N random instances (default 1000): start != goal uniform over\n"
+         "                      the vertices, start_dir uniform over the 16 bins\n"
+         "  --seed S            seed of the random instances and of the episodes (default 0)\n"
+         "  --robots A..B       robot counts (default 1..5; a single number for one count)\n"
+         "  --policies LIST     vi,heuristic (default both), or one of them\n"
+         "  --title TEXT        title of summary.md and the plot (default: the graph file's name)\n"
+         "  --no-plot           do not call plot_experiment.py\n"
+         "  --plot-script FILE  plot_experiment.py to use (default: found beside the executable or\n"
+         "                      in a scripts/ folder above it)\n"
+         "\n"
+         "Expected-only mode reads problem instances (a CSV with a header naming id, start_node, start_dir, goal_node\n"
          "in any order; other columns are ignored) and writes, atomically, one row per instance:\n"
          "  id,start_node,start_dir,goal_node,path_distance,vi_expected_k1,...,vi_expected_kM\n"
          "vi_expected_k is minus the value-iteration value of the start state\n"
@@ -65,7 +103,9 @@ void printUsage(std::ostream& out, mrg::ModelParams model, mrg::ValueIterationPa
          "Model parameters (default in brackets):\n"
       << mrg::describeFields(model.fields())
       << "\nValue iteration parameters:\n"
-      << mrg::describeFields(vi.fields());
+      << mrg::describeFields(vi.fields())
+      << "\nEpisode parameters (simulation):\n"
+      << mrg::describeFields(episode.fields());
 }
 
 struct ToolOptions {
@@ -74,7 +114,26 @@ struct ToolOptions {
   int max_robots = 5;
   int threads = 0;
   bool help = false;
+  // simulation
+  std::string out_dir, title, plot_script;
+  int num_instances = -1;  // -1: not given (default 1000 without --instances)
+  uint64_t seed = 0;
+  int min_robots = 1, last_robots = -1;  // --robots A..B; -1: up to max_robots
+  bool run_vi = true, run_heuristic = true;
+  bool plot = true;
 };
+
+uint64_t parseSeed(const std::string& text) {
+  try {
+    size_t used = 0;
+    if (!text.empty() && text[0] == '-') throw std::invalid_argument(text);
+    const unsigned long long value = std::stoull(text, &used);
+    if (used != text.size()) throw std::invalid_argument(text);
+    return value;
+  } catch (const std::exception&) {
+    throw UsageError("--seed: '" + text + "' is not a non-negative integer");
+  }
+}
 
 int parseInt(const std::string& flag, const std::string& text) {
   try {
@@ -88,7 +147,7 @@ int parseInt(const std::string& flag, const std::string& text) {
 }
 
 // The preset named by --model (applied before the single-field flags, so those override it).
-mrg::ModelParams presetFromArgs(const std::vector<std::string>& args) {
+mrg::ModelParams presetFromArgs(const std::vector<std::string>& args, std::string* preset_name = nullptr) {
   std::string name = "exp1";
   for (size_t i = 0; i < args.size(); ++i) {
     if (args[i] == "--model") {
@@ -98,6 +157,7 @@ mrg::ModelParams presetFromArgs(const std::vector<std::string>& args) {
       name = args[i].substr(8);
     }
   }
+  if (preset_name) *preset_name = name;
   try {
     return mrg::ModelParams::preset(name);
   } catch (const mrg::ParameterError& e) {
@@ -139,6 +199,42 @@ ToolOptions parseToolOptions(const std::vector<std::string>& rest) {
     } else if (arg == "--max-robots") {
       options.max_robots = parseInt(arg, take());
       if (options.max_robots < 1) throw UsageError("--max-robots: must be at least 1, got " + std::to_string(options.max_robots));
+    } else if (arg == "--out-dir") {
+      options.out_dir = take();
+    } else if (arg == "--num-instances") {
+      options.num_instances = parseInt(arg, take());
+      if (options.num_instances < 1) throw UsageError("--num-instances: must be at least 1, got " + std::to_string(options.num_instances));
+    } else if (arg == "--seed") {
+      options.seed = parseSeed(take());
+    } else if (arg == "--robots") {
+      const std::string text = take();
+      const auto dots = text.find("..");
+      if (dots == std::string::npos) {
+        options.min_robots = options.last_robots = parseInt(arg, text);
+      } else {
+        options.min_robots = parseInt(arg, text.substr(0, dots));
+        options.last_robots = parseInt(arg, text.substr(dots + 2));
+      }
+      if (options.min_robots < 0 || options.last_robots < options.min_robots) {
+        throw UsageError("--robots: '" + text + "' is not a range A..B with 0 <= A <= B");
+      }
+    } else if (arg == "--policies") {
+      const std::string text = take();
+      options.run_vi = options.run_heuristic = false;
+      std::stringstream list(text);
+      std::string name;
+      while (std::getline(list, name, ',')) {
+        if (name == "vi") options.run_vi = true;
+        else if (name == "heuristic") options.run_heuristic = true;
+        else throw UsageError("--policies: unknown policy '" + name + "' (vi, heuristic)");
+      }
+      if (!options.run_vi && !options.run_heuristic) throw UsageError("--policies: empty list");
+    } else if (arg == "--title") {
+      options.title = take();
+    } else if (arg == "--no-plot" && !has_value) {
+      options.plot = false;
+    } else if (arg == "--plot-script") {
+      options.plot_script = take();
     } else if (arg == "--threads") {
       options.threads = parseInt(arg, take());
       if (options.threads < 0) throw UsageError("--threads: must be >= 0 (0: all cores), got " + std::to_string(options.threads));
@@ -151,10 +247,21 @@ ToolOptions parseToolOptions(const std::vector<std::string>& rest) {
   if (options.help) return options;
   if (options.map_path.empty()) throw UsageError("--map is required (see --help)");
   if (options.graph_path.empty()) throw UsageError("--graph is required (see --help)");
-  if (options.instances_path.empty()) throw UsageError("--instances is required (see --help)");
-  if (options.out_path.empty()) throw UsageError("--out is required (see --help)");
-  if (!options.expected_only) {
-    throw UsageError("only --expected-only is available in this build (simulated episodes are not implemented yet)");
+  if (options.expected_only) {
+    if (options.instances_path.empty()) throw UsageError("--instances is required with --expected-only (see --help)");
+    if (options.out_path.empty()) throw UsageError("--out is required with --expected-only (see --help)");
+    return options;
+  }
+  if (!options.out_path.empty()) throw UsageError("--out is for --expected-only; the simulation writes into --out-dir");
+  if (options.out_dir.empty()) throw UsageError("--out-dir is required (see --help)");
+  if (!options.instances_path.empty() && options.num_instances > 0) {
+    throw UsageError("give either --instances or --num-instances, not both");
+  }
+  if (options.instances_path.empty() && options.num_instances < 0) options.num_instances = 1000;
+  if (options.last_robots < 0) options.last_robots = options.max_robots;
+  if (options.last_robots > options.max_robots) {
+    throw UsageError("--robots: " + std::to_string(options.last_robots) + " robots needs --max-robots " +
+                     std::to_string(options.last_robots) + " or more (it is " + std::to_string(options.max_robots) + ")");
   }
   return options;
 }
@@ -220,17 +327,139 @@ int runExpectedOnly(const ToolOptions& options, const mrg::ModelParams& model_pa
   return 0;
 }
 
+
+// ---- Simulation (Experiment 1) ----------------------------------------------------------------
+
+// plot_experiment.py: --plot-script, else beside the executable (an install puts both in
+// lib/multi_robot_guidance), else scripts/ in a folder above it (a build folder in the source tree).
+std::string findPlotScript(const std::string& given) {
+  namespace fs = std::filesystem;
+  if (!given.empty()) return given;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return "";
+  if (fs::exists(exe.parent_path() / "plot_experiment.py", ec)) return (exe.parent_path() / "plot_experiment.py").string();
+  for (fs::path dir = exe.parent_path(); !dir.empty() && dir != dir.root_path(); dir = dir.parent_path()) {
+    const fs::path candidate = dir / "scripts" / "plot_experiment.py";
+    if (fs::exists(candidate, ec)) return candidate.string();
+  }
+  return "";
+}
+
+std::string shellQuote(const std::string& text) {
+  std::string quoted = "'";
+  for (char c : text) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+std::string settingsText(const ToolOptions& options, const mrg::ModelParams& model_params,
+                         const mrg::ValueIterationParams& vi_params, const mrg::EpisodeOptions& episode,
+                         const std::string& preset) {
+  mrg::ModelParams m = model_params;
+  mrg::ValueIterationParams v = vi_params;
+  mrg::EpisodeOptions e = episode;
+  std::ostringstream out;
+  out << "- map: `" << options.map_path << "`, graph: `" << options.graph_path << "`\n";
+  if (!options.instances_path.empty()) {
+    out << "- instances: `" << options.instances_path << "`\n";
+  } else {
+    out << "- instances: " << options.num_instances << " random (seed " << options.seed << ")\n";
+  }
+  out << "- episode seed: " << options.seed << "; robots " << options.min_robots << ".." << options.last_robots
+      << "; one VI solve per goal with maxRobots = " << options.max_robots << "; model preset " << preset << "\n";
+  out << "- parameters:\n```\n" << mrg::describeFields(m.fields()) << mrg::describeFields(v.fields())
+      << mrg::describeFields(e.fields()) << "```\n";
+  return out.str();
+}
+
+int runSimulation(const ToolOptions& options, const mrg::ModelParams& model_params,
+                  const mrg::ValueIterationParams& vi_params, const mrg::EpisodeOptions& episode,
+                  const std::string& preset) {
+  namespace fs = std::filesystem;
+  const auto t0 = std::chrono::steady_clock::now();
+  const mrg::OccupancyGrid grid = mrg::loadMap(options.map_path);
+  const mrg::Graph graph = mrg::loadGraphYaml(options.graph_path);
+  std::vector<mrg::ProblemInstance> instances;
+  if (!options.instances_path.empty()) {
+    instances = mrg::loadInstancesCsv(options.instances_path, &graph);
+    if (instances.empty()) throw mrg::InstanceFormatError(options.instances_path + ": no instances");
+  } else {
+    instances = mrg::randomInstances(graph, options.num_instances, options.seed);
+  }
+  mrg::makeDirectories(options.out_dir);
+
+  const auto t_model = std::chrono::steady_clock::now();
+  const mrg::GuidanceModel model(graph, grid, model_params, options.max_robots);
+  std::cerr << "evaluate: " << graph.numVertices() << " vertices, " << model.numStates() << " states with "
+            << options.max_robots << " robots, model built in " << std::fixed << std::setprecision(2)
+            << secondsSince(t_model) << " s; " << instances.size() << " instances, robots " << options.min_robots
+            << ".." << options.last_robots << "\n";
+
+  mrg::Experiment1Options run;
+  run.min_robots = options.min_robots;
+  run.max_robots = options.last_robots;
+  run.seed = options.seed;
+  run.threads = options.threads;
+  run.run_vi = options.run_vi;
+  run.run_heuristic = options.run_heuristic;
+  run.episode = episode;
+  run.vi = vi_params;
+  auto last_report = std::chrono::steady_clock::now();
+  const auto progress = [&](const mrg::Experiment1Progress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    if (p.done != p.total && std::chrono::duration<double>(now - last_report).count() < 5.0) return;
+    last_report = now;
+    std::cerr << "evaluate: " << p.done << "/" << p.total << " instances, " << p.goals_solved << " goals solved, "
+              << mrg::formatDuration(p.elapsed_seconds) << " elapsed, about "
+              << mrg::formatDuration(p.remaining_seconds) << " left\n";
+  };
+  mrg::Experiment1Result result = mrg::runExperiment1(model, instances, run, progress);
+
+  const std::string title = options.title.empty() ? fs::path(options.graph_path).stem().string() : options.title;
+  const fs::path dir(options.out_dir);
+  mrg::writeFileAtomically((dir / "instances.csv").string(), mrg::experiment1InstancesCsv(result));
+  mrg::writeFileAtomically((dir / "summary.csv").string(), mrg::experiment1SummaryCsv(result));
+  std::ostringstream md;
+  md << mrg::experiment1SummaryMarkdown(result, title) << "\n"
+     << settingsText(options, model_params, vi_params, episode, preset)
+     << "- time: " << std::setprecision(1) << result.wall_seconds << " s wall on " << (options.threads > 0 ? options.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())))
+     << " threads, " << result.goals_solved << " VI solves taking " << result.vi_seconds << " s in all ("
+     << (result.goals_solved ? result.vi_seconds / result.goals_solved : 0.0) << " s each)\n";
+  mrg::writeFileAtomically((dir / "summary.md").string(), md.str());
+  std::cout << mrg::experiment1SummaryMarkdown(result, title);
+
+  if (options.plot && options.run_vi && options.run_heuristic) {
+    const std::string script = findPlotScript(options.plot_script);
+    if (script.empty()) {
+      std::cerr << "evaluate: plot_experiment.py not found (give --plot-script); no plot written\n";
+    } else {
+      const std::string command = "/usr/bin/python3 " + shellQuote(script) + " --summary " +
+                                  shellQuote((dir / "summary.csv").string()) + " --label " + shellQuote(title) +
+                                  " --out " + shellQuote((dir / "exp1.png").string()) + " >&2";
+      if (std::system(command.c_str()) != 0) {
+        std::cerr << "evaluate: the plot failed (" << command << "); the tables are written\n";
+      }
+    }
+  }
+  std::cerr << "evaluate: wrote " << (dir / "instances.csv").string() << ", summary.csv, summary.md in "
+            << std::setprecision(1) << secondsSince(t0) << " s\n";
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
   mrg::ModelParams model_params;
   mrg::ValueIterationParams vi_params;
+  mrg::EpisodeOptions episode;
   ToolOptions options;
+  std::string preset = "exp1";
   try {
-    model_params = presetFromArgs(args);
+    model_params = presetFromArgs(args, &preset);
     std::vector<mrg::ParamField> fields = model_params.fields();
     for (const auto& f : vi_params.fields()) fields.push_back(f);
+    for (const auto& f : episode.fields()) fields.push_back(f);
     options = parseToolOptions(mrg::applyFlags(fields, args));
   } catch (const UsageError& e) {
     std::cerr << "evaluate: " << e.what() << "\n";
@@ -240,10 +469,11 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   if (options.help) {
-    printUsage(std::cout, mrg::ModelParams{}, mrg::ValueIterationParams{});
+    printUsage(std::cout, mrg::ModelParams{}, mrg::ValueIterationParams{}, mrg::EpisodeOptions{});
     return 0;
   }
   try {
+    if (!options.expected_only) return runSimulation(options, model_params, vi_params, episode, preset);
     return runExpectedOnly(options, model_params, vi_params);
   } catch (const std::exception& e) {
     std::cerr << "evaluate: " << e.what() << "\n";
