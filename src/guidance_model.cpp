@@ -322,6 +322,93 @@ void GuidanceModel::build() {
   det_next_.shrink_to_fit();
   dist->probability.shrink_to_fit();
   wait_distribution_ = dist;
+  buildComponents();
+}
+
+size_t ComponentOrder::cyclicCombos() const {
+  size_t n = 0;
+  for (size_t k = 0; k + 1 < begin.size(); ++k) {
+    if (cyclic[k]) n += begin[k + 1] - begin[k];
+  }
+  return n;
+}
+
+void GuidanceModel::buildComponents() {
+  // Within a level a combo leads by wait (UNASSIGNED: by directHuman) to other combos of the
+  // same level. Iterative Tarjan: it emits a component only after all components reachable
+  // from it, which is the order the solver needs.
+  const size_t n = num_combos_;
+  auto successors = [this](size_t c) -> std::pair<const uint32_t*, const uint32_t*> {
+    if (combo_flags_[c] & kFlagUnassigned) return {det_next_.data() + det_begin_[c], det_next_.data() + det_begin_[c + 1]};
+    return {wait_next_.data() + wait_begin_[c], wait_next_.data() + wait_begin_[c + 1]};
+  };
+  constexpr uint32_t kUnvisited = UINT32_MAX;
+  std::vector<uint32_t> index(n, kUnvisited), low(n, 0);
+  std::vector<uint8_t> on_stack(n, 0);
+  std::vector<uint32_t> stack;
+  std::vector<std::pair<uint32_t, uint32_t>> calls;  // (combo, next successor position)
+  ComponentOrder& full = full_components_;
+  full = ComponentOrder{};
+  full.combos.reserve(n);
+  uint32_t counter = 0;
+  for (size_t root = 0; root < n; ++root) {
+    if (index[root] != kUnvisited) continue;
+    index[root] = low[root] = counter++;
+    stack.push_back(static_cast<uint32_t>(root));
+    on_stack[root] = 1;
+    calls.push_back({static_cast<uint32_t>(root), 0});
+    while (!calls.empty()) {
+      const uint32_t v = calls.back().first;
+      const auto range = successors(v);
+      const uint32_t pos = calls.back().second;
+      if (range.first + pos < range.second) {
+        calls.back().second = pos + 1;
+        const uint32_t w = range.first[pos];
+        if (index[w] == kUnvisited) {
+          index[w] = low[w] = counter++;
+          stack.push_back(w);
+          on_stack[w] = 1;
+          calls.push_back({w, 0});
+        } else if (on_stack[w]) {
+          low[v] = std::min(low[v], index[w]);
+        }
+        continue;
+      }
+      calls.pop_back();
+      if (!calls.empty()) low[calls.back().first] = std::min(low[calls.back().first], low[v]);
+      if (low[v] != index[v]) continue;
+      full.begin.push_back(static_cast<uint32_t>(full.combos.size()));
+      uint32_t w;
+      do {
+        w = stack.back();
+        stack.pop_back();
+        on_stack[w] = 0;
+        full.combos.push_back(w);
+      } while (w != v);
+      bool cyclic = full.combos.size() - full.begin.back() > 1;
+      if (!cyclic) {
+        const auto r = successors(v);
+        cyclic = std::find(r.first, r.second, v) != r.second;
+      }
+      full.cyclic.push_back(cyclic ? 1 : 0);
+    }
+  }
+  full.begin.push_back(static_cast<uint32_t>(full.combos.size()));
+
+  // The top level: the components of the (NONE, NONE) combos, which lead only to each other.
+  ComponentOrder& top = top_components_;
+  top = ComponentOrder{};
+  const size_t top_size = numTopCombos();
+  for (size_t k = 0; k + 1 < full.begin.size(); ++k) {
+    if (full.combos[full.begin[k]] >= top_size) continue;
+    top.begin.push_back(static_cast<uint32_t>(top.combos.size()));
+    for (uint32_t i = full.begin[k]; i < full.begin[k + 1]; ++i) {
+      if (full.combos[i] >= top_size) throw std::logic_error("GuidanceModel: a (NONE, NONE) component left the top level");
+      top.combos.push_back(full.combos[i]);
+    }
+    top.cyclic.push_back(full.cyclic[k]);
+  }
+  top.begin.push_back(static_cast<uint32_t>(top.combos.size()));
 }
 
 std::shared_ptr<const WaitDistribution> GuidanceModel::waitDistributionFor(VertexId goal) const {
@@ -350,7 +437,11 @@ std::shared_ptr<const WaitDistribution> GuidanceModel::waitDistributionFor(Verte
 }
 
 size_t GuidanceModel::memoryBytes() const {
-  return vis_slot_.size() * sizeof(int) + combo_node_.size() * sizeof(uint16_t) + combo_flags_.size() +
+  auto components = [](const ComponentOrder& o) {
+    return (o.combos.size() + o.begin.size()) * sizeof(uint32_t) + o.cyclic.size();
+  };
+  return components(full_components_) + components(top_components_) +
+         vis_slot_.size() * sizeof(int) + combo_node_.size() * sizeof(uint16_t) + combo_flags_.size() +
          (wait_begin_.size() + wait_next_.size() + det_begin_.size() + det_next_.size()) * sizeof(uint32_t) +
          (wait_distribution_->probability.size() + wait_distribution_->expected_reward.size()) * sizeof(float);
 }

@@ -22,6 +22,10 @@ std::vector<ParamField> ValueIterationParams::fields() {
       ParamField::integerField("max_sweeps", "sweep limit per robotsLeft level", &max_sweeps, 1, 1e9),
       ParamField::flagField("in_place", "Gauss-Seidel sweeps (same fixed point, fewer sweeps)", &in_place),
       ParamField::flagField("by_level", "solve robotsLeft levels 0..m in turn (same fixed point)", &by_level),
+      ParamField::flagField("by_component",
+                            "in place and by level: solve each level's strongly connected components in "
+                            "dependency order (same fixed point)",
+                            &by_component),
   };
 }
 
@@ -118,6 +122,57 @@ class Solver {
     return residual;
   }
 
+  // The backup of combo c at level r, in place.
+  float backup(int r, const float* v, size_t c, const float* best_place) const {
+    const size_t lo = model_.levelOffset(r);
+    float q;
+    if (model_.comboUnassigned(c)) {
+      q = bestDet(v, lo, c);
+    } else {
+      q = waitQ(v, lo, c);
+      if (r > 0) q = std::max(q, best_place[c]);
+    }
+    return std::max(q, floor_);
+  }
+
+  // Level r component by component (successors first): an acyclic component is one exact
+  // backup, a cyclic one is swept in place until its residual is <= epsilon.
+  void solveLevelByComponent(int r, float* v, const float* best_place, ValueIterationStats& stats) const {
+    const ComponentOrder& order = model_.componentOrder(r);
+    const size_t lo = model_.levelOffset(r);
+    const double eps = params_.epsilon;
+    int level_sweeps = 1;
+    for (size_t k = 0; k + 1 < order.begin.size(); ++k) {
+      const uint32_t* first = order.combos.data() + order.begin[k];
+      const uint32_t* last = order.combos.data() + order.begin[k + 1];
+      if (!order.cyclic[k]) {
+        const uint32_t c = *first;
+        if (!terminal_[c]) v[lo + c] = backup(r, v, c, best_place);
+        stats.backups += 1;
+        continue;
+      }
+      int sweeps = 0;
+      double residual = 0.0;
+      do {
+        residual = 0.0;
+        for (const uint32_t* it = first; it != last; ++it) {
+          const uint32_t c = *it;
+          if (terminal_[c]) continue;
+          const float q = backup(r, v, c, best_place);
+          residual = std::max(residual, static_cast<double>(std::fabs(q - v[lo + c])));
+          v[lo + c] = q;
+        }
+        ++sweeps;
+        stats.backups += static_cast<double>(last - first);
+      } while (residual > eps && sweeps < params_.max_sweeps);
+      if (residual > eps) stats.converged = false;
+      stats.final_residual = std::max(stats.final_residual, residual);
+      level_sweeps = std::max(level_sweeps, sweeps);
+    }
+    stats.level_sweeps.push_back(level_sweeps);
+    stats.sweeps += level_sweeps;
+  }
+
   void solve(ValueIterationSolution& out) {
     const int m = model_.maxRobots();
     std::vector<float>& v = out.values;
@@ -139,6 +194,10 @@ class Solver {
           for (size_t c = 0; c < n; ++c) {
             if (!terminal_[c] && !model_.comboUnassigned(c)) best_place[c] = bestDet(v.data(), below, c);
           }
+        }
+        if (params_.in_place && params_.by_component) {
+          solveLevelByComponent(r, v.data(), r > 0 ? best_place.data() : nullptr, stats);
+          continue;
         }
         int sweeps = 0;
         double residual = 0.0;

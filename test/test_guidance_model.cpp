@@ -351,3 +351,39 @@ TEST(ModelParams, PresetsFieldsAndHash) {
   EXPECT_FALSE(parsed.allow_place_at_current);
   EXPECT_EQ(rest, (std::vector<std::string>{"--x"}));
 }
+
+TEST(GuidanceModel, ComponentOrderPutsSuccessorsFirst) {
+  ModelParams ranged;
+  ranged.visibility_range = 5.0;
+  for (const GuidanceModel& model : {teeModel(), teeModel(ranged)}) {
+    for (int r : {0, model.maxRobots()}) {
+      const ComponentOrder& order = model.componentOrder(r);
+      ASSERT_EQ(order.combos.size(), model.levelSize(r));
+      ASSERT_EQ(order.begin.size(), order.cyclic.size() + 1);
+      std::vector<int> component(model.levelSize(r), -1);
+      for (size_t k = 0; k + 1 < order.begin.size(); ++k) {
+        for (uint32_t i = order.begin[k]; i < order.begin[k + 1]; ++i) {
+          ASSERT_EQ(component[order.combos[i]], -1) << "combo listed twice";
+          component[order.combos[i]] = static_cast<int>(k);
+        }
+      }
+      for (size_t c = 0; c < model.levelSize(r); ++c) {
+        ASSERT_GE(component[c], 0);
+        const bool unassigned = model.comboUnassigned(c);
+        const auto& begin = unassigned ? model.detBegin() : model.waitBegin();
+        const auto& next = unassigned ? model.detNext() : model.waitNext();
+        for (uint32_t i = begin[c]; i < begin[c + 1]; ++i) {
+          ASSERT_LT(next[i], model.levelSize(r));
+          // Successors are in the same component (then it is cyclic) or an earlier one.
+          ASSERT_LE(component[next[i]], component[c]);
+          if (component[next[i]] == component[c]) {
+            ASSERT_TRUE(order.cyclic[static_cast<size_t>(component[c])]);
+          }
+        }
+      }
+    }
+    // Only states reached by walking an edge recur: (node, direction of an incoming edge).
+    EXPECT_GT(model.componentOrder(0).cyclicCombos(), 0u);
+    EXPECT_LT(model.componentOrder(0).cyclicCombos(), model.numCombos() / 4);
+  }
+}

@@ -32,6 +32,22 @@ Graph corridor() {
   return g;
 }
 
+// Every combination of the speed options (by_component only matters in place and by level).
+struct Variant {
+  bool in_place, by_level, by_component;
+  std::string name() const {
+    return std::string(in_place ? "in place" : "Jacobi") + (by_level ? ", by level" : ", all levels") +
+           (in_place && by_level ? (by_component ? ", by component" : ", whole levels") : "");
+  }
+  void apply(ValueIterationParams& p) const {
+    p.in_place = in_place;
+    p.by_level = by_level;
+    p.by_component = by_component;
+  }
+};
+const std::vector<Variant> kVariants{{true, true, true}, {true, true, false}, {true, false, true},
+                                     {false, true, true}, {false, false, true}};
+
 State makeState(VertexId node, DirectionBin dir, VertexId vis, int point_to, int robots) {
   State s;
   s.cur_node = node;
@@ -80,15 +96,14 @@ TEST(ValueIteration, CorridorMatchesTheClosedForm) {
   // pointing to the goal (Case 2 around the arrow, as heading +x without robots).
   const double v1_back_robot = v1;
 
-  for (bool in_place : {true, false}) {
-    for (bool by_level : {true, false}) {
+  for (const Variant& variant : kVariants) {
+    {
       ValueIterationParams params;
       params.epsilon = 1e-5;
-      params.in_place = in_place;
-      params.by_level = by_level;
+      variant.apply(params);
       const ValueIterationSolution sol = solveValueIteration(model, 2, params);
       auto V = [&](const State& s) { return static_cast<double>(sol.values[model.stateIndex(s)]); };
-      SCOPED_TRACE(std::string(in_place ? "in place" : "Jacobi") + (by_level ? ", by level" : ", all levels"));
+      SCOPED_TRACE(variant.name());
       EXPECT_NEAR(V(makeState(1, 0, kNoVertex, kPointNone, 0)), v1, 1e-4);
       EXPECT_NEAR(V(makeState(0, 5, kNoVertex, kPointNone, 0)), v0, 1e-4);
       EXPECT_NEAR(V(makeState(1, 8, kNoVertex, kPointNone, 0)), v1_back, 1e-4);
@@ -106,7 +121,7 @@ TEST(ValueIteration, CorridorMatchesTheClosedForm) {
       EXPECT_EQ(policy.goal(), 2);
       EXPECT_TRUE(sol.stats.converged);
       EXPECT_LE(sol.stats.final_residual, params.epsilon);
-      EXPECT_GT(sol.stats.sweeps, 1);
+      EXPECT_GE(sol.stats.sweeps, 1);
     }
   }
 }
@@ -146,13 +161,11 @@ TEST(ValueIteration, SpeedOptionsReachTheSameFixedPoint) {
     tight.in_place = false;
     tight.by_level = false;
     const ValueIterationSolution reference = solveValueIteration(model, goal, tight);
-    for (bool in_place : {true, false}) {
-      for (bool by_level : {true, false}) {
-        SCOPED_TRACE("goal " + std::to_string(goal) + (in_place ? " in place" : " Jacobi") +
-                     (by_level ? ", by level" : ", all levels"));
+    for (const Variant& variant : kVariants) {
+      {
+        SCOPED_TRACE("goal " + std::to_string(goal) + ": " + variant.name());
         ValueIterationParams params = tight;
-        params.in_place = in_place;
-        params.by_level = by_level;
+        variant.apply(params);
         // Run to a tight epsilon, every variant lands on the same values.
         const ValueIterationSolution sol = solveValueIteration(model, goal, params);
         double worst = 0.0;

@@ -75,6 +75,16 @@ struct WaitDistribution {
   std::vector<float> expected_reward;  // per combo
 };
 
+// The strongly connected components of the transition graph inside one robotsLeft level (wait
+// and directHuman edges; placeRobot leaves the level), in dependency order: a component comes
+// after every component its transitions lead to (Tarjan's emission order).
+struct ComponentOrder {
+  std::vector<uint32_t> combos;  // all combos of the level, component by component
+  std::vector<uint32_t> begin;   // component k is combos[begin[k] .. begin[k+1])
+  std::vector<uint8_t> cyclic;   // component k has a cycle (more than one combo or a self loop)
+  size_t cyclicCombos() const;   // combos in cyclic components
+};
+
 class GuidanceModel {
  public:
   // Computes visibility on `grid` with params.visibilityOptions().
@@ -149,12 +159,18 @@ class GuidanceModel {
   // used where robotsLeft > 0).
   const std::vector<uint32_t>& detBegin() const { return det_begin_; }
   const std::vector<uint32_t>& detNext() const { return det_next_; }
+  // The component order of level robots_left (the levels below maxRobots share one; the top
+  // level holds only the (NONE, NONE) combos, which no other combo of a level leads out of).
+  const ComponentOrder& componentOrder(int robots_left) const {
+    return robots_left < max_robots_ ? full_components_ : top_components_;
+  }
   // Bytes held by the model's tables (visibility table excluded).
   size_t memoryBytes() const;
 
  private:
   static constexpr uint8_t kFlagUnassigned = 1;
   void build();
+  void buildComponents();
   State comboState(size_t combo) const;  // the combo's parts, robotsLeft 0
   // Human model for (node, dir, pointTo, visRobot) with an optional attracting goal.
   void motionProbabilities(VertexId node, DirectionBin dir, int point_to, VertexId vis_robot,
@@ -179,6 +195,7 @@ class GuidanceModel {
   std::vector<uint32_t> wait_begin_, wait_next_;
   std::shared_ptr<const WaitDistribution> wait_distribution_;
   std::vector<uint32_t> det_begin_, det_next_;
+  ComponentOrder full_components_, top_components_;
 };
 
 }  // namespace mrg

@@ -20,14 +20,20 @@ struct ValueIterationParams {
   // Speed options; each gives the same fixed point (within epsilon, see docs/guidance_model.md).
   bool in_place = true;   // Gauss-Seidel: a backup reads the values updated earlier in the sweep
   bool by_level = true;   // solve robotsLeft = 0, 1, ..., m in turn, each to convergence
+  // With in_place and by_level: inside a level, solve the model's strongly connected
+  // components in dependency order, a cyclic one to convergence, the others (most states) with
+  // one exact backup each.
+  bool by_component = true;
   std::vector<ParamField> fields();
 };
 
 struct ValueIterationStats {
-  int sweeps = 0;               // sweeps of all levels together (by_level: their sum)
-  double final_residual = 0.0;  // max |V_new - V_old| of the last sweep (by_level: over levels)
+  // Sweeps of all levels together; by_level: the sum over levels; by_component: per level the
+  // sweeps of its slowest component.
+  int sweeps = 0;
+  double final_residual = 0.0;  // max |V_new - V_old| of the last sweep (of each level, component)
   double seconds = 0.0;
-  std::vector<int> level_sweeps;  // by_level: the sweeps of robotsLeft = 0 .. m
+  std::vector<int> level_sweeps;  // by_level: the sweeps of robotsLeft = 0 .. m (see sweeps)
   double backups = 0.0;           // state backups done, all sweeps (sweep equivalents: / states)
   bool converged = true;          // false when max_sweeps stopped a level first
 };
