@@ -159,29 +159,7 @@ OccupancyGrid preprocessMap(const OccupancyGrid& grid, const PreprocessParams& p
                       " of unknown space made free");
   }
 
-  // 2. Obstacle specks: small occupied components with free cells all around (speckle in free
-  //    space). Components that touch unknown space or the map's edge are left alone: they may
-  //    be the visible end of a wall.
-  if (params.min_obstacle_area > 0.0) {
-    size_t cells_removed = 0;
-    const OccupancyGrid before = out;
-    forEachComponent(
-        before, [&](int i) { return isOccupiedValue(before.data[i]); },
-        [&](int i) { return isFreeValue(before.data[i]); },
-        [&](const std::vector<int>& cells, bool touches_other) {
-          if (touches_other || static_cast<double>(cells.size()) * cell_area >= params.min_obstacle_area) {
-            return;
-          }
-          for (int c : cells) out.data[static_cast<size_t>(c)] = kCellFree;
-          ++rep.obstacle_specks_removed;
-          cells_removed += cells.size();
-        });
-    rep.log.push_back("min_obstacle_area " + shortest(params.min_obstacle_area) + " m^2: " +
-                      std::to_string(rep.obstacle_specks_removed) + " specks (" +
-                      areaText(cells_removed, grid.resolution) + ") made free");
-  }
-
-  // 3. Gap closing: a free cell is closed when, along one of kGapOrientations line
+  // 2. Gap closing: a free cell is closed when, along one of kGapOrientations line
   //    orientations, the run through it between two occupied cells is shorter than
   //    close_gap_width. That closes gaps in walls of any thickness and passages narrower than
   //    the width, and never a corridor at least as wide as it (every run across such a
@@ -230,6 +208,29 @@ OccupancyGrid preprocessMap(const OccupancyGrid& grid, const PreprocessParams& p
     rep.gap_cells_closed = static_cast<int>(closed.size());
     rep.log.push_back("close_gap_width " + shortest(params.close_gap_width) + " m: " +
                       areaText(closed.size(), grid.resolution) + " closed");
+  }
+
+  // 3. Obstacle specks: small occupied components with free cells all around (speckle in free
+  //    space). After gap closing, so that the fragments of a broken wall are joined into one
+  //    wall first. Components that touch unknown space or the map's edge are left alone: they
+  //    may be the visible end of a wall or a real obstacle's shadowed side.
+  if (params.min_obstacle_area > 0.0) {
+    size_t cells_removed = 0;
+    const OccupancyGrid before = out;
+    forEachComponent(
+        before, [&](int i) { return isOccupiedValue(before.data[i]); },
+        [&](int i) { return isFreeValue(before.data[i]); },
+        [&](const std::vector<int>& cells, bool touches_other) {
+          if (touches_other || static_cast<double>(cells.size()) * cell_area >= params.min_obstacle_area) {
+            return;
+          }
+          for (int c : cells) out.data[static_cast<size_t>(c)] = kCellFree;
+          ++rep.obstacle_specks_removed;
+          cells_removed += cells.size();
+        });
+    rep.log.push_back("min_obstacle_area " + shortest(params.min_obstacle_area) + " m^2: " +
+                      std::to_string(rep.obstacle_specks_removed) + " specks (" +
+                      areaText(cells_removed, grid.resolution) + ") made free");
   }
 
   // 4. Free islands: last, so that pockets cut off by gap closing go too.

@@ -274,6 +274,30 @@ TEST(MapPreprocessing, UnknownIsFreeAndStepOrder) {
   EXPECT_EQ(r2.log.size(), 2u);
 }
 
+TEST(MapPreprocessing, BrokenWallIsJoinedBeforeSpecksAreRemoved) {
+  // A wall of 3-cell fragments with 1-cell gaps between two rooms: gap closing runs first and
+  // joins it, so min_obstacle_area (larger than a fragment) does not erase the wall.
+  OccupancyGrid g = freeGrid(41, 20);
+  for (int y = 0; y < 20; ++y) {
+    if (y % 4 != 3) g.data[static_cast<size_t>(g.index(20, y))] = kCellOccupied;
+  }
+  setRect(g, 8, 8, 8, 8, kCellOccupied);  // and one real speck
+  PreprocessParams params;
+  params.min_obstacle_area = 0.02;  // 8 cells
+  params.close_gap_width = 0.1;     // 2 cells
+  PreprocessReport report;
+  const OccupancyGrid out = preprocessMap(g, params, &report);
+  EXPECT_EQ(report.gap_cells_closed, 4);
+  EXPECT_EQ(report.obstacle_specks_removed, 1);
+  for (int y = 0; y < 19; ++y) EXPECT_EQ(out.at(20, y), kCellOccupied) << y;
+  EXPECT_TRUE(out.isFree(20, 19));  // the map's edge does not end a run
+  EXPECT_EQ(out.at(8, 8), kCellFree);
+  // Without gap closing the fragments are specks and the wall goes (all but the fragment at
+  // y = 0..2, which touches the map's edge).
+  params.close_gap_width = 0.0;
+  EXPECT_EQ(preprocessMap(g, params).countFree(), g.data.size() - 3);
+}
+
 TEST(MapPreprocessing, FieldsListEveryParameterWithUnits) {
   PreprocessParams params;
   const auto fields = params.fields();
