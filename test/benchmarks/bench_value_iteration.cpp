@@ -1,0 +1,150 @@
+// bench_value_iteration: model construction and value iteration on the paper's maps (read from
+// ../shared/reference when present), else on project maps that have a graph beside them
+// (maps/NAME.yaml with maps/NAME_graph.yaml or maps/graphs/NAME.yaml), or on MAP GRAPH pairs
+// given as arguments. Prints markdown tables: model build time, per-goal solve time (median
+// over several goals) and sweeps with 5 robots, the same goal with plain Jacobi sweeps over all
+// levels (the authors' scheme) for comparison, all goals on 2 threads, and peak memory.
+#include <sys/resource.h>
+#include <time.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "multi_robot_guidance/graph_io.h"
+#include "multi_robot_guidance/map_loader.h"
+#include "multi_robot_guidance/value_iteration.h"
+
+using namespace mrg;
+
+namespace {
+
+struct Case {
+  std::string name, map, graph;
+};
+
+double seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// CPU time of the calling thread: unlike wall time, not inflated when other programs share the cores.
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+double peakMegabytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+std::vector<Case> findCases(int argc, char** argv) {
+  namespace fs = std::filesystem;
+  std::vector<Case> cases;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    cases.push_back({fs::path(argv[i]).stem().string(), argv[i], argv[i + 1]});
+  }
+  if (!cases.empty()) return cases;
+  const std::string reference = "../shared/reference";
+  if (fs::is_directory(reference + "/graphs")) {
+    for (const std::string name : {"map3", "map1"}) {
+      cases.push_back({name + " (paper)", reference + "/maps/" + name + ".yaml", reference + "/graphs/" + name + ".yaml"});
+    }
+    return cases;
+  }
+  std::printf("(paper maps not found in ../shared/reference: using project maps with a graph)\n\n");
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator("maps", ec)) {
+    if (entry.path().extension() != ".yaml" || entry.path().stem().string().find("_graph") != std::string::npos) continue;
+    const std::string stem = entry.path().stem().string();
+    for (const std::string& graph : {"maps/" + stem + "_graph.yaml", "maps/graphs/" + stem + ".yaml"}) {
+      if (fs::exists(graph, ec)) {
+        cases.push_back({stem, entry.path().string(), graph});
+        break;
+      }
+    }
+  }
+  std::sort(cases.begin(), cases.end(), [](const Case& a, const Case& b) { return a.name < b.name; });
+  return cases;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<Case> cases = findCases(argc, argv);
+  if (cases.empty()) {
+    std::printf("(no map with a graph found: skipped. Give MAP.yaml GRAPH.yaml pairs as arguments.)\n");
+    return 0;
+  }
+  const int robots = 5;
+  const int build_runs = 5;
+  const int goal_samples = 7;
+  std::printf("Value iteration with %d robots (gamma 1, epsilon 0.05 m, floor -500 m); model build: median of "
+              "%d runs; per goal: median over %d goals spread over the graph, one solve each (Gauss-Seidel by "
+              "robotsLeft level and strongly connected component, the default; wall and thread CPU time); 'Jacobi all levels': the first of those goals with in_place and "
+              "by_level off; all goals: every vertex as goal on 2 threads sharing one model.\n\n",
+              robots, build_runs, goal_samples);
+  std::printf("| map | V / E | states | model build s | model MB | per goal s wall / CPU (median) | sweeps min/med/max "
+              "| sweep equivalents | Jacobi all levels s / sweeps | all goals, 2 threads s |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const Case& c : cases) {
+    try {
+      const OccupancyGrid grid = loadMap(c.map);
+      const Graph graph = loadGraphYaml(c.graph);
+      std::vector<double> build_times;
+      for (int i = 0; i < build_runs; ++i) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const GuidanceModel m(graph, grid, ModelParams{}, robots);
+        build_times.push_back(seconds(t0));
+      }
+      const GuidanceModel model(graph, grid, ModelParams{}, robots);
+      const size_t n = graph.numVertices();
+      std::vector<double> solve_times, cpu_times, sweeps, equivalents;
+      for (int i = 0; i < goal_samples && static_cast<size_t>(i) < n; ++i) {
+        const VertexId goal = static_cast<VertexId>(i * n / static_cast<size_t>(goal_samples));
+        const double cpu0 = threadCpuSeconds();
+        const ValueIterationSolution sol = solveValueIteration(model, goal);
+        cpu_times.push_back(threadCpuSeconds() - cpu0);
+        solve_times.push_back(sol.stats.seconds);
+        sweeps.push_back(sol.stats.sweeps);
+        equivalents.push_back(sol.stats.backups / static_cast<double>(model.numStates()));
+      }
+      ValueIterationParams jacobi;
+      jacobi.in_place = false;
+      jacobi.by_level = false;
+      const ValueIterationSolution plain = solveValueIteration(model, 0, jacobi);
+
+      std::vector<VertexId> goals(n);
+      for (size_t v = 0; v < n; ++v) goals[v] = static_cast<VertexId>(v);
+      std::atomic<size_t> solved{0};
+      const auto t_all = std::chrono::steady_clock::now();
+      solveGoalsInParallel(model, goals, ValueIterationParams{}, 2,
+                           [&](VertexId, const ValueIterationSolution&) { ++solved; });
+      const double all_seconds = seconds(t_all);
+
+      std::sort(sweeps.begin(), sweeps.end());
+      std::printf("| %s | %zu / %zu | %zu | %.3f | %.1f | %.3f / %.3f | %.0f / %.0f / %.0f | %.1f | %.2f / %d | %.2f (%zu goals) |\n",
+                  c.name.c_str(), n, graph.numEdges(), model.numStates(), median(build_times),
+                  model.memoryBytes() / 1e6, median(solve_times), median(cpu_times), sweeps.front(), median(sweeps), sweeps.back(),
+                  median(equivalents), plain.stats.seconds, plain.stats.sweeps, all_seconds, solved.load());
+    } catch (const std::exception& e) {
+      std::printf("| %s | error: %s | | | | | | | | |\n", c.name.c_str(), e.what());
+    }
+  }
+  std::printf("\nSweeps: per robotsLeft level those of its slowest cyclic component, summed over the levels; "
+              "sweep equivalents: state backups / states.\n");
+  std::printf("Per-goal memory: %d bytes per state (float value + uint16 action). Peak resident memory of "
+              "this benchmark: %.1f MB.\n", 6, peakMegabytes());
+  return 0;
+}
