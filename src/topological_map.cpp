@@ -472,8 +472,15 @@ Graph removeDegreeTwoVertices(const Graph& g, const OccupancyGrid& grid,
   return work;
 }
 
+namespace {
+bool placeable(const OccupancyGrid& grid, const PlacementMask& allowed, const Cell& c) {
+  if (!grid.isFree(c)) return false;
+  return allowed.empty() || allowed[static_cast<size_t>(grid.index(c.x, c.y))] != 0;
+}
+}  // namespace
+
 Graph mergeCloseVertices(const Graph& g, const OccupancyGrid& grid, double distance,
-                         bool along_edges_only) {
+                         bool along_edges_only, const PlacementMask& allowed) {
   const size_t n = g.numVertices();
   std::vector<size_t> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
@@ -521,8 +528,9 @@ Graph mergeCloseVertices(const Graph& g, const OccupancyGrid& grid, double dista
     }
     x /= static_cast<double>(group.size());
     y /= static_cast<double>(group.size());
-    if (group.size() > 1 && !grid.isFree(grid.worldToCell(x, y))) {
-      // The mean fell into an obstacle (e.g. the inside corner of an L): take the member nearest it.
+    if (group.size() > 1 && !placeable(grid, allowed, grid.worldToCell(x, y))) {
+      // The mean fell into an obstacle or next to one (e.g. the inside corner of an L): take the
+      // member nearest it.
       VertexId best = group[0];
       double best_d = kInfinity;
       for (VertexId v : group) {
@@ -546,7 +554,7 @@ Graph mergeCloseVertices(const Graph& g, const OccupancyGrid& grid, double dista
 }
 
 Graph nudgeVertices(const Graph& g, const OccupancyGrid& grid, double epsilon, int seed,
-                    const VisibilityOptions& visibility) {
+                    const VisibilityOptions& visibility, const PlacementMask& allowed) {
   Graph out = g;
   const size_t n = g.numVertices();
   std::mt19937 rng(static_cast<uint32_t>(seed));
@@ -583,7 +591,7 @@ Graph nudgeVertices(const Graph& g, const OccupancyGrid& grid, double epsilon, i
     for (int dy = -reach; dy <= reach; ++dy) {
       for (int dx = -reach; dx <= reach; ++dx) {
         const Cell c{centre.x + dx, centre.y + dy};
-        if (!grid.isFree(c)) continue;
+        if (!placeable(grid, allowed, c)) continue;
         const Point2 p = grid.cellToWorld(c);
         if (std::hypot(p.x - current.x, p.y - current.y) > epsilon + 1e-9) continue;
         const int seen = seen_from(p, std::max(best, base + 1));
@@ -675,10 +683,17 @@ GraphBuildResult buildTopologicalGraph(const OccupancyGrid& grid, const GraphBui
   visibility.unknown_blocks = params.unknown_blocks_sight;
   result.stages[2] = removeDegreeTwoVertices(result.stages[1], grid, visibility);
   note(countsLine("G2", result.stages[2]));
+  // Passes 3 and 4 place vertices only where Voronoi points and regions may be.
+  PlacementMask walkable(grid.data.size(), 0);
+  const double min_squared = min_cells * min_cells + 1e-6;
+  for (size_t i = 0; i < walkable.size(); ++i) {
+    walkable[i] = grid.data[i] == kCellFree && field.squared_distance[i] > min_squared ? 1 : 0;
+  }
   result.stages[3] = mergeCloseVertices(result.stages[2], grid, params.vertex_merge_distance,
-                                        params.merge_along_edges_only);
+                                        params.merge_along_edges_only, walkable);
   note(countsLine("G3", result.stages[3]));
-  result.stages[4] = nudgeVertices(result.stages[3], grid, params.nudge_epsilon, params.seed, visibility);
+  result.stages[4] = nudgeVertices(result.stages[3], grid, params.nudge_epsilon, params.seed, visibility,
+                                   walkable);
   note(countsLine("G4", result.stages[4]));
   result.stages[5] = removeRedundantEdges(result.stages[4], params.edge_merge_factor);
   note(countsLine("G5", result.stages[5]));

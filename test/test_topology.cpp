@@ -415,6 +415,18 @@ TEST(Passes, PassThreeKeepsAMergedVertexOutOfWalls) {
   const Graph merged = mergeCloseVertices(l, g, 2.5, true);
   ASSERT_EQ(merged.numVertices(), 1u);
   EXPECT_TRUE(g.isFree(g.worldToCell(merged.position(0))));
+  // Next to the wall but not in it: free, yet forbidden by the placement mask.
+  fill(g, 0, 0, 39, 39, kCellFree);
+  fill(g, 0, 0, 31, 31, kCellOccupied);
+  PlacementMask away(g.data.size(), 1);
+  for (int y = 0; y < 40; ++y) {
+    for (int x = 0; x < 40; ++x) away[static_cast<size_t>(g.index(x, y))] = 0;
+  }
+  EXPECT_TRUE(g.isFree(33, 33));
+  const Graph free_mean = mergeCloseVertices(l, g, 2.5, true);
+  EXPECT_NEAR(free_mean.vertex(0).x, 1.65, 1e-12);  // the mean itself is a free cell
+  const Graph kept_away = mergeCloseVertices(l, g, 2.5, true, away);
+  EXPECT_FALSE(g.worldToCell(kept_away.position(0)).x < 40 && g.worldToCell(kept_away.position(0)).y < 40);
 }
 
 // A block hides vertex 2 from vertex 0; 0.2 m up, vertex 0 sees it over the block.
@@ -454,6 +466,15 @@ TEST(Passes, PassFourNudgesAVertexToSeeMoreAndIsDeterministicPerSeed) {
     chosen.insert({c.vertex(0).x, c.vertex(0).y});
   }
   EXPECT_GT(chosen.size(), 1u);
+  // Only where the placement mask allows: with the rows above y = 1.1 m forbidden it cannot get
+  // over the block and stays.
+  PlacementMask low(s.grid.data.size(), 1);
+  for (int y = 22; y < s.grid.height; ++y) {
+    for (int x = 0; x < s.grid.width; ++x) low[static_cast<size_t>(s.grid.index(x, y))] = 0;
+  }
+  const Graph masked = nudgeVertices(s.graph, s.grid, 0.25, 7, VisibilityOptions{}, low);
+  EXPECT_EQ(masked.vertex(0).x, 1.025);
+  EXPECT_EQ(masked.vertex(0).y, 1.025);
   // Too small a neighbourhood to get over the block: it stays.
   const Graph stuck = nudgeVertices(s.graph, s.grid, 0.05, 7, VisibilityOptions{});
   EXPECT_EQ(stuck.vertex(0).x, 1.025);

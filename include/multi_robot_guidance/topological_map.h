@@ -89,17 +89,22 @@ GraphBuildResult buildTopologicalGraph(const OccupancyGrid& grid, const GraphBui
 // joining the two; repeated until no vertex qualifies, so straight chains shrink to their ends.
 Graph removeDegreeTwoVertices(const Graph& g, const OccupancyGrid& grid,
                               const VisibilityOptions& visibility);
+// Where passes 3 and 4 may put a vertex, per grid index (non-zero: allowed). Empty: any free
+// cell. buildTopologicalGraph allows the cells more than min_clearance from every obstacle, so
+// no vertex ends up hugging a wall.
+using PlacementMask = std::vector<uint8_t>;
+
 // Pass 3: merges vertices closer than `distance` (strictly) into one at their mean position
-// (or at the member nearest that mean when the mean is not a free cell); groups are the
+// (or at the member nearest that mean when the mean is not an allowed cell); groups are the
 // connected components of the edges shorter than `distance` (along_edges_only) or of all close
 // pairs. Sizes add up; edges between groups are kept.
 Graph mergeCloseVertices(const Graph& g, const OccupancyGrid& grid, double distance,
-                         bool along_edges_only);
-// Pass 4: moves each vertex in id order to the free cell centre within `epsilon` (m) of it that
-// sees the most vertices; it stays unless a point sees strictly more. Ties among the best points
-// are broken by a generator seeded with `seed`, so the result is deterministic per seed.
+                         bool along_edges_only, const PlacementMask& allowed = {});
+// Pass 4: moves each vertex in id order to the allowed free cell centre within `epsilon` (m) of
+// it that sees the most vertices; it stays unless a point sees strictly more. Ties among the best
+// points are broken by a generator seeded with `seed`, so the result is deterministic per seed.
 Graph nudgeVertices(const Graph& g, const OccupancyGrid& grid, double epsilon, int seed,
-                    const VisibilityOptions& visibility);
+                    const VisibilityOptions& visibility, const PlacementMask& allowed = {});
 // Pass 5: for each edge uv in order (u < v ascending), removes it when
 // pathDist(u, v) without it <= factor * euclidDist(u, v).
 Graph removeRedundantEdges(const Graph& g, double factor);
