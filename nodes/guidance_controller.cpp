@@ -1,0 +1,342 @@
+// guidance_controller: runs guidance episodes. It tracks the MDP state from the person's
+// locations (PersonLocation on graph nodes, or poses mapped to nodes), applies the policy's
+// actions until it says wait (GuidanceTracker), and publishes every robot change
+// (RobotPlacement), the state after each location (GuidanceState, latched) and rviz markers.
+// Value-iteration policies come from the policy_solver's files; parameters, topics and
+// services are documented in docs/readme/guidanceros.md.
+#include <cmath>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include <geometry_msgs/PoseStamped.h>
+#include <ros/ros.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "lib/guidance_conversions.h"
+#include "lib/ros_params.h"
+#include "multi_robot_guidance/GetPolicy.h"
+#include "multi_robot_guidance/GuidanceState.h"
+#include "multi_robot_guidance/PersonLocation.h"
+#include "multi_robot_guidance/RobotPlacement.h"
+#include "multi_robot_guidance/StartEpisode.h"
+#include "multi_robot_guidance/graph_io.h"
+#include "multi_robot_guidance/guidance_tracker.h"
+#include "multi_robot_guidance/heuristic_policy.h"
+#include "multi_robot_guidance/map_loader.h"
+#include "multi_robot_guidance/policy_file.h"
+#include "multi_robot_guidance/value_iteration.h"
+
+namespace {
+
+class GuidanceControllerNode {
+ public:
+  GuidanceControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+      : nh_(std::move(nh)), pnh_(std::move(pnh)) {}
+
+  bool start() {
+    try {
+      map_file_ = mrg_ros::stringParam(pnh_, "map_file", "");
+      graph_file_ = mrg_ros::stringParam(pnh_, "graph_file", "");
+      if (map_file_.empty()) throw mrg::ParameterError(pnh_.resolveName("map_file") + " is not set");
+      if (graph_file_.empty()) throw mrg::ParameterError(pnh_.resolveName("graph_file") + " is not set");
+      policy_kind_ = mrg_ros::stringParam(pnh_, "policy", "vi");
+      if (policy_kind_ != "vi" && policy_kind_ != "heuristic") {
+        throw mrg::ParameterError(pnh_.resolveName("policy") + ": expected \"vi\" or \"heuristic\", got \"" +
+                                  policy_kind_ + "\"");
+      }
+      solver_ns_ = mrg_ros::stringParam(pnh_, "policy_solver_ns", "/policy_solver");
+      const std::string model_name = mrg_ros::stringParam(pnh_, "model", "exp1");
+      mrg::ModelParams params = mrg::ModelParams::preset(model_name);
+      mrg_ros::readParams(pnh_, params.fields());
+      const int max_robots = mrg_ros::intParam(pnh_, "max_robots", 5, 1, 1000);
+      frame_id_ = mrg_ros::stringParam(pnh_, "frame_id", "map");
+      use_tf_ = mrg_ros::boolParam(pnh_, "use_tf", false);
+      person_frame_ = mrg_ros::stringParam(pnh_, "person_frame", "person");
+      const double tf_rate = mrg_ros::doubleParam(pnh_, "tf_rate", 10.0, 0.1, 1000.0);
+      policy_timeout_ = mrg_ros::doubleParam(pnh_, "policy_timeout", 120.0, 0.0, 1e6);
+
+      grid_ = mrg::loadMap(map_file_);
+      const mrg::Graph graph = mrg::loadGraphYaml(graph_file_);
+      if (graph.numVertices() == 0) throw mrg::ParameterError(graph_file_ + ": the graph has no vertices");
+      model_ = std::make_unique<mrg::GuidanceModel>(graph, grid_, params, max_robots);
+      tracker_ = std::make_unique<mrg::GuidanceTracker>(*model_);
+      ROS_INFO("guidance_controller: %s policy, graph %s (%zu vertices), model %s, max_robots %d",
+               policy_kind_.c_str(), graph_file_.c_str(), graph.numVertices(), model_name.c_str(),
+               max_robots);
+
+      placements_pub_ = nh_.advertise<multi_robot_guidance::RobotPlacement>("robot_placements", 50);
+      state_pub_ = pnh_.advertise<multi_robot_guidance::GuidanceState>("guidance_state", 1, /*latch=*/true);
+      markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, /*latch=*/true);
+      location_sub_ = nh_.subscribe("person_location", 50, &GuidanceControllerNode::onLocation, this);
+      pose_sub_ = nh_.subscribe("person_pose", 10, &GuidanceControllerNode::onPose, this);
+      start_srv_ = pnh_.advertiseService("start_episode", &GuidanceControllerNode::onStartEpisode, this);
+      stop_srv_ = pnh_.advertiseService("stop_episode", &GuidanceControllerNode::onStopEpisode, this);
+      if (use_tf_) {
+        tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
+        tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_);
+        tf_timer_ = nh_.createTimer(ros::Duration(1.0 / tf_rate), &GuidanceControllerNode::onTfTimer, this);
+      }
+    } catch (const std::exception& e) {
+      ROS_FATAL("guidance_controller: %s", e.what());
+      return false;
+    }
+    publishState();
+    return true;
+  }
+
+ private:
+  // ---- policies ------------------------------------------------------------------------------
+  std::shared_ptr<const mrg::Policy> policyFor(mrg::VertexId goal) {
+    auto it = policies_.find(goal);
+    if (it != policies_.end()) return it->second;
+    std::shared_ptr<const mrg::Policy> policy;
+    if (policy_kind_ == "heuristic") {
+      policy = std::make_shared<mrg::HeuristicPolicy>(*model_, goal);
+    } else {
+      const std::string file = policyFile(goal);
+      // Everything the controller's own model fixes must match (the solver parameters are the
+      // solver's business): a file for another graph, map or model is refused, not used.
+      mrg::PolicyFileExpectation expected;
+      expected.graph_hash = model_->graph().hash();
+      expected.visibility_hash = mrg::visibilityHash(model_->visibility());
+      expected.model_hash = model_->params().hash();
+      expected.goal = goal;
+      expected.max_robots = model_->maxRobots();
+      expected.num_states = model_->numStates();
+      auto solution = std::make_shared<const mrg::ValueIterationSolution>(
+          mrg::loadPolicyFile(file, expected));
+      policy = std::make_shared<mrg::ValueIterationPolicy>(*model_, solution);
+      ROS_INFO("guidance_controller: loaded the policy of goal %d from %s", goal, file.c_str());
+    }
+    policies_[goal] = policy;
+    return policy;
+  }
+
+  // The file named by the solver's ~policy_files/goal_<id>, else asked for with get_policy.
+  std::string policyFile(mrg::VertexId goal) {
+    const std::string param = ros::names::append(solver_ns_, mrg_ros::policyFileParamName(goal));
+    std::string file;
+    if (nh_.getParam(param, file) && !file.empty()) return file;
+    const std::string service = ros::names::append(solver_ns_, "get_policy");
+    if (!ros::service::waitForService(service, ros::Duration(policy_timeout_))) {
+      throw std::runtime_error("no parameter " + param + " and the service " + service +
+                               " is not available");
+    }
+    multi_robot_guidance::GetPolicy srv;
+    srv.request.goal = goal;
+    if (!ros::service::call(service, srv)) throw std::runtime_error("calling " + service + " failed");
+    if (!srv.response.success) {
+      throw std::runtime_error(service + " could not give the policy of goal " +
+                               std::to_string(goal) + ": " + srv.response.message);
+    }
+    return srv.response.policy_file;
+  }
+
+  // ---- episodes ------------------------------------------------------------------------------
+  bool onStartEpisode(multi_robot_guidance::StartEpisode::Request& req,
+                      multi_robot_guidance::StartEpisode::Response& res) {
+    try {
+      if (!model_->graph().contains(req.goal)) {
+        throw std::invalid_argument("goal " + std::to_string(req.goal) + " is not a vertex of the graph");
+      }
+      if (req.start_node != mrg::kNoVertex && !model_->graph().contains(req.start_node)) {
+        throw std::invalid_argument("start_node " + std::to_string(req.start_node) +
+                                    " is not a vertex of the graph (-1: from the next location)");
+      }
+      if (req.start_dir < 0 || req.start_dir >= mrg::kNumDirections) {
+        throw std::invalid_argument("start_dir " + std::to_string(req.start_dir) + " is not in 0..15");
+      }
+      auto policy = policyFor(req.goal);
+      // Robots of an unfinished episode are released under that episode's number.
+      publishEvents(tracker_->stop());
+      ++episode_;
+      locations_processed_ = 0;
+      events_published_ = 0;
+      location_seq_ = 0;
+      pose_location_count_ = 0;
+      last_pose_node_ = mrg::kNoVertex;
+      person_position_.reset();
+      const mrg::TrackerUpdate update =
+          tracker_->start(policy, req.robots, req.start_node, req.start_dir);
+      publishEvents(update);
+      publishState();
+      res.success = true;
+      res.episode = episode_;
+      res.message = "episode " + std::to_string(episode_) + ": goal " + std::to_string(req.goal) +
+                    ", " + std::to_string(req.robots) + " robots, " + policy->name() + " policy";
+      ROS_INFO("guidance_controller: %s", res.message.c_str());
+    } catch (const std::exception& e) {
+      res.success = false;
+      res.message = e.what();
+      ROS_ERROR("guidance_controller: start_episode: %s", e.what());
+    }
+    return true;
+  }
+
+  bool onStopEpisode(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    const bool was_active = tracker_->episodeActive();
+    publishEvents(tracker_->stop());
+    publishState();
+    res.success = true;
+    res.message = was_active ? "episode " + std::to_string(episode_) + " stopped" : "no episode running";
+    return true;
+  }
+
+  // ---- locations -----------------------------------------------------------------------------
+  void onLocation(const multi_robot_guidance::PersonLocation::ConstPtr& msg) {
+    location_seq_ = msg->seq_in_episode;
+    // A default-constructed pose has an all-zero quaternion: then the message carries only the
+    // node, and the person is drawn at it.
+    const auto dir = mrg_ros::directionFromPose(msg->pose);
+    if (dir && std::isfinite(msg->pose.position.x) && std::isfinite(msg->pose.position.y)) {
+      person_position_ = mrg_ros::toPoint(msg->pose);
+    } else {
+      person_position_.reset();
+    }
+    handleLocation(msg->node, dir, "person_location seq " + std::to_string(msg->seq_in_episode));
+  }
+
+  void onPose(const geometry_msgs::PoseStamped::ConstPtr& msg) {
+    geometry_msgs::PoseStamped pose = *msg;
+    if (!pose.header.frame_id.empty() && pose.header.frame_id != frame_id_) {
+      if (!tf_buffer_) {
+        ROS_WARN_THROTTLE(5.0, "guidance_controller: person_pose in frame '%s', expected '%s' "
+                          "(set ~use_tf to transform); ignored",
+                          pose.header.frame_id.c_str(), frame_id_.c_str());
+        return;
+      }
+      try {
+        pose = tf_buffer_->transform(pose, frame_id_, ros::Duration(0.1));
+      } catch (const tf2::TransformException& e) {
+        ROS_WARN_THROTTLE(5.0, "guidance_controller: cannot transform person_pose: %s", e.what());
+        return;
+      }
+    }
+    handlePose(pose.pose, "person_pose");
+  }
+
+  void onTfTimer(const ros::TimerEvent&) {
+    geometry_msgs::TransformStamped t;
+    try {
+      t = tf_buffer_->lookupTransform(frame_id_, person_frame_, ros::Time(0));
+    } catch (const tf2::TransformException& e) {
+      ROS_WARN_THROTTLE(10.0, "guidance_controller: no transform %s -> %s: %s", frame_id_.c_str(),
+                        person_frame_.c_str(), e.what());
+      return;
+    }
+    geometry_msgs::Pose pose;
+    pose.position.x = t.transform.translation.x;
+    pose.position.y = t.transform.translation.y;
+    pose.position.z = t.transform.translation.z;
+    pose.orientation = t.transform.rotation;
+    handlePose(pose, "tf " + person_frame_);
+  }
+
+  // A pose is turned into a location only when it maps to another node than the last one, so
+  // a tracker publishing at a high rate does not flood the outputs.
+  void handlePose(const geometry_msgs::Pose& pose, const std::string& source) {
+    if (!std::isfinite(pose.position.x) || !std::isfinite(pose.position.y)) {
+      ROS_WARN_THROTTLE(5.0, "guidance_controller: %s: position is not finite; ignored", source.c_str());
+      return;
+    }
+    const mrg::Point2 p = mrg_ros::toPoint(pose);
+    person_position_ = p;
+    const mrg::VertexId node =
+        mrg::locateVertex(model_->graph(), grid_, p, model_->params().visibilityOptions());
+    if (node == last_pose_node_) {
+      publishMarkers();
+      return;
+    }
+    last_pose_node_ = node;
+    location_seq_ = pose_location_count_++;
+    handleLocation(node, mrg_ros::directionFromPose(pose), source);
+  }
+
+  void handleLocation(mrg::VertexId node, std::optional<mrg::DirectionBin> dir,
+                      const std::string& source) {
+    if (tracker_->policy() && !tracker_->episodeActive()) {
+      // The episode is over: answer (so a waiting person does not hang) but change nothing.
+      ++locations_processed_;
+      publishState();
+      return;
+    }
+    try {
+      const mrg::TrackerUpdate update =
+          dir ? tracker_->observe(node, *dir) : tracker_->observe(node);
+      if (!update.warning.empty()) {
+        ROS_WARN("guidance_controller: %s: %s", source.c_str(), update.warning.c_str());
+      }
+      if (tracker_->policy()) ++locations_processed_;
+      publishEvents(update);
+      if (update.episode_over && tracker_->atGoal()) {
+        ROS_INFO("guidance_controller: episode %u: the person reached the goal %d", episode_,
+                 tracker_->goal());
+      }
+    } catch (const std::exception& e) {
+      // A bad location must not take the controller down: log it and keep the old state.
+      ROS_ERROR("guidance_controller: %s: node %d not processed: %s", source.c_str(), node, e.what());
+    }
+    publishState();
+  }
+
+  // ---- outputs -------------------------------------------------------------------------------
+  void publishEvents(const mrg::TrackerUpdate& update) {
+    const ros::Time now = ros::Time::now();
+    for (const mrg::RobotEvent& e : update.events) {
+      placements_pub_.publish(mrg_ros::toMsg(e, episode_, now, frame_id_));
+      ++events_published_;
+    }
+  }
+
+  void publishState() {
+    mrg_ros::GuidanceStateInfo info;
+    info.episode = episode_;
+    info.location_seq = location_seq_;
+    info.locations_processed = locations_processed_;
+    info.events_published = events_published_;
+    state_pub_.publish(mrg_ros::toMsg(*tracker_, info, ros::Time::now(), frame_id_));
+    publishMarkers();
+  }
+
+  void publishMarkers() {
+    mrg_ros::GuidanceMarkerOptions options;
+    options.frame_id = frame_id_;
+    markers_pub_.publish(mrg_ros::guidanceMarkers(*tracker_, person_position_, ros::Time::now(), options));
+  }
+
+  ros::NodeHandle nh_, pnh_;
+  std::string map_file_, graph_file_, policy_kind_, solver_ns_, frame_id_, person_frame_;
+  bool use_tf_ = false;
+  double policy_timeout_ = 120.0;
+  mrg::OccupancyGrid grid_;
+  std::unique_ptr<mrg::GuidanceModel> model_;
+  std::unique_ptr<mrg::GuidanceTracker> tracker_;
+  std::map<mrg::VertexId, std::shared_ptr<const mrg::Policy>> policies_;
+  uint32_t episode_ = 0;
+  uint32_t location_seq_ = 0;
+  uint32_t locations_processed_ = 0;
+  uint32_t events_published_ = 0;
+  uint32_t pose_location_count_ = 0;
+  mrg::VertexId last_pose_node_ = mrg::kNoVertex;
+  std::optional<mrg::Point2> person_position_;
+  ros::Publisher placements_pub_, state_pub_, markers_pub_;
+  ros::Subscriber location_sub_, pose_sub_;
+  ros::ServiceServer start_srv_, stop_srv_;
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  ros::Timer tf_timer_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "guidance_controller");
+  GuidanceControllerNode node{ros::NodeHandle(), ros::NodeHandle("~")};
+  if (!node.start()) return 1;
+  ros::spin();
+  return 0;
+}
