@@ -1,0 +1,173 @@
+// check_graph: judges a topological graph against its map with the sanity rules of
+// graph_sanity.h (clearance, line of sight along edges, one component, separation, vertex count
+// in proportion to the free area) and prints the report.
+//
+// The map is preprocessed with the same flags build_graph took (--min-obstacle-area ...), so the
+// graph is checked against the map it was built from.
+//
+// Exit codes: 0 every rule passed, 1 a rule failed (or the map / graph / image could not be
+// read or written), 2 bad command line.
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "multi_robot_guidance/graph_io.h"
+#include "multi_robot_guidance/graph_sanity.h"
+#include "multi_robot_guidance/map_loader.h"
+#include "multi_robot_guidance/map_preprocessing.h"
+#include "multi_robot_guidance/parameters.h"
+#include "multi_robot_guidance/stage_images.h"
+
+namespace {
+
+constexpr int kExitFailure = 1;
+constexpr int kExitUsage = 2;
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+void printUsage(std::ostream& out, mrg::GraphSanityParams sanity, mrg::PreprocessParams pre) {
+  out << "Usage: check_graph --map MAP.yaml --graph GRAPH.yaml [--image OUT.png] [parameters]\n"
+         "\n"
+         "Checks a topological graph against its map and prints one PASS/FAIL line per rule,\n"
+         "then the details of every failure (vertices below the clearance, blocked edges, close\n"
+         "vertex pairs, free space without a vertex). Exit status 1 when a rule fails.\n"
+         "\n"
+         "Options:\n"
+         "  --map FILE      map_server YAML of the occupancy grid (required)\n"
+         "  --graph FILE    graph YAML to check (required)\n"
+         "  --image FILE    also write a PNG of the map and graph with the failures marked\n"
+         "                  (blocked edges and bad vertices magenta, close pairs orange)\n"
+         "  --help          this text\n"
+         "\n"
+         "Sanity rules (default in brackets):\n"
+      << mrg::describeFields(sanity.fields())
+      << "\nMap preprocessing, as given to build_graph (run first when any is set):\n"
+      << mrg::describeFields(pre.fields());
+}
+
+struct ToolOptions {
+  std::string map_path;
+  std::string graph_path;
+  std::string image_path;
+};
+
+ToolOptions parseToolOptions(const std::vector<std::string>& rest) {
+  ToolOptions options;
+  for (size_t i = 0; i < rest.size(); ++i) {
+    std::string arg = rest[i];
+    std::string value;
+    bool has_value = false;
+    const auto eq = arg.find('=');
+    if (arg.rfind("--", 0) == 0 && eq != std::string::npos) {
+      value = arg.substr(eq + 1);
+      arg = arg.substr(0, eq);
+      has_value = true;
+    }
+    auto take = [&]() -> std::string {
+      if (has_value) return value;
+      if (i + 1 >= rest.size()) throw UsageError(arg + ": missing value");
+      return rest[++i];
+    };
+    if (arg == "--map") {
+      options.map_path = take();
+    } else if (arg == "--graph") {
+      options.graph_path = take();
+    } else if (arg == "--image") {
+      options.image_path = take();
+    } else if (arg.rfind("-", 0) == 0) {
+      throw UsageError("unknown option '" + arg + "' (see --help)");
+    } else {
+      throw UsageError("unexpected argument '" + arg + "' (see --help)");
+    }
+  }
+  if (options.map_path.empty()) throw UsageError("--map is required (see --help)");
+  if (options.graph_path.empty()) throw UsageError("--graph is required (see --help)");
+  return options;
+}
+
+// The map with the graph, and over it what failed: bad vertices and blocked edges in magenta,
+// close pairs in orange.
+cv::Mat renderFailures(const mrg::OccupancyGrid& grid, const mrg::Graph& graph,
+                       const mrg::GraphSanityReport& report) {
+  mrg::StageImageOptions options;
+  options.scale = mrg::stageImageScale(grid, options);
+  mrg::MapCanvas canvas = mrg::renderMap(grid, options.scale);
+  mrg::drawGraph(canvas, graph, options);
+  const cv::Scalar bad(255, 0, 255), close(0, 140, 255);
+  for (const mrg::BlockedEdge& e : report.blocked_edges) {
+    cv::line(canvas.image, canvas.pixelOf(graph.position(e.a)), canvas.pixelOf(graph.position(e.b)), bad,
+             options.edge_thickness + 1, cv::LINE_AA);
+  }
+  for (const mrg::ClosePair& p : report.close_pairs) {
+    cv::line(canvas.image, canvas.pixelOf(graph.position(p.a)), canvas.pixelOf(graph.position(p.b)), close,
+             options.edge_thickness + 1, cv::LINE_AA);
+  }
+  for (const mrg::VertexClearanceIssue& i : report.clearance_issues) {
+    cv::circle(canvas.image, canvas.pixelOf(i.position), options.vertex_radius + 4, bad, 2, cv::LINE_AA);
+  }
+  int failed = 0;
+  for (const mrg::SanityRule& r : report.rules) failed += r.passed ? 0 : 1;
+  mrg::drawCaption(canvas, std::to_string(graph.numVertices()) + " vertices, " +
+                               std::to_string(graph.numEdges()) + " edges: " +
+                               (failed == 0 ? std::string("all rules pass")
+                                            : std::to_string(failed) + " rule(s) fail"));
+  return canvas.image;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  mrg::GraphSanityParams sanity_params;
+  mrg::PreprocessParams preprocess_params;
+  for (const std::string& a : args) {
+    if (a == "--help" || a == "-h") {
+      printUsage(std::cout, sanity_params, preprocess_params);
+      return 0;
+    }
+  }
+  ToolOptions options;
+  std::vector<mrg::ParamField> fields = sanity_params.fields();
+  for (const auto& f : preprocess_params.fields()) fields.push_back(f);
+  try {
+    options = parseToolOptions(mrg::applyFlags(fields, args));
+  } catch (const std::exception& e) {
+    std::cerr << "check_graph: " << e.what() << "\n";
+    return kExitUsage;
+  }
+
+  try {
+    mrg::OccupancyGrid grid = mrg::loadMap(options.map_path);
+    std::cout << "map " << options.map_path << ": " << grid.width << " x " << grid.height << " cells at "
+              << grid.resolution << " m\n";
+    if (preprocess_params.enabled()) {
+      mrg::PreprocessReport pre;
+      grid = mrg::preprocessMap(grid, preprocess_params, &pre);
+      std::cout << "preprocess: " << pre.obstacle_specks_removed << " obstacle specks removed, "
+                << pre.free_islands_removed << " free islands removed, " << pre.gap_cells_closed
+                << " gap cells closed\n";
+    }
+    const mrg::Graph graph = mrg::loadGraphYaml(options.graph_path);
+    if (graph.numVertices() == 0) {
+      std::cerr << "check_graph: " << options.graph_path << ": the graph has no vertices\n";
+      return kExitFailure;
+    }
+    std::cout << "graph " << options.graph_path << "\n";
+    const mrg::GraphSanityReport report = mrg::checkGraphSanity(grid, graph, sanity_params);
+    std::cout << report.text(sanity_params);
+    if (!options.image_path.empty()) {
+      mrg::writePng(options.image_path, renderFailures(grid, graph, report));
+      std::cout << "image -> " << options.image_path << "\n";
+    }
+    std::cout << (report.passed() ? "all rules pass\n" : "some rules FAIL\n");
+    return report.passed() ? 0 : kExitFailure;
+  } catch (const std::exception& e) {
+    std::cerr << "check_graph: " << e.what() << "\n";
+    return kExitFailure;
+  }
+}
