@@ -238,8 +238,9 @@ def pgm_bytes(pixels_bottom_up):
     return header + np.ascontiguousarray(pixels_bottom_up[::-1]).tobytes()
 
 
-def yaml_text(image_name, resolution, origin):
-    return (f"image: {image_name}\n"
+def yaml_text(image_name, resolution, origin, comment=None):
+    header = "".join(f"# {line}\n" for line in comment.splitlines()) if comment else ""
+    return (header + f"image: {image_name}\n"
             f"resolution: {fmt(resolution)}\n"
             f"origin: [{fmt(origin[0])}, {fmt(origin[1])}, {fmt(origin[2])}]\n"
             "negate: 0\n"
@@ -247,13 +248,14 @@ def yaml_text(image_name, resolution, origin):
             "free_thresh: 0.196\n")
 
 
-def save_map(pixels_bottom_up, resolution, origin, yaml_path):
-    """Writes the PGM + YAML pair for `yaml_path` (the image is named after its stem)."""
+def save_map(pixels_bottom_up, resolution, origin, yaml_path, comment=None):
+    """Writes the PGM + YAML pair for `yaml_path` (the image is named after its stem);
+    `comment` (optional) becomes '#' lines at the top of the YAML."""
     stem = os.path.splitext(os.path.basename(yaml_path))[0]
     image_name = stem + ".pgm"
     image_path = os.path.join(os.path.dirname(yaml_path), image_name)
     write_atomically(image_path, pgm_bytes(pixels_bottom_up))
-    write_atomically(yaml_path, yaml_text(image_name, resolution, origin).encode("ascii"))
+    write_atomically(yaml_path, yaml_text(image_name, resolution, origin, comment).encode("ascii"))
 
 
 def main(argv):

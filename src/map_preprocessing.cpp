@@ -195,8 +195,11 @@ OccupancyGrid preprocessMap(const OccupancyGrid& grid, const PreprocessParams& p
         for (int k = 0; k < kGapOrientations; ++k) {
           const double forward = distanceToBlocked(out, x, y, ux[k], uy[k], width_cells);
           if (forward >= width_cells) continue;
-          const double backward = distanceToBlocked(out, x, y, -ux[k], -uy[k], width_cells - forward);
-          if (forward + backward < width_cells) {
+          // The run is forward + backward < width; compared this way, "no hit" (which returns
+          // the limit itself) can never pass as a hit through rounding.
+          const double limit = width_cells - forward;
+          const double backward = distanceToBlocked(out, x, y, -ux[k], -uy[k], limit);
+          if (backward < limit) {
             closed.push_back(out.index(x, y));
             break;
           }

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <queue>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "multi_robot_guidance/map_loader.h"
 #include "multi_robot_guidance/map_preprocessing.h"
 
 using namespace mrg;
@@ -327,4 +329,86 @@ TEST(MapPreprocessing, InconsistentGridThrows) {
   PreprocessParams params;
   params.min_free_area = 1.0;
   EXPECT_THROW(preprocessMap(g, params), std::invalid_argument);
+}
+
+// ---- The project's noisy maps with the parameters docs/maps.md suggests ---------------------
+
+namespace {
+// Sizes of the 8-connected free components, largest first.
+std::vector<size_t> freeComponentSizes(const OccupancyGrid& g) {
+  std::vector<char> seen(g.data.size(), 0);
+  std::vector<size_t> sizes;
+  std::vector<int> stack;
+  for (int start = 0; start < g.width * g.height; ++start) {
+    if (seen[start] || g.data[static_cast<size_t>(start)] != kCellFree) continue;
+    size_t n = 0;
+    stack.assign(1, start);
+    seen[start] = 1;
+    while (!stack.empty()) {
+      const int c = stack.back();
+      stack.pop_back();
+      ++n;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = c % g.width + dx, y = c / g.width + dy;
+          if (!g.isFree(x, y)) continue;
+          const int i = g.index(x, y);
+          if (!seen[i]) {
+            seen[i] = 1;
+            stack.push_back(i);
+          }
+        }
+      }
+    }
+    sizes.push_back(n);
+  }
+  std::sort(sizes.rbegin(), sizes.rend());
+  return sizes;
+}
+
+PreprocessParams suggestedForNoisyMaps() {
+  PreprocessParams p;
+  p.min_obstacle_area = 0.02;
+  p.min_free_area = 5.0;
+  p.close_gap_width = 0.3;
+  return p;
+}
+}  // namespace
+
+TEST(MapPreprocessingProjectMaps, NoisyMapsCleanUpToOneFreeComponent) {
+  const std::string maps = MRG_SOURCE_DIR "/maps/";
+  for (const auto& [clean_name, noisy_name] :
+       std::vector<std::pair<std::string, std::string>>{{"grid", "noisy_grid"},
+                                                        {"open_spaces", "noisy_open_spaces"}}) {
+    SCOPED_TRACE(noisy_name);
+    const OccupancyGrid clean = loadMap(maps + clean_name + ".yaml");
+    const OccupancyGrid noisy = loadMap(maps + noisy_name + ".yaml");
+    EXPECT_GT(freeComponentSizes(noisy).size(), 100u);
+    PreprocessReport report;
+    const OccupancyGrid out = preprocessMap(noisy, suggestedForNoisyMaps(), &report);
+    const auto sizes = freeComponentSizes(out);
+    ASSERT_EQ(sizes.size(), 1u) << "free islands left";
+    EXPECT_GT(report.obstacle_specks_removed, 150);
+    EXPECT_GT(report.free_islands_removed, 150);
+    EXPECT_GT(report.gap_cells_closed, 0);
+    // The building's free space is kept: 90..100 % of the clean map's (the unexplored corner
+    // and the clutter take the rest).
+    const double ratio = static_cast<double>(sizes[0]) / static_cast<double>(clean.countFree());
+    EXPECT_GT(ratio, 0.9);
+    EXPECT_LT(ratio, 1.0);
+    // Obstacle specks in the middle of corridors are gone: the centre of the first corridor
+    // crossing (1.5 m, 1.5 m in the building) is free in both.
+    EXPECT_TRUE(out.isFree(out.worldToCell(1.5, 1.5)));
+  }
+}
+
+TEST(MapPreprocessingProjectMaps, SuggestedParametersBarelyTouchACleanMap) {
+  const OccupancyGrid clean = loadMap(MRG_SOURCE_DIR "/maps/grid.yaml");
+  PreprocessReport report;
+  const OccupancyGrid out = preprocessMap(clean, suggestedForNoisyMaps(), &report);
+  EXPECT_EQ(report.obstacle_specks_removed, 0);
+  EXPECT_EQ(report.free_islands_removed, 0);
+  // Only the concave corners of the outer wall and where nothing else is near: < 0.1 %.
+  EXPECT_LT(static_cast<double>(report.gap_cells_closed), 0.001 * clean.countFree());
+  EXPECT_EQ(freeComponentSizes(out).size(), 1u);
 }

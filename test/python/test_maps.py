@@ -23,6 +23,10 @@ import map_preview  # noqa: E402  (PGM reader)
 CELL_AREA = 0.05 * 0.05
 
 
+# (clean map, noisy copy, seed) as committed: make_noisy_map.py maps/CLEAN.yaml maps/NOISY.yaml --seed N
+NOISY = [("grid", "noisy_grid", 1), ("open_spaces", "noisy_open_spaces", 2)]
+
+
 def grid_free_area():
     """46.8 m square, 0.4 m walls, 36 blocks of 5.1 m."""
     return 46.0 * 46.0 - 36 * 5.1 * 5.1
@@ -114,6 +118,45 @@ class DrawnMaps(unittest.TestCase):
         edges = np.flatnonzero(np.diff(line.astype(np.int8)))
         runs = (edges[1::2] - edges[0::2]).tolist()
         self.assertEqual(runs, [44] * 7)
+
+    def test_noisy_maps_regenerate_byte_identically(self):
+        for clean, noisy, seed in NOISY:
+            with self.subTest(map=noisy):
+                out = os.path.join(self.tmp, noisy + ".yaml")
+                result = subprocess.run(
+                    [PYTHON, os.path.join(SCRIPTS, "make_noisy_map.py"),
+                     os.path.join(MAPS, clean + ".yaml"), out, "--seed", str(seed)],
+                    capture_output=True, text=True)
+                self.assertEqual(result.returncode, 0, result.stderr)
+                self.assertEqual(read_bytes(out), read_bytes(os.path.join(MAPS, noisy + ".yaml")))
+                self.assertEqual(read_bytes(os.path.join(self.tmp, noisy + ".pgm")),
+                                 read_bytes(os.path.join(MAPS, noisy + ".pgm")))
+
+    def test_noisy_maps_have_the_promised_noise(self):
+        for clean, noisy, seed in NOISY:
+            with self.subTest(map=noisy):
+                _, clean_pixels = load_pixels(os.path.join(MAPS, clean + ".yaml"))
+                meta, pixels = load_pixels(os.path.join(MAPS, noisy + ".yaml"))
+                self.assertIn(f"--seed {seed}", read_bytes(os.path.join(MAPS, noisy + ".yaml")).decode())
+                # A 4 m unknown margin on every side; the building keeps its world position.
+                margin = 80
+                self.assertEqual(pixels.shape, (clean_pixels.shape[0] + 2 * margin,
+                                                clean_pixels.shape[1] + 2 * margin))
+                self.assertEqual(meta["origin"], [-4.0, -4.0, 0])
+                band = np.concatenate([pixels[:margin // 2].ravel(), pixels[-margin // 2:].ravel()])
+                self.assertGreater((band == 205).mean(), 0.99)  # a few free islands only
+                free = pixels == 254
+                _, components = ndimage.label(free, structure=np.ones((3, 3)))
+                self.assertGreater(components, 100, "free islands and a disconnected patch")
+                # Specks: occupied cells with free cells all around, far from the clean walls.
+                walls = pixels == 0
+                clean_free = np.pad(clean_pixels == 254, margin)
+                far = ndimage.binary_erosion(clean_free, iterations=5)
+                self.assertGreater((walls & far).sum(), 300)
+                # Still mostly the same building: 90..100 % of the clean free area.
+                ratio = free.sum() / (clean_pixels == 254).sum()
+                self.assertGreater(ratio, 0.9)
+                self.assertLess(ratio, 1.0)
 
     def test_bad_description_is_reported_and_nothing_written(self):
         cases = {
