@@ -1,0 +1,75 @@
+// preprocess_map: map_server map in, cleaned-up map_server map out (map preprocessing for SLAM
+// maps: obstacle specks, free islands, wall gaps, unknown as free). Every PreprocessParams
+// field is a flag, generated from its fields() list, so the values tried here are the ones to
+// give build_graph or the graph_builder node.
+//
+// Exit codes: 0 done, 1 the map could not be read or written (nothing half-written),
+// 2 bad command line.
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "multi_robot_guidance/map_loader.h"
+#include "multi_robot_guidance/map_preprocessing.h"
+#include "multi_robot_guidance/parameters.h"
+
+namespace {
+
+constexpr int kExitFailure = 1;
+constexpr int kExitUsage = 2;
+
+void printUsage(std::ostream& out, mrg::PreprocessParams params) {
+  out << "Usage: preprocess_map IN.yaml OUT.yaml [parameters]\n"
+         "\n"
+         "Loads IN.yaml (map_server format), cleans it up and writes OUT.yaml + OUT.pgm\n"
+         "(trinary: free 254, occupied 0, unknown 205) atomically. Prints what each step did.\n"
+         "Steps, in this order, each off at 0: unknown as free, wall-gap closing, obstacle\n"
+         "specks, free islands.\n"
+         "\n"
+         "Parameters (defaults in parentheses):\n"
+      << mrg::describeFields(params.fields());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  mrg::PreprocessParams params;
+  for (const std::string& a : args) {
+    if (a == "--help" || a == "-h") {
+      printUsage(std::cout, params);
+      return 0;
+    }
+  }
+  std::vector<std::string> paths;
+  try {
+    paths = mrg::applyFlags(params.fields(), args);
+  } catch (const mrg::ParameterError& e) {
+    std::cerr << "preprocess_map: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  for (const std::string& p : paths) {
+    if (p.rfind("--", 0) == 0) {
+      std::cerr << "preprocess_map: unknown option " << p << " (see --help)\n";
+      return kExitUsage;
+    }
+  }
+  if (paths.size() != 2) {
+    std::cerr << "preprocess_map: expected IN.yaml OUT.yaml, got " << paths.size()
+              << " paths (see --help)\n";
+    return kExitUsage;
+  }
+  try {
+    const mrg::OccupancyGrid grid = mrg::loadMap(paths[0]);
+    mrg::PreprocessReport report;
+    const mrg::OccupancyGrid out = mrg::preprocessMap(grid, params, &report);
+    for (const std::string& line : report.log) std::cout << line << "\n";
+    std::cout << "free cells: " << grid.countFree() << " -> " << out.countFree() << "\n";
+    mrg::saveMap(out, paths[1]);
+    std::cout << "wrote " << paths[1] << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "preprocess_map: " << e.what() << "\n";
+    return kExitFailure;
+  }
+  return 0;
+}
