@@ -82,7 +82,9 @@ std::vector<CriticalPoint> findCriticalPoints(const OccupancyGrid& grid,
   for (size_t i = 0; i < voronoi.size(); ++i) {
     voronoi_at[static_cast<size_t>(grid.index(voronoi[i].cell.x, voronoi[i].cell.y))] = static_cast<int>(i);
   }
-  const double radius = params.critical_epsilon / grid.resolution;
+  // At least the 8 neighbouring cells: on a coarse grid (epsilon under a cell) a neighbourhood
+  // without any other cell would make no point critical.
+  const double radius = std::max(params.critical_epsilon / grid.resolution, 1.5);
   const int reach = static_cast<int>(std::floor(radius + 1e-9));
   const double radius_squared = radius * radius + 1e-6;
   const double min_opposite = kPi - params.critical_opposite_tolerance;

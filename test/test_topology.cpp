@@ -223,6 +223,24 @@ TEST(Topology, RoomsWithDoorsHaveACriticalPointInEachDoor) {
   }
 }
 
+TEST(Topology, CoarseGridStillFindsTheDoors) {
+  // The three rooms at 0.2 m: 20-cell rooms, 1-cell walls, 5-cell (1 m) doors; epsilon (0.25 m)
+  // is under two cells, the neighbourhood is still the surrounding cells.
+  OccupancyGrid g = makeGrid(64, 22);
+  g.resolution = 0.2;
+  fill(g, 1, 1, 20, 20);
+  fill(g, 22, 1, 41, 20);
+  fill(g, 43, 1, 62, 20);
+  fill(g, 21, 8, 21, 12);
+  fill(g, 42, 8, 42, 12);
+  const GraphBuildResult r = buildTopologicalGraph(g, GraphBuilderParams{});
+  ASSERT_EQ(r.critical_points.size(), 2u);
+  EXPECT_EQ(r.critical_points[0].cell, (Cell{21, 10}));
+  EXPECT_EQ(r.critical_points[1].cell, (Cell{42, 10}));
+  EXPECT_EQ(r.num_regions, 3);
+  EXPECT_EQ(r.stages[0].numEdges(), 2u);
+}
+
 TEST(Topology, LTurnHasCriticalPointsAtBothMouthsOfTheBend) {
   // 1.5 m wide: along x (y 1..30), then up (x 131..160); the bend square is x 131..160, y 1..30.
   OccupancyGrid g = makeGrid(162, 162);
