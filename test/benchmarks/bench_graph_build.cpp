@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <ctime>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -27,6 +28,14 @@ constexpr int kRuns = 5;
 
 double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
+// CPU time of the whole process (all threads) so far, in seconds: less sensitive than wall time
+// to other programs running on the machine.
+double processCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
@@ -40,11 +49,12 @@ int benchmarkMap(const std::string& path) {
     const double load = seconds(load_start, Clock::now());
     // Stage ends, in the order buildTopologicalGraph reports them.
     const std::vector<std::string> marks = {"voronoi", "regions", "G3", "G4"};
-    std::vector<double> total, voronoi, regions, passes_1_3, nudge, rest;
+    std::vector<double> total, cpu, voronoi, regions, passes_1_3, nudge, rest;
     mrg::GraphBuildResult result;
     for (int run = 0; run < kRuns; ++run) {
       std::vector<Clock::time_point> at;
       size_t next = 0;
+      const double cpu_start = processCpuSeconds();
       const auto start = Clock::now();
       result = mrg::buildTopologicalGraph(grid, mrg::GraphBuilderParams{}, [&](const std::string& line) {
         if (next < marks.size() && line.rfind(marks[next], 0) == 0) {
@@ -55,6 +65,7 @@ int benchmarkMap(const std::string& path) {
       const auto end = Clock::now();
       if (at.size() != marks.size()) throw std::runtime_error("unexpected progress lines");
       total.push_back(seconds(start, end));
+      cpu.push_back(processCpuSeconds() - cpu_start);
       voronoi.push_back(seconds(start, at[0]));
       regions.push_back(seconds(at[0], at[1]));
       passes_1_3.push_back(seconds(at[1], at[2]));
@@ -63,13 +74,13 @@ int benchmarkMap(const std::string& path) {
     }
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
-    std::printf("| %s | %d x %d | %zu / %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f |\n",
+    std::printf("| %s | %d x %d | %zu / %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f |\n",
                 path.c_str(), grid.width, grid.height, result.graph.numVertices(),
-                result.graph.numEdges(), median(total), load, median(voronoi), median(regions), median(passes_1_3),
+                result.graph.numEdges(), median(total), median(cpu), load, median(voronoi), median(regions), median(passes_1_3),
                 median(nudge), median(rest), usage.ru_maxrss / 1024.0);
     return 0;
   } catch (const std::exception& e) {
-    std::printf("| %s | error: %s | | | | | | | | | |\n", path.c_str(), e.what());
+    std::printf("| %s | error: %s | | | | | | | | | | |\n", path.c_str(), e.what());
     return 1;
   }
 }
@@ -93,13 +104,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_graph_build: no maps given or found (run from the repository root)\n");
     return 1;
   }
-  std::printf("Graph building with the default parameters, median of %d runs per map (s); stages: "
-              "distance transform + Voronoi, critical points + regions, G0 + passes 1-3, pass 4 (nudge), "
-              "pass 5 + largest component. Map loading is not in the total. Peak RSS: the process that "
-              "loaded the map and built it %d times.\n\n",
+  std::printf("Graph building with the default parameters, median of %d runs per map (s): wall time, "
+              "process CPU time (all threads), then the stages (wall): distance transform + Voronoi, "
+              "critical points + regions, G0 + passes 1-3, pass 4 (nudge), pass 5 + largest component. "
+              "Map loading is not in the total. Peak RSS: the process that loaded the map and built it "
+              "%d times.\n\n",
               kRuns, kRuns);
-  std::printf("| map | cells | V / E | total | load | voronoi | regions | passes 1-3 | nudge | pass 5 | peak MB |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("| map | cells | V / E | total | CPU | load | voronoi | regions | passes 1-3 | nudge | pass 5 | peak MB |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::fflush(stdout);
   int failures = 0;
   for (const std::string& path : maps) {
