@@ -298,3 +298,100 @@ TEST(GraphSanity, EmptyInputsThrow) {
   EXPECT_THROW(checkGraphSanity(building(), Graph()), std::invalid_argument);
   EXPECT_THROW(checkGraphSanity(OccupancyGrid(), cleanGraph()), std::invalid_argument);
 }
+
+// ---- Built graphs of SLAM-made maps ----------------------------------------------------------
+
+namespace {
+
+const std::string kSourceDir = MRG_SOURCE_DIR;
+
+// Sets each `key: value` of `node` on the field of that name; fails the test for unknown keys.
+void applyParams(const YAML::Node& node, const std::vector<ParamField>& fields, const std::string& where) {
+  if (!node || node.IsNull()) return;
+  ASSERT_TRUE(node.IsMap()) << where << ": expected a map of parameters";
+  for (const auto& kv : node) {
+    const std::string name = kv.first.as<std::string>();
+    const auto f = std::find_if(fields.begin(), fields.end(), [&](const ParamField& p) { return p.name == name; });
+    ASSERT_NE(f, fields.end()) << where << ": unknown parameter '" << name << "'";
+    f->set(kv.second.as<std::string>());
+  }
+}
+
+// Builds the graph of `map_path` with the parameters of config/real_maps.yaml entry `stem` and
+// checks that exactly the rules listed under known_failures fail.
+void checkBuiltGraph(const std::string& map_path, const std::string& stem) {
+  const YAML::Node config = YAML::LoadFile(kSourceDir + "/config/real_maps.yaml");
+  const YAML::Node entry = config[stem];
+  ASSERT_TRUE(entry && entry.IsMap()) << "config/real_maps.yaml has no entry '" << stem
+                                      << "': add its preprocessing parameters";
+  PreprocessParams pre;
+  GraphBuilderParams builder;
+  GraphSanityParams sanity;
+  applyParams(entry["preprocess"], pre.fields(), stem + ".preprocess");
+  applyParams(entry["graph_builder"], builder.fields(), stem + ".graph_builder");
+  applyParams(entry["sanity"], sanity.fields(), stem + ".sanity");
+  builder.threads = 2;
+  std::map<std::string, std::string> known;
+  if (entry["known_failures"]) {
+    for (const auto& kv : entry["known_failures"]) known[kv.first.as<std::string>()] = kv.second.as<std::string>();
+  }
+  OccupancyGrid grid = loadMap(map_path);
+  if (pre.enabled()) grid = preprocessMap(grid, pre);
+  const GraphBuildResult built = buildTopologicalGraph(grid, builder);
+  const GraphSanityReport report = checkGraphSanity(grid, built.graph, sanity);
+  const std::string text = report.text(sanity);
+  for (const char* name : {"clearance", "line_of_sight", "connected", "separation", "proportion"}) {
+    const SanityRule* rule = report.rule(name);
+    ASSERT_NE(rule, nullptr);
+    if (known.count(name)) {
+      EXPECT_FALSE(rule->passed) << stem << ": rule '" << name << "' now passes (" << rule->summary
+                                 << "): remove it from known_failures in config/real_maps.yaml";
+    } else {
+      EXPECT_TRUE(rule->passed) << stem << ": " << rule->summary << "\n" << text;
+    }
+  }
+  for (const auto& kv : known) {
+    EXPECT_NE(report.rule(kv.first), nullptr) << stem << ": known_failures names no rule '" << kv.first << "'";
+  }
+  std::printf("%s: %s", stem.c_str(), text.substr(0, text.find("\n  ")).c_str());
+}
+
+}  // namespace
+
+TEST(GraphSanityMaps, NoisyProjectMaps) {
+  std::vector<std::string> maps;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(kSourceDir + "/maps", ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("noisy_", 0) == 0 && e.path().extension() == ".yaml") maps.push_back(e.path().string());
+  }
+  if (maps.empty()) GTEST_SKIP() << "no maps/noisy_*.yaml in this checkout";
+  std::sort(maps.begin(), maps.end());
+  for (const std::string& m : maps) {
+    SCOPED_TRACE(m);
+    checkBuiltGraph(m, std::filesystem::path(m).stem().string());
+  }
+}
+
+TEST(GraphSanityMaps, IntelResearchLab) {
+  const std::string map = kSourceDir + "/../shared/reference/real/intel.yaml";
+  if (!std::filesystem::exists(map)) GTEST_SKIP() << "reference map " << map << " absent (no ../shared)";
+  checkBuiltGraph(map, "intel");
+}
+
+TEST(GraphSanityMaps, WillowGarage) {
+  const std::string map = kSourceDir + "/../shared/reference/real/willow.yaml";
+  if (!std::filesystem::exists(map)) GTEST_SKIP() << "reference map " << map << " absent (no ../shared)";
+  checkBuiltGraph(map, "willow");
+}
+
+TEST(GraphSanityMaps, CleanProjectMapsPassEveryRule) {
+  for (const char* name : {"fig1", "grid", "barricades", "open_spaces"}) {
+    SCOPED_TRACE(name);
+    const OccupancyGrid grid = loadMap(kSourceDir + "/maps/" + name + ".yaml");
+    GraphBuilderParams builder;
+    builder.threads = 2;
+    const GraphSanityReport report = checkGraphSanity(grid, buildTopologicalGraph(grid, builder).graph);
+    EXPECT_TRUE(report.passed()) << report.text({});
+  }
+}

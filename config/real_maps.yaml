@@ -1,0 +1,75 @@
+# Parameters per SLAM-made map: the map preprocessing (map_preprocessing.h, build_graph and
+# check_graph flags of the same names) and graph building parameters used for it, and the graph
+# sanity rules (graph_sanity.h) the graph built with them is known to fail, with why.
+#
+# Keys are map file stems. The real maps (intel, willow) are reference data in
+# ../shared/reference/real/ and are never copied into this repository: scripts take the map path
+# as an argument (scripts/real_map_pipeline.sh MAP.yaml OUT_DIR) and look their parameters up
+# here by the map's stem. test/test_graph_sanity.cpp builds each map listed here that it finds
+# and checks that exactly the rules under known_failures fail (a rule listed there that passes
+# fails the test too, so a fixed builder is noticed and the entry removed).
+#
+# Numbers and pictures: docs/real_maps.md.
+
+intel:
+  # Intel Research Lab, Seattle: 579 x 581 cells at 0.1 m (thresholds 0.2 / 0.05: grey 230 is
+  # unknown). Clutter in the rooms is dark cores inside unknown halos; walls are mostly whole.
+  preprocess:
+    min_obstacle_area: 0.1   # m^2: lone occupied specks (< 10 cells) in free space become free
+    min_free_area: 2.0       # m^2: free pockets smaller than a closet become occupied
+    close_gap_width: 0.5     # m: wall gaps narrower than this are closed (doors are >= 0.8 m)
+  graph_builder: {}          # the paper's defaults
+  sanity: {}                 # the defaults of graph_sanity.h
+  known_failures:
+    line_of_sight: >-
+      builder: edges join region centroids and, after pass 1 (clique between a split region's
+      critical points) and pass 3 (merged vertex at its group's mean), many no longer see each
+      other through clutter and door jambs (docs/real_maps.md)
+    separation: >-
+      builder: pass 3 merges each group of vertices joined by edges shorter than 2 m once;
+      the merged vertices can end up closer than 2 m to a neighbour and pass 4 nudges them
+      by up to 0.25 m (docs/real_maps.md)
+
+willow:
+  # Willow Garage: 1165 x 945 cells at 0.05 m. Walls are thin and broken (no occupied component
+  # larger than 95 cells), the outside is unknown, the rooms are speckled with unknown cells.
+  preprocess:
+    min_obstacle_area: 0.1
+    min_free_area: 2.0
+    close_gap_width: 0.5
+  graph_builder: {}
+  sanity: {}
+  known_failures:
+    line_of_sight: >-
+      builder: as for intel; most blocked edges cross a wall between two rooms whose door is
+      off the straight line
+    separation: >-
+      builder: as for intel
+
+# The project's noisy test maps (scripts/make_noisy_map.py, maps/noisy_*.yaml) with the
+# preprocessing the maps helper suggests for them (test/test_map_preprocessing.cpp,
+# docs/maps.md).
+noisy_grid:
+  preprocess:
+    min_obstacle_area: 0.02
+    min_free_area: 5.0
+    close_gap_width: 0.3
+  graph_builder: {}
+  sanity: {}
+  known_failures:
+    separation: >-
+      builder: one corridor crossing gets two vertices 1.35 m apart that see each other but
+      are not joined by an edge, so pass 3 (merging along edges only, as the authors did)
+      leaves them (docs/real_maps.md)
+
+noisy_open_spaces:
+  preprocess:
+    min_obstacle_area: 0.02
+    min_free_area: 5.0
+    close_gap_width: 0.3
+  graph_builder: {}
+  sanity: {}
+  known_failures:
+    separation: >-
+      builder: after pass 3 every pair is >= 2.02 m apart; pass 4 (nudge within 0.25 m) then
+      moves two joined pairs to 1.95 m and 1.999 m (docs/real_maps.md)
