@@ -43,7 +43,8 @@ struct GraphBuilderParams {
   int split_min_neighbours = 3;
   // Pass 3 merges close vertices only along edges (else any two close vertices).
   bool merge_along_edges_only = true;
-  // Worker threads for the distance transform (0: as many as the machine has cores).
+  // Worker threads for the distance transform and the Voronoi scan (0: one per core, at most
+  // 8); the result does not depend on it.
   int threads = 0;
 
   // Every field, for flags and ROS parameters (see parameters.h). Pointers refer to *this.
@@ -65,9 +66,13 @@ struct CriticalPoint {
 struct GraphBuildResult {
   std::vector<VoronoiPoint> voronoi;
   std::vector<CriticalPoint> critical_points;
-  std::vector<int> region_of_cell;  // per grid index: region id, or -1 (obstacle / line / none)
+  // Per grid index: region id, or -1 (obstacle, critical line, or within min_clearance of an
+  // obstacle). Regions not connected to the largest part are numbered too but have no vertex.
+  std::vector<int> region_of_cell;
   int num_regions = 0;
-  std::array<Graph, 6> stages;      // G0 .. G5 as the passes left them
+  // G0 .. G5 as the passes left them. G0 has a vertex per region of the largest connected set
+  // of regions, in region id order; G1's critical-point vertices have size 0.
+  std::array<Graph, 6> stages;
   Graph graph;                      // the largest connected component of G5: the result
   // One line per stage: "G3: 49 vertices, 122 edges" and what was dropped and why.
   std::vector<std::string> log;
@@ -77,7 +82,8 @@ struct GraphBuildResult {
 using BuildProgress = std::function<void(const std::string&)>;
 
 // Throws GraphBuildError when the map has no free space, or no free space wide enough for
-// min_clearance (the message says so and gives the widest clearance found).
+// min_clearance (the message says so and gives the widest clearance found), for an empty or
+// inconsistent grid and for a parameter outside its bounds in fields() (named).
 GraphBuildResult buildTopologicalGraph(const OccupancyGrid& grid, const GraphBuilderParams& params,
                                        const BuildProgress& progress = {});
 
