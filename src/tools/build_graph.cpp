@@ -1,0 +1,227 @@
+// build_graph: occupancy-grid map (map_server YAML) -> topological graph YAML, optionally with
+// pictures of every stage. Every GraphBuilderParams / PreprocessParams field is a flag,
+// generated from their fields() lists.
+//
+// Exit codes: 0 done, 1 the map, the build or an output failed (nothing half-written),
+// 2 bad command line.
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "multi_robot_guidance/atomic_file.h"
+#include "multi_robot_guidance/graph_io.h"
+#include "multi_robot_guidance/map_loader.h"
+#include "multi_robot_guidance/map_preprocessing.h"
+#include "multi_robot_guidance/parameters.h"
+#include "multi_robot_guidance/stage_images.h"
+#include "multi_robot_guidance/topological_map.h"
+
+namespace {
+
+constexpr int kExitFailure = 1;
+constexpr int kExitUsage = 2;
+
+void printUsage(std::ostream& out, mrg::GraphBuilderParams builder, mrg::PreprocessParams pre) {
+  out << "Usage: build_graph --map MAP.yaml --out GRAPH.yaml [--images DIR] [parameters]\n"
+         "\n"
+         "Builds the topological graph of a map (the paper's Topological Map Generation) and\n"
+         "writes it as graph YAML ({id, x, y, size, edges} per vertex). Prints the vertex and\n"
+         "edge counts after each stage.\n"
+         "\n"
+         "Options:\n"
+         "  --map FILE          map_server YAML of the occupancy grid (required)\n"
+         "  --out FILE          graph YAML to write, atomically (required)\n"
+         "  --images DIR        also write the stage pictures 01_voronoi.png .. 09_graph.png\n"
+         "  --image-scale N     pixels per map cell in the pictures (default 0: automatic, the\n"
+         "                      longer side at least 1000 px)\n"
+         "  --print-params      print the parameters (after the flags given) as ROS parameter\n"
+         "                      YAML, as in config/graph_builder.yaml, and exit\n"
+         "  --help              this text\n"
+         "\n"
+         "Graph building parameters (defaults in parentheses):\n"
+      << mrg::describeFields(builder.fields())
+      << "\nMap preprocessing parameters, run before graph building when any is set:\n"
+      << mrg::describeFields(pre.fields());
+}
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct ToolOptions {
+  bool print_params = false;
+  std::string map_path;
+  std::string out_path;
+  std::string images_dir;
+  int image_scale = 0;
+};
+
+// The tool's own options from what applyFlags left over; anything else is an error.
+ToolOptions parseToolOptions(const std::vector<std::string>& rest) {
+  ToolOptions options;
+  for (size_t i = 0; i < rest.size(); ++i) {
+    std::string arg = rest[i];
+    std::string value;
+    bool has_value = false;
+    const auto eq = arg.find('=');
+    if (arg.rfind("--", 0) == 0 && eq != std::string::npos) {
+      value = arg.substr(eq + 1);
+      arg = arg.substr(0, eq);
+      has_value = true;
+    }
+    auto take = [&]() -> std::string {
+      if (has_value) return value;
+      if (i + 1 >= rest.size()) throw UsageError(arg + ": missing value");
+      return rest[++i];
+    };
+    if (arg == "--print-params" && !has_value) {
+      options.print_params = true;
+    } else if (arg == "--map") {
+      options.map_path = take();
+    } else if (arg == "--out") {
+      options.out_path = take();
+    } else if (arg == "--images") {
+      options.images_dir = take();
+    } else if (arg == "--image-scale") {
+      const std::string text = take();
+      try {
+        size_t used = 0;
+        options.image_scale = std::stoi(text, &used);
+        if (used != text.size() || options.image_scale < 0) throw std::invalid_argument(text);
+      } catch (const std::exception&) {
+        throw UsageError("--image-scale: '" + text + "' is not a non-negative integer");
+      }
+    } else if (arg.rfind("-", 0) == 0) {
+      throw UsageError("unknown option '" + arg + "' (see --help)");
+    } else {
+      throw UsageError("unexpected argument '" + arg + "' (see --help)");
+    }
+  }
+  if (options.print_params) return options;
+  if (options.map_path.empty()) throw UsageError("--map is required (see --help)");
+  if (options.out_path.empty()) throw UsageError("--out is required (see --help)");
+  return options;
+}
+
+// Fails before the (possibly long) build when an output cannot be written.
+void checkOutputs(const ToolOptions& options) {
+  namespace fs = std::filesystem;
+  const fs::path out(options.out_path);
+  const fs::path out_dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(out_dir, ec)) {
+    throw mrg::FileError(options.out_path + ": directory " + out_dir.string() + " does not exist");
+  }
+  if (fs::is_directory(out, ec)) throw mrg::FileError(options.out_path + ": is a directory");
+  if (!options.images_dir.empty() && fs::exists(options.images_dir, ec) &&
+      !fs::is_directory(options.images_dir, ec)) {
+    throw mrg::FileError(options.images_dir + ": exists and is not a directory");
+  }
+}
+
+// "# description [unit]\nname: value" per field: loadable with rosparam / <rosparam>.
+void printParamsYaml(std::ostream& out, const std::vector<mrg::ParamField>& fields) {
+  for (const mrg::ParamField& f : fields) {
+    out << "# " << f.description << (f.unit.empty() ? "" : " [" + f.unit + "]") << "\n";
+    const std::string value = f.valueString();
+    out << f.name << ": " << (value == "inf" ? "\"inf\"" : value) << "\n";
+  }
+}
+
+class Stopwatch {
+ public:
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+std::string stamp(const Stopwatch& watch) {
+  std::ostringstream s;
+  s << "[" << std::fixed << std::setprecision(1) << std::setw(6) << watch.seconds() << " s] ";
+  return s.str();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  mrg::GraphBuilderParams builder_params;
+  mrg::PreprocessParams preprocess_params;
+  for (const std::string& a : args) {
+    if (a == "--help" || a == "-h") {
+      printUsage(std::cout, builder_params, preprocess_params);
+      return 0;
+    }
+  }
+
+  ToolOptions options;
+  std::vector<mrg::ParamField> fields = builder_params.fields();
+  for (const auto& f : preprocess_params.fields()) fields.push_back(f);
+  try {
+    options = parseToolOptions(mrg::applyFlags(fields, args));
+  } catch (const std::exception& e) {
+    std::cerr << "build_graph: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  if (options.print_params) {
+    printParamsYaml(std::cout, fields);
+    return 0;
+  }
+
+  const Stopwatch watch;
+  try {
+    checkOutputs(options);
+    mrg::OccupancyGrid grid = mrg::loadMap(options.map_path);
+    std::cout << stamp(watch) << "map " << options.map_path << ": " << grid.width << " x "
+              << grid.height << " cells at " << grid.resolution << " m, " << grid.countFree()
+              << " free\n";
+    if (preprocess_params.enabled()) {
+      mrg::PreprocessReport report;
+      grid = mrg::preprocessMap(grid, preprocess_params, &report);
+      for (const std::string& line : report.log) std::cout << stamp(watch) << "preprocess: " << line << "\n";
+      std::cout << stamp(watch) << "preprocess: " << report.obstacle_specks_removed
+                << " obstacle specks removed, " << report.free_islands_removed
+                << " free islands removed, " << report.gap_cells_closed << " gap cells closed\n";
+    }
+    std::cout << stamp(watch) << "parameters:";
+    for (const auto& f : builder_params.fields()) std::cout << " " << f.name << "=" << f.valueString();
+    std::cout << "\n";
+    std::vector<std::string> progress_lines;
+    const mrg::GraphBuildResult result = mrg::buildTopologicalGraph(
+        grid, builder_params, [&](const std::string& line) {
+          std::cout << stamp(watch) << line << "\n" << std::flush;
+          progress_lines.push_back(line);
+        });
+    // The stage log (counts after each stage and what was dropped), unless the progress lines
+    // already said it all.
+    if (result.log != progress_lines) {
+      std::cout << "stages:\n";
+      for (const std::string& line : result.log) std::cout << "  " << line << "\n";
+    }
+
+    mrg::saveGraphYaml(result.graph, options.out_path);
+    std::cout << stamp(watch) << "graph: " << result.graph.numVertices() << " vertices, "
+              << result.graph.numEdges() << " edges -> " << options.out_path << "\n";
+    if (!options.images_dir.empty()) {
+      mrg::StageImageOptions image_options;
+      image_options.scale = options.image_scale;
+      const auto paths = mrg::writeStageImages(grid, result, options.images_dir, image_options);
+      std::cout << stamp(watch) << "stage images: " << paths.size() << " PNGs ("
+                << mrg::stageImageScale(grid, image_options) << " px per cell) -> "
+                << options.images_dir << "\n";
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "build_graph: " << e.what() << "\n";
+    return kExitFailure;
+  }
+  return 0;
+}

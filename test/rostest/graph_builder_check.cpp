@@ -1,0 +1,423 @@
+// Test node for test/rostest/graph_builder.test: map_publisher -> /map -> graph_builder (topic
+// mode). Checks the latched markers against the graph file the node wrote, the file against the
+// build_graph CLI's output for the same map and parameters, the ~write_graph service, and the
+// generic ROS parameter and marker conversions in nodes/lib.
+//
+// Private parameters: ~map_file (the map map_publisher serves), ~graph_file (the builder's
+// ~graph_file), ~builder_ns (default /graph_builder), ~build_graph (the CLI; default: beside this
+// executable in the devel space), ~timeout (s, default 45), ~config_file
+// (config/graph_builder.yaml, checked to hold every parameter at its default).
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <condition_variable>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <sstream>
+#include <string>
+
+#include <ros/ros.h>
+#include <std_srvs/Trigger.h>
+#include <yaml-cpp/yaml.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include "lib/graph_markers.h"
+#include "lib/ros_params.h"
+#include "multi_robot_guidance/graph_io.h"
+#include "multi_robot_guidance/map_preprocessing.h"
+#include "multi_robot_guidance/parameters.h"
+#include "multi_robot_guidance/topological_map.h"
+
+namespace fs = std::filesystem;
+using visualization_msgs::Marker;
+using visualization_msgs::MarkerArray;
+
+namespace {
+
+std::string privateString(const std::string& name, const std::string& fallback) {
+  std::string value;
+  ros::NodeHandle("~").param(name, value, fallback);
+  return value;
+}
+
+std::string builderNamespace() { return privateString("builder_ns", "/graph_builder"); }
+
+double timeoutSeconds() {
+  double t = 45.0;
+  ros::NodeHandle("~").param("timeout", t, t);
+  return t;
+}
+
+// The last MarkerArray with at least one vertex marker on the builder's latched topic.
+class MarkerWaiter {
+ public:
+  MarkerWaiter() {
+    ros::NodeHandle nh;
+    sub_ = nh.subscribe(builderNamespace() + "/graph_markers", 1, &MarkerWaiter::callback, this);
+  }
+  bool wait(double seconds, MarkerArray* out) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const bool ok = cv_.wait_for(lock, std::chrono::duration<double>(seconds),
+                                 [this] { return received_; });
+    if (ok) *out = last_;
+    return ok;
+  }
+
+ private:
+  void callback(const MarkerArray::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_ = *msg;
+    received_ = true;
+    cv_.notify_all();
+  }
+  ros::Subscriber sub_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  MarkerArray last_;
+  bool received_ = false;
+};
+
+MarkerArray waitForMarkers() {
+  static MarkerArray markers;
+  static bool have = false;
+  if (!have) {
+    MarkerWaiter waiter;
+    have = waiter.wait(timeoutSeconds(), &markers);
+    EXPECT_TRUE(have) << "no MarkerArray on " << builderNamespace() << "/graph_markers within "
+                      << timeoutSeconds() << " s";
+  }
+  return markers;
+}
+
+std::vector<const Marker*> markersIn(const MarkerArray& array, const std::string& ns) {
+  std::vector<const Marker*> out;
+  for (const Marker& m : array.markers) {
+    if (m.ns == ns && m.action == Marker::ADD) out.push_back(&m);
+  }
+  return out;
+}
+
+void expectSameGraph(const mrg::Graph& a, const mrg::Graph& b, const std::string& what) {
+  ASSERT_EQ(a.numVertices(), b.numVertices()) << what;
+  EXPECT_EQ(a.numEdges(), b.numEdges()) << what;
+  for (mrg::VertexId v = 0; v < static_cast<mrg::VertexId>(a.numVertices()); ++v) {
+    EXPECT_NEAR(a.vertex(v).x, b.vertex(v).x, 1e-9) << what << ": vertex " << v;
+    EXPECT_NEAR(a.vertex(v).y, b.vertex(v).y, 1e-9) << what << ": vertex " << v;
+    EXPECT_EQ(a.adjacentNodes(v), b.adjacentNodes(v)) << what << ": edges of vertex " << v;
+  }
+}
+
+std::string shellQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string cliPath() {
+  const std::string given = privateString("build_graph", "");
+  if (!given.empty()) return given;
+  return (fs::read_symlink("/proc/self/exe").parent_path() / "build_graph").string();
+}
+
+}  // namespace
+
+TEST(GraphBuilder, MarkersHoldOneVertexAndOneEdgeMarkerPerGraphElement) {
+  const MarkerArray markers = waitForMarkers();
+  ASSERT_FALSE(markers.markers.empty());
+  EXPECT_EQ(markers.markers.front().action, Marker::DELETEALL);
+  const std::string graph_file = privateString("graph_file", "");
+  ASSERT_FALSE(graph_file.empty()) << "~graph_file not set";
+  ASSERT_TRUE(fs::exists(graph_file)) << graph_file << " was not written before the markers";
+  const mrg::Graph graph = mrg::loadGraphYaml(graph_file);
+  ASSERT_GT(graph.numVertices(), 1u);
+
+  const auto vertices = markersIn(markers, "vertices");
+  const auto edges = markersIn(markers, "edges");
+  const auto labels = markersIn(markers, "labels");
+  EXPECT_EQ(vertices.size(), graph.numVertices());
+  EXPECT_EQ(edges.size(), graph.numEdges());
+  EXPECT_EQ(labels.size(), graph.numVertices());
+  for (const Marker* m : vertices) {
+    ASSERT_TRUE(graph.contains(m->id)) << "vertex marker id " << m->id;
+    EXPECT_EQ(m->type, Marker::SPHERE);
+    EXPECT_NEAR(m->pose.position.x, graph.vertex(m->id).x, 1e-9);
+    EXPECT_NEAR(m->pose.position.y, graph.vertex(m->id).y, 1e-9);
+    EXPECT_EQ(m->header.frame_id, "map");
+  }
+  for (const Marker* m : edges) {
+    ASSERT_EQ(m->points.size(), 2u);
+    const mrg::VertexId u = mrg::nearestVertex(graph, {m->points[0].x, m->points[0].y});
+    const mrg::VertexId v = mrg::nearestVertex(graph, {m->points[1].x, m->points[1].y});
+    EXPECT_TRUE(graph.hasEdge(u, v)) << "edge marker " << m->id << " joins no edge";
+  }
+  for (const Marker* m : labels) EXPECT_EQ(m->text, std::to_string(m->id));
+  // Both stage layers are on by default in the .test file.
+  EXPECT_EQ(markersIn(markers, "voronoi").size(), 1u);
+  EXPECT_EQ(markersIn(markers, "critical_lines").size(), 1u);
+}
+
+TEST(GraphBuilder, WrittenGraphEqualsTheCliOutputForTheSameMapAndParameters) {
+  waitForMarkers();
+  const std::string graph_file = privateString("graph_file", "");
+  const std::string map_file = privateString("map_file", "");
+  ASSERT_FALSE(map_file.empty()) << "~map_file not set";
+  ASSERT_TRUE(fs::exists(graph_file)) << graph_file;
+
+  // The parameters the node used, as it published them (writeParams), read back generically.
+  mrg::GraphBuilderParams builder;
+  mrg::PreprocessParams preprocess;
+  std::vector<mrg::ParamField> fields = builder.fields();
+  for (const auto& f : preprocess.fields()) fields.push_back(f);
+  ros::NodeHandle builder_nh(builderNamespace());
+  for (const auto& f : fields) {
+    EXPECT_TRUE(builder_nh.hasParam(f.name)) << "the node did not publish ~" << f.name;
+  }
+  mrg_ros::readParams(builder_nh, fields);
+  // The .test file sets a non-default value; it must have reached the node and come back.
+  EXPECT_DOUBLE_EQ(builder.vertex_merge_distance, 1.9);
+
+  const std::string cli_out = graph_file + ".cli.yaml";
+  std::ostringstream cmd;
+  cmd << shellQuote(cliPath()) << " --map " << shellQuote(map_file) << " --out "
+      << shellQuote(cli_out);
+  for (const auto& f : fields) cmd << " " << mrg::flagName(f.name) << "=" << f.valueString();
+  cmd << " > " << shellQuote(cli_out + ".log") << " 2>&1";
+  const int status = std::system(cmd.str().c_str());
+  std::string log;
+  {
+    std::ifstream in(cli_out + ".log");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    log = ss.str();
+  }
+  ASSERT_EQ(status, 0) << cmd.str() << "\n" << log;
+  expectSameGraph(mrg::loadGraphYaml(graph_file), mrg::loadGraphYaml(cli_out), "node vs CLI");
+  fs::remove(cli_out);
+  fs::remove(cli_out + ".log");
+}
+
+TEST(GraphBuilder, WriteGraphServiceRewritesTheFile) {
+  waitForMarkers();
+  const std::string graph_file = privateString("graph_file", "");
+  ASSERT_TRUE(fs::exists(graph_file));
+  const mrg::Graph before = mrg::loadGraphYaml(graph_file);
+  fs::remove(graph_file);
+  const std::string service = builderNamespace() + "/write_graph";
+  ASSERT_TRUE(ros::service::waitForService(service, ros::Duration(10.0))) << service;
+  std_srvs::Trigger trigger;
+  ASSERT_TRUE(ros::service::call(service, trigger));
+  EXPECT_TRUE(trigger.response.success) << trigger.response.message;
+  EXPECT_NE(trigger.response.message.find(graph_file), std::string::npos) << trigger.response.message;
+  ASSERT_TRUE(fs::exists(graph_file));
+  expectSameGraph(before, mrg::loadGraphYaml(graph_file), "service vs first write");
+}
+
+TEST(GraphBuilder, ConfigFileHoldsEveryParameterAtItsDefault) {
+  const std::string config = privateString("config_file", "");
+  ASSERT_FALSE(config.empty()) << "~config_file not set";
+  const YAML::Node root = YAML::LoadFile(config);
+  mrg::GraphBuilderParams builder, builder_defaults;
+  mrg::PreprocessParams preprocess, preprocess_defaults;
+  std::vector<mrg::ParamField> fields = builder.fields();
+  for (const auto& f : preprocess.fields()) fields.push_back(f);
+  std::vector<mrg::ParamField> defaults = builder_defaults.fields();
+  for (const auto& f : preprocess_defaults.fields()) defaults.push_back(f);
+  ASSERT_EQ(fields.size(), defaults.size());
+  for (size_t i = 0; i < fields.size(); ++i) {
+    ASSERT_TRUE(root[fields[i].name]) << config << " lacks " << fields[i].name;
+    fields[i].set(root[fields[i].name].Scalar());
+    EXPECT_EQ(fields[i].number(), defaults[i].number()) << config << ": " << fields[i].name;
+  }
+  for (const char* name : {"frame_id", "publish_voronoi", "publish_critical_lines"}) {
+    EXPECT_TRUE(root[name]) << config << " lacks " << name;
+  }
+}
+
+// ---- nodes/lib on their own (the parameter server of this rostest) ------------------------
+
+namespace {
+struct ExampleParams {
+  double length = 2.5;
+  int count = 3;
+  bool enabled = false;
+  double range = 1.0;
+  std::vector<mrg::ParamField> fields() {
+    return {mrg::ParamField::realField("length", "m", "a length", &length, 0.0, 10.0),
+            mrg::ParamField::integerField("count", "a count", &count, 0, 100),
+            mrg::ParamField::flagField("enabled", "a switch", &enabled),
+            mrg::ParamField::realField("range", "m", "a range, may be inf", &range, 0.0,
+                                       std::numeric_limits<double>::infinity())};
+  }
+};
+
+std::string expectParameterError(const ros::NodeHandle& nh, const std::string& what) {
+  ExampleParams p;
+  try {
+    mrg_ros::readParams(nh, p.fields());
+  } catch (const mrg::ParameterError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no ParameterError for " << what;
+  return "";
+}
+}  // namespace
+
+TEST(RosParams, ReadsValuesLeavesAbsentOnesAndWritesBack) {
+  ros::NodeHandle nh("~params_good");
+  nh.setParam("length", 4);        // an int for a Real
+  nh.setParam("enabled", true);
+  nh.setParam("range", std::string("inf"));
+  ExampleParams p;
+  mrg_ros::readParams(nh, p.fields());
+  EXPECT_DOUBLE_EQ(p.length, 4.0);
+  EXPECT_EQ(p.count, 3);  // absent: default kept
+  EXPECT_TRUE(p.enabled);
+  EXPECT_TRUE(std::isinf(p.range));
+
+  ros::NodeHandle out("~params_written");
+  p.count = 7;
+  mrg_ros::writeParams(out, p.fields());
+  ExampleParams q;
+  mrg_ros::readParams(out, q.fields());
+  EXPECT_DOUBLE_EQ(q.length, 4.0);
+  EXPECT_EQ(q.count, 7);
+  EXPECT_TRUE(q.enabled);
+  EXPECT_TRUE(std::isinf(q.range));
+  int count = 0;
+  EXPECT_TRUE(out.getParam("count", count));
+  EXPECT_EQ(count, 7);
+}
+
+TEST(RosParams, BadValuesNameTheResolvedParameter) {
+  {
+    ros::NodeHandle nh("~params_range");
+    nh.setParam("length", 12.0);
+    const std::string msg = expectParameterError(nh, "out of range");
+    EXPECT_NE(msg.find(nh.resolveName("length")), std::string::npos) << msg;
+    EXPECT_NE(msg.find("outside"), std::string::npos) << msg;
+  }
+  {
+    ros::NodeHandle nh("~params_type");
+    nh.setParam("count", std::string("many"));
+    const std::string msg = expectParameterError(nh, "a non-number string");
+    EXPECT_NE(msg.find(nh.resolveName("count")), std::string::npos) << msg;
+  }
+  {
+    ros::NodeHandle nh("~params_fraction");
+    nh.setParam("count", 2.5);
+    EXPECT_NE(expectParameterError(nh, "a fractional integer").find("integer"), std::string::npos);
+  }
+  {
+    ros::NodeHandle nh("~params_bool");
+    nh.setParam("length", true);
+    EXPECT_FALSE(expectParameterError(nh, "a boolean for a number").empty());
+  }
+  {
+    ros::NodeHandle nh("~params_flag");
+    nh.setParam("enabled", 0.5);
+    EXPECT_FALSE(expectParameterError(nh, "a number for a flag").empty());
+  }
+  {
+    ros::NodeHandle nh("~params_list");
+    std::vector<double> list{1.0, 2.0};
+    nh.setParam("length", list);
+    EXPECT_NE(expectParameterError(nh, "a list").find("list"), std::string::npos);
+  }
+}
+
+TEST(RosParams, StringAndBoolHelpers) {
+  ros::NodeHandle nh("~params_helpers");
+  EXPECT_EQ(mrg_ros::stringParam(nh, "absent", "fallback"), "fallback");
+  nh.setParam("name", std::string("value"));
+  EXPECT_EQ(mrg_ros::stringParam(nh, "name", ""), "value");
+  nh.setParam("number", 3);
+  EXPECT_THROW(mrg_ros::stringParam(nh, "number", ""), mrg::ParameterError);
+  EXPECT_TRUE(mrg_ros::boolParam(nh, "absent", true));
+  nh.setParam("switch", false);
+  EXPECT_FALSE(mrg_ros::boolParam(nh, "switch", true));
+  nh.setParam("word", std::string("maybe"));
+  EXPECT_THROW(mrg_ros::boolParam(nh, "word", true), mrg::ParameterError);
+}
+
+TEST(GraphMarkers, OneMarkerPerVertexEdgeAndLabelAfterADeleteAll) {
+  mrg::Graph g;
+  g.addVertex(0.0, 0.0);
+  g.addVertex(2.0, 0.0);
+  g.addVertex(2.0, 3.0);
+  g.addEdge(0, 1);
+  g.addEdge(1, 2);
+  g.addEdge(0, 2);
+  mrg_ros::GraphMarkerOptions options;
+  options.frame_id = "world";
+  const MarkerArray a = mrg_ros::graphMarkers(g, ros::Time(5.0), options);
+  ASSERT_EQ(a.markers.size(), 1u + 3u + 3u + 3u);
+  EXPECT_EQ(a.markers[0].action, Marker::DELETEALL);
+  const auto edges = markersIn(a, "edges");
+  ASSERT_EQ(edges.size(), 3u);
+  // Edges in (u, v) order: 0-1, 0-2, 1-2.
+  EXPECT_DOUBLE_EQ(edges[1]->points[1].x, 2.0);
+  EXPECT_DOUBLE_EQ(edges[1]->points[1].y, 3.0);
+  EXPECT_EQ(edges[2]->points[0].x, 2.0);
+  EXPECT_EQ(edges[2]->points[0].y, 0.0);
+  for (const Marker& m : a.markers) EXPECT_EQ(m.header.frame_id, "world");
+  EXPECT_EQ(markersIn(a, "vertices")[2]->pose.position.y, 3.0);
+  EXPECT_EQ(markersIn(a, "labels")[2]->text, "2");
+}
+
+TEST(GraphMarkers, VoronoiAndCriticalLinesFollowTheOptions) {
+  mrg::OccupancyGrid grid;
+  grid.width = 4;
+  grid.height = 4;
+  grid.resolution = 0.5;
+  grid.origin_x = -1.0;
+  grid.origin_y = 2.0;
+  grid.data.assign(16, mrg::kCellFree);
+  mrg::GraphBuildResult result;
+  result.graph.addVertex(0.0, 3.0);
+  mrg::VoronoiPoint vp;
+  vp.cell = mrg::Cell{1, 2};
+  result.voronoi.push_back(vp);
+  mrg::CriticalPoint cp;
+  cp.cell = mrg::Cell{2, 2};
+  cp.basis = {mrg::Cell{2, 0}, mrg::Cell{2, 3}};
+  result.critical_points.push_back(cp);
+  mrg_ros::GraphMarkerOptions options;
+  MarkerArray a = mrg_ros::buildResultMarkers(grid, result, ros::Time(1.0), options);
+  const auto voronoi = markersIn(a, "voronoi");
+  ASSERT_EQ(voronoi.size(), 1u);
+  ASSERT_EQ(voronoi[0]->points.size(), 1u);
+  EXPECT_DOUBLE_EQ(voronoi[0]->points[0].x, -1.0 + 1.5 * 0.5);  // cell centre
+  EXPECT_DOUBLE_EQ(voronoi[0]->points[0].y, 2.0 + 2.5 * 0.5);
+  const auto lines = markersIn(a, "critical_lines");
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0]->points.size(), 4u);  // two segments
+  options.voronoi = false;
+  options.critical_lines = false;
+  a = mrg_ros::buildResultMarkers(grid, result, ros::Time(1.0), options);
+  EXPECT_TRUE(markersIn(a, "voronoi").empty());
+  EXPECT_TRUE(markersIn(a, "critical_lines").empty());
+  EXPECT_EQ(markersIn(a, "vertices").size(), 1u);
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "graph_builder_check");
+  ros::NodeHandle nh;
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  const int result = RUN_ALL_TESTS();
+  // Leave no temporary files behind (the .test file puts them in /tmp).
+  const std::string graph_file = privateString("graph_file", "");
+  if (!graph_file.empty()) {
+    std::error_code ec;
+    fs::remove(graph_file, ec);
+  }
+  spinner.stop();
+  ros::shutdown();
+  return result;
+}
