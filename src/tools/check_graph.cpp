@@ -31,7 +31,8 @@ struct UsageError : std::runtime_error {
 };
 
 void printUsage(std::ostream& out, mrg::GraphSanityParams sanity, mrg::PreprocessParams pre) {
-  out << "Usage: check_graph --map MAP.yaml --graph GRAPH.yaml [--image OUT.png] [parameters]\n"
+  out << "Usage: check_graph --map MAP.yaml --graph GRAPH.yaml [--image OUT.png] [--write-map OUT.yaml]\n"
+         "                   [parameters]\n"
          "\n"
          "Checks a topological graph against its map and prints one PASS/FAIL line per rule,\n"
          "then the details of every failure (vertices below the clearance, blocked edges, close\n"
@@ -42,6 +43,8 @@ void printUsage(std::ostream& out, mrg::GraphSanityParams sanity, mrg::Preproces
          "  --graph FILE    graph YAML to check (required)\n"
          "  --image FILE    also write a PNG of the map and graph with the failures marked\n"
          "                  (blocked edges and bad vertices magenta, close pairs orange)\n"
+         "  --write-map FILE  also write the map as checked (after preprocessing) as a\n"
+         "                  map_server YAML + PGM pair, for the tools that follow (visibility)\n"
          "  --help          this text\n"
          "\n"
          "Sanity rules (default in brackets):\n"
@@ -54,6 +57,7 @@ struct ToolOptions {
   std::string map_path;
   std::string graph_path;
   std::string image_path;
+  std::string write_map_path;
 };
 
 ToolOptions parseToolOptions(const std::vector<std::string>& rest) {
@@ -79,6 +83,8 @@ ToolOptions parseToolOptions(const std::vector<std::string>& rest) {
       options.graph_path = take();
     } else if (arg == "--image") {
       options.image_path = take();
+    } else if (arg == "--write-map") {
+      options.write_map_path = take();
     } else if (arg.rfind("-", 0) == 0) {
       throw UsageError("unknown option '" + arg + "' (see --help)");
     } else {
@@ -151,6 +157,10 @@ int main(int argc, char** argv) {
       std::cout << "preprocess: " << pre.obstacle_specks_removed << " obstacle specks removed, "
                 << pre.free_islands_removed << " free islands removed, " << pre.gap_cells_closed
                 << " gap cells closed\n";
+    }
+    if (!options.write_map_path.empty()) {
+      mrg::saveMap(grid, options.write_map_path);
+      std::cout << "map as checked -> " << options.write_map_path << "\n";
     }
     const mrg::Graph graph = mrg::loadGraphYaml(options.graph_path);
     if (graph.numVertices() == 0) {
