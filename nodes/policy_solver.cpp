@@ -59,7 +59,7 @@ class PolicySolverNode {
               ROS_INFO("policy_solver: goal %d (%zu/%zu): reused %s", r.goal, r.done, r.total,
                        r.path.c_str());
             } else {
-              ROS_INFO("policy_solver: goal %d (%zu/%zu): %d sweeps, %.2f s%s%s", r.goal, r.done,
+              ROS_INFO("policy_solver: goal %d (%zu/%zu): %d sweeps, %.3f s%s%s", r.goal, r.done,
                        r.total, r.sweeps, r.seconds, r.resolve_reason.empty() ? "" : "; re-solved: ",
                        r.resolve_reason.c_str());
             }

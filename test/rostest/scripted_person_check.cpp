@@ -18,6 +18,7 @@
 #include <set>
 
 #include <ros/ros.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include "multi_robot_guidance/GuidanceState.h"
 #include "multi_robot_guidance/PersonLocation.h"
@@ -46,6 +47,7 @@ class ControllerClient {
     location_pub_ = nh_.advertise<PersonLocation>("person_location", 10);
     placement_sub_ = nh_.subscribe("robot_placements", 100, &ControllerClient::onPlacement, this);
     state_sub_ = nh_.subscribe("guidance_controller/guidance_state", 10, &ControllerClient::onState, this);
+    marker_sub_ = nh_.subscribe("guidance_controller/markers", 10, &ControllerClient::onMarkers, this);
     start_client_ = nh_.serviceClient<multi_robot_guidance::StartEpisode>("guidance_controller/start_episode");
   }
 
@@ -105,6 +107,29 @@ class ControllerClient {
     return state;
   }
 
+  // Waits until the latest marker array shows `robots` robot markers (namespace "robots"),
+  // starts with DELETEALL and has the goal at `goal` and a person marker; false on time-out.
+  bool waitForMarkers(size_t robots, const Point2& goal) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(g_timeout);
+    return cv_.wait_until(lock, deadline, [&] {
+      if (markers_.markers.empty() ||
+          markers_.markers.front().action != visualization_msgs::Marker::DELETEALL) {
+        return false;
+      }
+      size_t n = 0;
+      bool goal_ok = false, person = false;
+      for (const auto& m : markers_.markers) {
+        if (m.ns == "robots") ++n;
+        if (m.ns == "person") person = true;
+        if (m.ns == "goal") {
+          goal_ok = std::abs(m.pose.position.x - goal.x) < 1e-6 && std::abs(m.pose.position.y - goal.y) < 1e-6;
+        }
+      }
+      return n == robots && goal_ok && person;
+    });
+  }
+
   std::vector<RobotPlacement> events(uint32_t episode) {
     std::lock_guard<std::mutex> lock(mutex_);
     return events_[episode];
@@ -116,6 +141,11 @@ class ControllerClient {
     events_[msg->episode].push_back(*msg);
     cv_.notify_all();
   }
+  void onMarkers(const visualization_msgs::MarkerArray::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    markers_ = *msg;
+    cv_.notify_all();
+  }
   void onState(const GuidanceState::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
     states_[msg->episode] = *msg;
@@ -125,7 +155,8 @@ class ControllerClient {
   ros::NodeHandle nh_;
   const Graph* graph_;
   ros::Publisher location_pub_;
-  ros::Subscriber placement_sub_, state_sub_;
+  ros::Subscriber placement_sub_, state_sub_, marker_sub_;
+  visualization_msgs::MarkerArray markers_;
   ros::ServiceClient start_client_;
   std::mutex mutex_;
   std::condition_variable cv_;
@@ -358,6 +389,7 @@ void runRouteEpisode(const std::string& ns, const std::string& kind) {
   ASSERT_TRUE(after);
   EXPECT_EQ(after->cur_node, goal);
   EXPECT_TRUE(after->at_goal);
+  EXPECT_TRUE(client.waitForMarkers(0, g.position(goal))) << "markers after the goal: robots left standing";
   ROS_INFO("scripted_person_check: %s: route of %zu nodes, %zu placements/arrows checked", ns.c_str(),
            route.size(), checker.totalChanges());
   EXPECT_GT(checker.totalChanges(), 0u) << "the route never made the policy act";
@@ -394,6 +426,8 @@ TEST(GuidanceController, StartFromLocationAndJump) {
   uint32_t seq = 0;
   checker.check(client.locate(response.episode, seq++, start, binCenterAngle(5) + 0.05), expected,
                 expected.begin(start, 5), "first location");
+  EXPECT_TRUE(client.waitForMarkers(expected.standing().size(), g.position(goal)))
+      << "markers do not show the " << expected.standing().size() << " robots standing";
   // Jump to the first node that is neither adjacent nor the start nor the goal.
   VertexId jump = kNoVertex;
   for (VertexId v = 0; v < static_cast<VertexId>(g.numVertices()) && jump == kNoVertex; ++v) {

@@ -1,0 +1,47 @@
+<launch>
+  <!-- Guidance on a map: map_publisher serves the map, policy_solver precomputes (or reuses)
+       the value-iteration policies of the goals, guidance_controller runs episodes
+       (~start_episode) from the person's locations (person_location / person_pose / tf).
+       Shared parameters: config/guidance.yaml. Example:
+         roslaunch multi_robot_guidance guidance.launch map:=$(rospack find multi_robot_guidance)/maps/fig1.yaml graph:=/tmp/fig1_graph.yaml -->
+  <arg name="map" default="$(find multi_robot_guidance)/maps/fig1.yaml" doc="map YAML (map_server format)"/>
+  <arg name="graph" doc="graph YAML of the map (build_graph --map MAP --out GRAPH)"/>
+  <arg name="policy_dir"
+       default="$(eval env('HOME') + '/.ros/multi_robot_guidance/policies/' + arg('graph').split('/')[-1].rsplit('.', 1)[0])"
+       doc="where the policy files and index.yaml go (one folder per graph)"/>
+  <arg name="goals" default="all" doc="goals to precompute: all or a list like 3,7,12 (others on demand)"/>
+  <arg name="max_robots" default="5" doc="maxRobots of the model"/>
+  <arg name="model" default="exp1" doc="model preset: exp1 or exp2"/>
+  <arg name="policy" default="vi" doc="controller policy: vi or heuristic"/>
+  <arg name="threads" default="0" doc="solver threads (0: every core)"/>
+  <arg name="use_tf" default="false" doc="controller follows the tf frame 'person' in 'map'"/>
+  <arg name="frame_id" default="map" doc="map frame"/>
+
+  <node pkg="multi_robot_guidance" type="map_publisher" name="map_publisher" output="screen" required="true">
+    <param name="map_file" value="$(arg map)"/>
+    <param name="frame_id" value="$(arg frame_id)"/>
+  </node>
+
+  <node pkg="multi_robot_guidance" type="policy_solver" name="policy_solver" output="screen" required="true">
+    <rosparam command="load" file="$(find multi_robot_guidance)/config/guidance.yaml"/>
+    <param name="map_file" value="$(arg map)"/>
+    <param name="graph_file" value="$(arg graph)"/>
+    <param name="policy_dir" value="$(arg policy_dir)"/>
+    <param name="goals" value="$(arg goals)"/>
+    <param name="max_robots" value="$(arg max_robots)"/>
+    <param name="model" value="$(arg model)"/>
+    <param name="threads" value="$(arg threads)"/>
+  </node>
+
+  <node pkg="multi_robot_guidance" type="guidance_controller" name="guidance_controller" output="screen" required="true">
+    <rosparam command="load" file="$(find multi_robot_guidance)/config/guidance.yaml"/>
+    <param name="map_file" value="$(arg map)"/>
+    <param name="graph_file" value="$(arg graph)"/>
+    <param name="policy" value="$(arg policy)"/>
+    <param name="policy_solver_ns" value="/policy_solver"/>
+    <param name="max_robots" value="$(arg max_robots)"/>
+    <param name="model" value="$(arg model)"/>
+    <param name="use_tf" value="$(arg use_tf)"/>
+    <param name="frame_id" value="$(arg frame_id)"/>
+  </node>
+</launch>
