@@ -178,11 +178,32 @@ void drawCaption(MapCanvas& canvas, const std::string& text) {
   const double font_scale = 0.6;
   int baseline = 0;
   const cv::Size size = cv::getTextSize(text, kFont, font_scale, 1, &baseline);
-  const cv::Rect box(0, 0, std::min(canvas.image.cols, size.width + 12),
-                     std::min(canvas.image.rows, size.height + baseline + 10));
+  const int w = std::min(canvas.image.cols, size.width + 12);
+  const int h = std::min(canvas.image.rows, size.height + baseline + 10);
+  // The corner hiding the least drawing: fewest pixels that are not plain map.
+  const std::vector<cv::Point> corners = {{0, 0},
+                                          {canvas.image.cols - w, 0},
+                                          {0, canvas.image.rows - h},
+                                          {canvas.image.cols - w, canvas.image.rows - h}};
+  cv::Rect box(corners[0], cv::Size(w, h));
+  long best = -1;
+  for (const cv::Point& corner : corners) {
+    const cv::Rect r(corner, cv::Size(w, h));
+    long drawn = 0;
+    for (int row = r.y; row < r.y + r.height; ++row) {
+      const cv::Vec3b* px = canvas.image.ptr<cv::Vec3b>(row);
+      for (int col = r.x; col < r.x + r.width; ++col) {
+        if (px[col] != kColourFree && px[col] != kColourOccupied && px[col] != kColourUnknown) ++drawn;
+      }
+    }
+    if (best < 0 || drawn < best) {
+      best = drawn;
+      box = r;
+    }
+  }
   canvas.image(box).setTo(cv::Scalar(255, 255, 255));
   cv::rectangle(canvas.image, box, cv::Scalar(90, 90, 90), 1);
-  cv::putText(canvas.image, text, cv::Point(6, 5 + size.height), kFont, font_scale,
+  cv::putText(canvas.image, text, cv::Point(box.x + 6, box.y + 5 + size.height), kFont, font_scale,
               cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
 }
 

@@ -184,7 +184,7 @@ TEST(StageImages, AutomaticScaleEnlargesSmallMaps) {
   EXPECT_EQ(image.rows, 10 * 50);
   // Vertex 1 at cell (14, 5): pixel (14*50+25, 4*50+25).
   EXPECT_EQ(pixel(image, 725, 225), kColourVertex);
-  // The caption box sits in the top-left corner, on the wall: white with dark text.
+  // The caption box sits in the top-left corner (no drawing there): white with dark text.
   EXPECT_EQ(pixel(image, 2, 2), kColourFree);
   fs::remove_all(dir);
 }
@@ -211,6 +211,19 @@ TEST(StageImages, LabelsDrawDarkPixelsNearVertices) {
   EXPECT_GT(darkPixelsRightOfVertex(renderGraph(grid, g, options)), 10);
   options.labels = false;
   EXPECT_EQ(darkPixelsRightOfVertex(renderGraph(grid, g, options)), 0);
+}
+
+TEST(StageImages, CaptionGoesToTheCornerHidingTheLeastDrawing) {
+  const OccupancyGrid grid = makeGrid();
+  // A vertex at pixel (75, 10), inside the top-left caption box: the caption moves to the top right.
+  Graph g;
+  g.addVertex(grid.origin_x + 1.5 * grid.resolution, grid.origin_y + (10.0 - 0.2 - 0.01) * grid.resolution);
+  StageImageOptions options;
+  options.scale = 50;
+  const cv::Mat image = renderGraph(grid, g, options, "caption");
+  EXPECT_EQ(pixel(image, 75, 10), kColourVertex);   // vertex 0 is not covered
+  EXPECT_EQ(pixel(image, 997, 3), kColourFree);   // the white box on the top-right wall
+  EXPECT_EQ(pixel(image, 2, 2), kColourOccupied);   // the top-left wall is left alone
 }
 
 TEST(StageImages, RegionColoursAreDeterministicAndNeighboursDiffer) {

@@ -38,7 +38,7 @@ struct StageImageOptions {
   int edge_thickness = 2;     // pixels
   double label_font_scale = 0.5;  // cv::FONT_HERSHEY_SIMPLEX; about 10 px tall digits at 0.5
   bool labels = true;         // vertex ids beside the vertices
-  bool captions = true;       // "G3: 14 vertices, 25 edges" in the top-left corner
+  bool captions = true;       // "G3: 14 vertices, 25 edges" in a corner (see drawCaption)
 };
 
 // The scale writeStageImages uses for this grid (options.scale when it is positive).
@@ -68,7 +68,8 @@ cv::Vec3b regionColour(int region_id);
 
 // Edges, then vertices, then (when options.labels) the vertex ids.
 void drawGraph(MapCanvas& canvas, const Graph& g, const StageImageOptions& options = {});
-// A caption in the top-left corner on a white box.
+// A caption on a white box in the corner that hides the least drawing (fewest pixels that are
+// not plain free / occupied / unknown map; the top-left one on ties).
 void drawCaption(MapCanvas& canvas, const std::string& text);
 // The map with the graph on it, at stageImageScale(grid, options).
 cv::Mat renderGraph(const OccupancyGrid& grid, const Graph& g, const StageImageOptions& options = {},
