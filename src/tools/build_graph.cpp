@@ -119,10 +119,8 @@ void checkOutputs(const ToolOptions& options) {
     throw mrg::FileError(options.out_path + ": directory " + out_dir.string() + " does not exist");
   }
   if (fs::is_directory(out, ec)) throw mrg::FileError(options.out_path + ": is a directory");
-  if (!options.images_dir.empty() && fs::exists(options.images_dir, ec) &&
-      !fs::is_directory(options.images_dir, ec)) {
-    throw mrg::FileError(options.images_dir + ": exists and is not a directory");
-  }
+  // Created now, so that a directory that cannot be made fails before the graph is written.
+  if (!options.images_dir.empty()) mrg::makeDirectories(options.images_dir);
 }
 
 // "# description [unit]\nname: value" per field: loadable with rosparam / <rosparam>.
