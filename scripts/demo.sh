@@ -134,7 +134,8 @@ if [ -f "$REF/README.md" ] && [ -d "$REF/exp1" ]; then
     --summary "$RESULTS/reference/map1" --summary "$RESULTS/reference/map2" --summary "$RESULTS/reference/map3" \
     --reference "$RESULTS/reference/paper/map1" --reference "$RESULTS/reference/paper/map2" \
     --reference "$RESULTS/reference/paper/map3" \
-    --title "Paper maps, 200 instances (black ticks: the paper's 1000-instance means)" \
+    --label map1 --label map2 --label map3 --reference-label "paper (1000 instances)" \
+    --title "Paper's maps and graphs, their first 200 instances: ours (bars) vs the paper's table (diamonds)" \
     --out "$RESULTS/reference/exp1_reference.png"
   tail -n 1 "$RESULTS/reference/comparison.md"
 else

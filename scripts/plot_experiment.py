@@ -8,8 +8,9 @@ Student's t-test gives p < 0.05.
 
 Each --summary is a summary.csv written by `evaluate` (or the folder holding one) and makes one
 panel; --label names the panels (default: the folder name). --reference (one per panel, in the
-same column layout, optional) draws another run's means as black ticks with whiskers over the
-bars, for comparisons such as ours vs the paper's. Needs matplotlib (Agg backend, no display).
+same column layout, optional) draws another run's means with their whiskers as black diamonds
+beside each bar (--reference-label names them in the legend), for comparisons such as ours vs
+the paper's. Needs matplotlib (Agg backend, no display).
 """
 import argparse
 import csv
@@ -50,7 +51,7 @@ def read_summary(path):
             for row in rows]
 
 
-def draw_panel(ax, rows, label, reference=None):
+def draw_panel(ax, rows, label, reference=None, reference_label="reference"):
     width = 0.38
     xs = list(range(len(rows)))
     heuristic = [r["heuristic_mean"] for r in rows]
@@ -61,13 +62,17 @@ def draw_panel(ax, rows, label, reference=None):
            color=VI_COLOUR, label="VI")
     if reference:
         ref_by_k = {int(r["robots"]): r for r in reference}
+        first = True
         for x, r in zip(xs, rows):
             ref = ref_by_k.get(int(r["robots"]))
             if not ref:
                 continue
             for offset, key in ((-width / 2, "heuristic"), (width / 2, "vi")):
-                ax.errorbar([x + offset], [ref[key + "_mean"]], yerr=[ref[key + "_se"]], fmt="_",
-                            color="black", markersize=14, capsize=2, linewidth=1)
+                # beside the bar's own whisker, so both stay readable
+                ax.errorbar([x + offset + width / 4], [ref[key + "_mean"]], yerr=[ref[key + "_se"]],
+                            fmt="D", color="black", markersize=4, capsize=2, linewidth=1,
+                            label=reference_label if first else None)
+                first = False
     top = 0.0
     for r in rows:
         for key in ("heuristic", "vi"):
@@ -99,6 +104,8 @@ def main(argv=None):
     parser.add_argument("--label", action="append", default=[], help="panel titles")
     parser.add_argument("--reference", action="append", default=[],
                         help="summary-format CSV drawn as black ticks (one per panel)")
+    parser.add_argument("--reference-label", default="reference",
+                        help="legend entry of the --reference markers")
     parser.add_argument("--title", default="", help="figure title")
     parser.add_argument("--out", required=True, help="PNG to write")
     args = parser.parse_args(argv)
@@ -109,7 +116,7 @@ def main(argv=None):
     references = [read_summary(p) for p in args.reference] + [None] * len(panels)
     fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.6), squeeze=False)
     for ax, rows, label, ref in zip(axes[0], panels, labels, references):
-        draw_panel(ax, rows, label, ref)
+        draw_panel(ax, rows, label, ref, args.reference_label)
     axes[0][0].legend(loc="upper right", fontsize=8)
     if args.title:
         fig.suptitle(args.title)

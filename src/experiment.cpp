@@ -479,7 +479,8 @@ std::string experiment1SummaryMarkdown(const Experiment1Result& result, const st
     if (!std::isnan(s.ttest.p) && s.ttest.p < 0.05) p = "**" + p + "**";
     out << "| " << s.robots << " | " << meanSe(s.heuristic) << " | " << meanSe(s.vi) << " | "
         << (std::isnan(s.ratio) ? "-" : formatNumber(s.ratio, "%.3f")) << " | " << p << " | "
-        << s.heuristic_capped << "/" << s.vi_capped << " | " << meanSe(s.vi_expected) << " |\n";
+        << (s.heuristic.n ? std::to_string(s.heuristic_capped) : "-") << "/"
+        << (s.vi.n ? std::to_string(s.vi_capped) : "-") << " | " << meanSe(s.vi_expected) << " |\n";
   }
   return out.str();
 }
