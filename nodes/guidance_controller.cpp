@@ -150,6 +150,11 @@ class GuidanceControllerNode {
       if (req.start_dir < 0 || req.start_dir >= mrg::kNumDirections) {
         throw std::invalid_argument("start_dir " + std::to_string(req.start_dir) + " is not in 0..15");
       }
+      if (req.robots < 1 || req.robots > model_->maxRobots()) {
+        throw std::invalid_argument("robots must be in 1.." + std::to_string(model_->maxRobots()) +
+                                    " (~max_robots), got " + std::to_string(req.robots));
+      }
+      // Everything that can fail comes before the running episode is stopped.
       auto policy = policyFor(req.goal);
       // Robots of an unfinished episode are released under that episode's number.
       publishEvents(tracker_->stop());

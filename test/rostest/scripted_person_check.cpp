@@ -51,10 +51,25 @@ class ControllerClient {
     start_client_ = nh_.serviceClient<multi_robot_guidance::StartEpisode>("guidance_controller/start_episode");
   }
 
+  ~ControllerClient() {
+    // Blocks until callbacks in progress have finished.
+    placement_sub_.shutdown();
+    state_sub_.shutdown();
+    marker_sub_.shutdown();
+  }
+  ControllerClient(const ControllerClient&) = delete;
+  ControllerClient& operator=(const ControllerClient&) = delete;
+
   bool waitForController() {
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(60.0);
     while (ros::ok() && ros::WallTime::now() < deadline) {
-      if (location_pub_.getNumSubscribers() > 0 && start_client_.exists()) return true;
+      // robot_placements is not latched: our subscriptions must be connected before an
+      // episode starts, or its first placements are missed.
+      if (location_pub_.getNumSubscribers() > 0 && placement_sub_.getNumPublishers() > 0 &&
+          state_sub_.getNumPublishers() > 0 && marker_sub_.getNumPublishers() > 0 &&
+          start_client_.exists()) {
+        return true;
+      }
       ros::WallDuration(0.05).sleep();
     }
     return false;
@@ -152,16 +167,19 @@ class ControllerClient {
     cv_.notify_all();
   }
 
-  ros::NodeHandle nh_;
-  const Graph* graph_;
-  ros::Publisher location_pub_;
-  ros::Subscriber placement_sub_, state_sub_, marker_sub_;
-  visualization_msgs::MarkerArray markers_;
-  ros::ServiceClient start_client_;
+  // The data the callbacks touch is declared before the subscribers, so that it is destroyed
+  // after them (the destructor also shuts them down first: a callback still running on the
+  // spinner's threads must not meet a destroyed mutex).
   std::mutex mutex_;
   std::condition_variable cv_;
   std::map<uint32_t, std::vector<RobotPlacement>> events_;
   std::map<uint32_t, GuidanceState> states_;
+  visualization_msgs::MarkerArray markers_;
+  ros::NodeHandle nh_;
+  const Graph* graph_;
+  ros::Publisher location_pub_;
+  ros::Subscriber placement_sub_, state_sub_, marker_sub_;
+  ros::ServiceClient start_client_;
 };
 
 // What the controller must do, computed from the core alone: the MDP state, the placements and
