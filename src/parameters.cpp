@@ -43,10 +43,14 @@ ParamField ParamField::flagField(std::string name, std::string description, bool
 }
 
 void ParamField::setNumber(double value) const {
-  if (!std::isfinite(value) && !(kind == Kind::Real && std::isinf(value) && value > 0 && max >= 1e300)) {
+  // A bound of +-1e300 means unbounded; +inf is accepted for an unbounded real ("no limit",
+  // e.g. an unlimited visibility range).
+  const bool unbounded_above = max >= 1e300;
+  const bool allowed_infinity = kind == Kind::Real && std::isinf(value) && value > 0 && unbounded_above;
+  if (!std::isfinite(value) && !allowed_infinity) {
     throw ParameterError("parameter '" + name + "': value is not a finite number");
   }
-  if (value < min || value > max) {
+  if (value < min || (value > max && !allowed_infinity)) {
     std::ostringstream msg;
     msg << "parameter '" << name << "': " << value << " is outside [" << min << ", " << max << "]";
     throw ParameterError(msg.str());
