@@ -1,6 +1,7 @@
 #!/usr/bin/python3
-"""Plot bench_scale's CSV (bench_scale --csv FILE): solve time of one goal, backups and peak
-memory against the state count, one colour per visibility range, one marker per building.
+"""Plot bench_scale's CSV (bench_scale --csv FILE): solve time of one goal (thread CPU time when
+the CSV has it), state backups and peak memory against the state count, one colour per
+visibility range, one marker per building.
 
 Usage:
     plot_scaling.py BENCH.csv OUT.png
@@ -47,8 +48,10 @@ def plot(rows, out_path):
     vertices = sorted({int(r["vertices"]) for r in rows})
     marker_of = {v: MARKERS[i % len(MARKERS)] for i, v in enumerate(vertices)}
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
+    # The thread CPU time when the CSV has it (less disturbed by other load than wall time).
+    time_column = "solve_cpu_seconds" if "solve_cpu_seconds" in rows[0] else "solve_seconds"
     panels = [
-        ("solve_seconds", "time to solve one goal [s]"),
+        (time_column, ("CPU " if time_column == "solve_cpu_seconds" else "") + "time to solve one goal [s]"),
         ("backups", "state backups per solve"),
         ("peak_mib", "peak resident memory [MiB]"),
     ]

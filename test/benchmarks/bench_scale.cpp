@@ -9,13 +9,17 @@
 //
 // Usage: bench_scale [--sizes 7x6,10x9,14x13,20x19] [--ranges 15,30,inf] [--robots 1,2,3,5,10]
 //                    [--goals 3] [--csv FILE] [--source-dir DIR] [--keep DIR] [--full]
-//   --full      robots 1..10 on every building and range (slow: many minutes on 2 cores)
+//                    [--no-by-component]
+//   --full      robots 1..10 on every building and range (about 8 minutes on 2 cores)
+//   --no-by-component  whole-level Gauss-Seidel sweeps instead of the strongly-connected-component
+//               order (the cost then grows as states x sweeps)
 //   --csv FILE  also write the rows as CSV (for scripts/plot_scaling.py)
 // Default: the four buildings (about 50, 100, 200, 400 vertices) x the three ranges x robots
 // 1, 2, 3, 5, 10.
 #include <fcntl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -90,9 +94,16 @@ int childBuild(const std::string& map, const std::string& out) {
   return 0;
 }
 
-// --child-solve MAP GRAPH RANGE ROBOTS GOALS: builds the model and solves GOALS goals one after
-// another on one thread; prints one line of numbers (see parseSolveLine).
-int childSolve(const std::string& map, const std::string& graph_path, double range, int robots, int goals) {
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// --child-solve MAP GRAPH RANGE ROBOTS GOALS BY_COMPONENT: builds the model and solves GOALS goals
+// one after another on one thread; prints one line of numbers (read back by the parent).
+int childSolve(const std::string& map, const std::string& graph_path, double range, int robots, int goals,
+               bool by_component) {
   const OccupancyGrid grid = loadMap(map);
   const Graph graph = loadGraphYaml(graph_path);
   ModelParams params;
@@ -109,20 +120,24 @@ int childSolve(const std::string& map, const std::string& graph_path, double ran
   const double model_seconds = secondsSince(t0);
 
   const size_t n = graph.numVertices();
-  std::vector<double> solve_seconds, sweeps, backups;
+  ValueIterationParams solver;
+  solver.by_component = by_component;
+  std::vector<double> solve_seconds, solve_cpu, sweeps, backups;
   for (int i = 0; i < goals; ++i) {
     // Goals spread over the ids (the builder numbers vertices across the building).
     const VertexId goal = static_cast<VertexId>((n * static_cast<size_t>(2 * i + 1)) / static_cast<size_t>(2 * goals));
     t0 = std::chrono::steady_clock::now();
-    const ValueIterationSolution solution = solveValueIteration(model, goal);
+    const double cpu0 = threadCpuSeconds();
+    const ValueIterationSolution solution = solveValueIteration(model, goal, solver);
+    solve_cpu.push_back(threadCpuSeconds() - cpu0);
     solve_seconds.push_back(secondsSince(t0));
     sweeps.push_back(solution.stats.sweeps);
     backups.push_back(solution.stats.backups);
   }
   const size_t solution_bytes = model.numStates() * (sizeof(float) + sizeof(uint16_t));
-  std::printf("%zu %zu %zu %.6f %.6f %.6f %.1f %.1f %.3f %zu\n", model.numStates(), model.numCombos(),
+  std::printf("%zu %zu %zu %.6f %.6f %.6f %.1f %.1f %.3f %zu %.6f\n", model.numStates(), model.numCombos(),
               model.memoryBytes(), visibility_seconds, model_seconds, median(solve_seconds), median(sweeps),
-              median(backups), visible_sum / static_cast<double>(n), solution_bytes);
+              median(backups), visible_sum / static_cast<double>(n), solution_bytes, median(solve_cpu));
   return 0;
 }
 
@@ -190,7 +205,7 @@ struct Row {
   double range = 0.0;
   int robots = 0;
   size_t states = 0, combos = 0, model_bytes = 0, solution_bytes = 0;
-  double visibility_seconds = 0, model_seconds = 0, solve_seconds = 0, sweeps = 0, backups = 0;
+  double visibility_seconds = 0, model_seconds = 0, solve_seconds = 0, solve_cpu = 0, sweeps = 0, backups = 0;
   double mean_visible = 0, peak_mib = 0;
   bool ok = false;
   std::string error;
@@ -199,7 +214,7 @@ struct Row {
 void usage() {
   std::printf(
       "Usage: bench_scale [--sizes 7x6,10x9,14x13,20x19] [--ranges 15,30,inf] [--robots 1,2,3,5,10]\n"
-      "                   [--goals 3] [--csv FILE] [--source-dir DIR] [--keep DIR] [--full]\n");
+      "                   [--goals 3] [--csv FILE] [--source-dir DIR] [--keep DIR] [--full] [--no-by-component]\n");
 }
 
 }  // namespace
@@ -208,8 +223,9 @@ int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
   try {
     if (!args.empty() && args[0] == "--child-build" && args.size() == 3) return childBuild(args[1], args[2]);
-    if (!args.empty() && args[0] == "--child-solve" && args.size() == 6) {
-      return childSolve(args[1], args[2], parseRange(args[3]), std::stoi(args[4]), std::stoi(args[5]));
+    if (!args.empty() && args[0] == "--child-solve" && args.size() == 7) {
+      return childSolve(args[1], args[2], parseRange(args[3]), std::stoi(args[4]), std::stoi(args[5]),
+                        args[6] == "1");
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_scale child: %s\n", e.what());
@@ -220,6 +236,7 @@ int main(int argc, char** argv) {
   std::vector<double> ranges = {15.0, 30.0, kInfinity};
   std::vector<int> robots = {1, 2, 3, 5, 10};
   int goals = 3;
+  bool by_component = true;
   std::string csv_path, source_dir, keep_dir;
   try {
     for (size_t i = 0; i < args.size(); ++i) {
@@ -240,6 +257,8 @@ int main(int argc, char** argv) {
         for (const std::string& r : split(value(), ',')) robots.push_back(std::stoi(r));
       } else if (args[i] == "--full") {
         robots = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
+      } else if (args[i] == "--no-by-component") {
+        by_component = false;
       } else if (args[i] == "--goals") {
         goals = std::stoi(value());
       } else if (args[i] == "--csv") {
@@ -321,10 +340,12 @@ int main(int argc, char** argv) {
                 b.build_peak_mib);
   }
   std::printf("\nOne goal solved by value iteration (exp1 model with the range set, epsilon 0.05 m, Gauss-Seidel "
-              "by level, one thread); median over %d goals; peak = the child process's maximum resident set.\n\n",
-              goals);
-  std::printf("| vertices | range | robots | mean visible | states | model MiB | model build s | solve s | sweeps | "
-              "ns per backup | peak MiB |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+              "by level%s, one thread); median over %d goals of the wall and the thread CPU time; backups per "
+              "state = state backups / states; ns per backup from the CPU time; peak = the child process's "
+              "maximum resident set (model build included).\n\n",
+              by_component ? ", by strongly connected component" : ", whole-level sweeps (--no-by-component)", goals);
+  std::printf("| vertices | range | robots | mean visible | states | model MiB | model build s | solve s | solve CPU s | "
+              "sweeps | backups per state | ns per backup | peak MiB |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::fflush(stdout);
 
   std::vector<Row> rows;
@@ -338,20 +359,22 @@ int main(int argc, char** argv) {
         row.robots = m;
         const std::string range_arg = std::isinf(range) ? "inf" : std::to_string(range);
         const ChildResult solved =
-            runChild({self, "--child-solve", b.map, b.graph, range_arg, std::to_string(m), std::to_string(goals)});
+            runChild({self, "--child-solve", b.map, b.graph, range_arg, std::to_string(m), std::to_string(goals),
+                      by_component ? "1" : "0"});
         row.peak_mib = solved.peak_mib;
         if (solved.status == 0 &&
-            std::sscanf(solved.out.c_str(), "%zu %zu %zu %lf %lf %lf %lf %lf %lf %zu", &row.states, &row.combos,
+            std::sscanf(solved.out.c_str(), "%zu %zu %zu %lf %lf %lf %lf %lf %lf %zu %lf", &row.states, &row.combos,
                         &row.model_bytes, &row.visibility_seconds, &row.model_seconds, &row.solve_seconds,
-                        &row.sweeps, &row.backups, &row.mean_visible, &row.solution_bytes) == 10) {
+                        &row.sweeps, &row.backups, &row.mean_visible, &row.solution_bytes, &row.solve_cpu) == 11) {
           row.ok = true;
-          std::printf("| %zu | %s | %d | %.1f | %zu | %.1f | %.2f | %.3f | %.0f | %.1f | %.0f |\n", row.vertices,
-                      rangeText(range).c_str(), m, row.mean_visible, row.states, row.model_bytes / 1048576.0,
-                      row.visibility_seconds + row.model_seconds, row.solve_seconds, row.sweeps,
-                      row.backups > 0 ? 1e9 * row.solve_seconds / row.backups : 0.0, row.peak_mib);
+          std::printf("| %zu | %s | %d | %.1f | %zu | %.1f | %.2f | %.3f | %.3f | %.0f | %.2f | %.1f | %.0f |\n",
+                      row.vertices, rangeText(range).c_str(), m, row.mean_visible, row.states,
+                      row.model_bytes / 1048576.0, row.visibility_seconds + row.model_seconds, row.solve_seconds,
+                      row.solve_cpu, row.sweeps, row.states > 0 ? row.backups / static_cast<double>(row.states) : 0.0,
+                      row.backups > 0 ? 1e9 * row.solve_cpu / row.backups : 0.0, row.peak_mib);
         } else {
           row.error = "child exit " + std::to_string(solved.status);
-          std::printf("| %zu | %s | %d | - | - | - | - | failed (%s) | - | - | %.0f |\n", row.vertices,
+          std::printf("| %zu | %s | %d | - | - | - | - | failed (%s) | - | - | - | - | %.0f |\n", row.vertices,
                       rangeText(range).c_str(), m, row.error.c_str(), row.peak_mib);
         }
         std::fflush(stdout);
@@ -363,7 +386,7 @@ int main(int argc, char** argv) {
   if (!csv_path.empty()) {
     std::ostringstream csv;
     csv << "building,vertices,edges,range_m,robots,mean_visible,states,combos,model_bytes,solution_bytes,"
-           "visibility_seconds,model_seconds,solve_seconds,sweeps,backups,peak_mib\n";
+           "visibility_seconds,model_seconds,solve_seconds,solve_cpu_seconds,sweeps,backups,peak_mib,by_component\n";
     for (const Row& r : rows) {
       if (!r.ok) continue;
       size_t edges = 0;
@@ -373,7 +396,8 @@ int main(int argc, char** argv) {
       csv << r.building << "," << r.vertices << "," << edges << "," << (std::isinf(r.range) ? "inf" : std::to_string(r.range))
           << "," << r.robots << "," << r.mean_visible << "," << r.states << "," << r.combos << "," << r.model_bytes << ","
           << r.solution_bytes << "," << r.visibility_seconds << "," << r.model_seconds << "," << r.solve_seconds << ","
-          << r.sweeps << "," << r.backups << "," << r.peak_mib << "\n";
+          << r.solve_cpu << "," << r.sweeps << "," << r.backups << "," << r.peak_mib << "," << (by_component ? 1 : 0)
+          << "\n";
     }
     try {
       writeFileAtomically(csv_path, csv.str());
