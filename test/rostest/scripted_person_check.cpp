@@ -17,6 +17,7 @@
 #include <optional>
 #include <set>
 
+#include <geometry_msgs/PoseStamped.h>
 #include <ros/ros.h>
 #include <visualization_msgs/MarkerArray.h>
 
@@ -45,6 +46,7 @@ class ControllerClient {
  public:
   ControllerClient(const std::string& ns, const Graph* graph) : nh_(ns), graph_(graph) {
     location_pub_ = nh_.advertise<PersonLocation>("person_location", 10);
+    pose_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("person_pose", 10);
     placement_sub_ = nh_.subscribe("robot_placements", 100, &ControllerClient::onPlacement, this);
     state_sub_ = nh_.subscribe("guidance_controller/guidance_state", 10, &ControllerClient::onState, this);
     marker_sub_ = nh_.subscribe("guidance_controller/markers", 10, &ControllerClient::onMarkers, this);
@@ -65,7 +67,8 @@ class ControllerClient {
     while (ros::ok() && ros::WallTime::now() < deadline) {
       // robot_placements is not latched: our subscriptions must be connected before an
       // episode starts, or its first placements are missed.
-      if (location_pub_.getNumSubscribers() > 0 && placement_sub_.getNumPublishers() > 0 &&
+      if (location_pub_.getNumSubscribers() > 0 && pose_pub_.getNumSubscribers() > 0 &&
+          placement_sub_.getNumPublishers() > 0 &&
           state_sub_.getNumPublishers() > 0 && marker_sub_.getNumPublishers() > 0 &&
           start_client_.exists()) {
         return true;
@@ -145,6 +148,23 @@ class ControllerClient {
     });
   }
 
+  void publishPose(const Point2& p, double yaw, const std::string& frame) {
+    geometry_msgs::PoseStamped pose;
+    pose.header.stamp = ros::Time::now();
+    pose.header.frame_id = frame;
+    pose.pose.position.x = p.x;
+    pose.pose.position.y = p.y;
+    pose.pose.orientation.z = std::sin(yaw / 2);
+    pose.pose.orientation.w = std::cos(yaw / 2);
+    pose_pub_.publish(pose);
+  }
+
+  std::optional<GuidanceState> latestState() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (states_.empty()) return std::nullopt;
+    return states_.rbegin()->second;
+  }
+
   std::vector<RobotPlacement> events(uint32_t episode) {
     std::lock_guard<std::mutex> lock(mutex_);
     return events_[episode];
@@ -177,7 +197,7 @@ class ControllerClient {
   visualization_msgs::MarkerArray markers_;
   ros::NodeHandle nh_;
   const Graph* graph_;
-  ros::Publisher location_pub_;
+  ros::Publisher location_pub_, pose_pub_;
   ros::Subscriber placement_sub_, state_sub_, marker_sub_;
   ros::ServiceClient start_client_;
 };
@@ -472,6 +492,43 @@ TEST(GuidanceController, BadStartRequestsAreRefused) {
   EXPECT_FALSE(client.start(1, 1, n, 0).success);               // start not in the graph
   EXPECT_FALSE(client.start(1, 1, 0, 16).success);              // direction bin
   EXPECT_TRUE(client.start(1, 1, 0, 0).success);                // and it still works
+  const auto running = client.start(1, 2, 0, 0);
+  ASSERT_TRUE(running.success);
+  ASSERT_TRUE(client.waitForState(running.episode, 0));
+  // A refused request leaves the running episode alone.
+  EXPECT_FALSE(client.start(1, setup().max_robots + 1, 0, 0).success);
+  EXPECT_FALSE(client.start(n + 1, 1, 0, 0).success);
+  const auto after = client.start(1, 1, 0, 0);
+  ASSERT_TRUE(after.success);
+  EXPECT_EQ(after.episode, running.episode + 1);  // no episode number used by the refusals
+}
+
+// Poses are mapped to graph nodes (locateVertex) and acted on when the node changes; a pose in
+// another frame is ignored without tf.
+TEST(GuidanceController, PosesAreMappedToNodes) {
+  const GuidanceModel& model = *setup().model;
+  const Graph& g = model.graph();
+  ControllerClient client("heuristic", &g);
+  ASSERT_TRUE(client.waitForController());
+  const VertexId goal = 1, a = 0;
+  ASSERT_FALSE(g.adjacentNodes(a).empty());
+  VertexId b = g.adjacentNodes(a).front();
+  if (b == goal) b = g.adjacentNodes(a).back();
+  const auto response = client.start(goal, 1, kNoVertex, 0);
+  ASSERT_TRUE(response.success) << response.message;
+  client.publishPose(g.position(a), binCenterAngle(11), "map");
+  auto state = client.waitForState(response.episode, 1);
+  ASSERT_TRUE(state);
+  EXPECT_EQ(state->cur_node, a);
+  EXPECT_EQ(state->cur_dir, 11);  // the first pose's heading starts the episode
+  EXPECT_EQ(state->location_seq, 0u);
+  client.publishPose(g.position(b), 0.0, "odom");  // other frame, no tf: ignored
+  client.publishPose(g.position(b), 0.0, "");      // no frame: taken as the map frame
+  state = client.waitForState(response.episode, 2);
+  ASSERT_TRUE(state);
+  EXPECT_EQ(state->cur_node, b);
+  EXPECT_EQ(state->cur_dir, discretizeAngle(nodeAngle(g, a, b)));
+  EXPECT_EQ(state->location_seq, 1u);
 }
 
 }  // namespace
