@@ -18,17 +18,16 @@ intel:
     min_obstacle_area: 0.1   # m^2: lone occupied specks (< 10 cells) in free space become free
     min_free_area: 2.0       # m^2: free pockets smaller than a closet become occupied
     close_gap_width: 0.5     # m: wall gaps narrower than this are closed (doors are >= 0.8 m)
-  graph_builder: {}          # the paper's defaults
+  graph_builder:
+    # Merge any two vertices closer than 2 m, not only those joined by an edge: with the
+    # default (the authors' choice) 4 mutually visible pairs stay 1.29-1.99 m apart.
+    merge_along_edges_only: false
   sanity: {}                 # the defaults of graph_sanity.h
   known_failures:
     line_of_sight: >-
       builder: edges join region centroids and, after pass 1 (clique between a split region's
       critical points) and pass 3 (merged vertex at its group's mean), many no longer see each
       other through clutter and door jambs (docs/real_maps.md)
-    separation: >-
-      builder: pass 3 merges each group of vertices joined by edges shorter than 2 m once;
-      the merged vertices can end up closer than 2 m to a neighbour and pass 4 nudges them
-      by up to 0.25 m (docs/real_maps.md)
 
 willow:
   # Willow Garage: 1165 x 945 cells at 0.05 m. Walls are thin and broken (no occupied component
@@ -54,22 +53,21 @@ noisy_grid:
     min_obstacle_area: 0.02
     min_free_area: 5.0
     close_gap_width: 0.3
-  graph_builder: {}
+  graph_builder: &noisy_builder
+    # With the defaults one corridor crossing keeps two vertices 1.35 m apart that see each
+    # other but are not joined by an edge (pass 3 merges along edges only, as the authors did),
+    # and on noisy_open_spaces pass 4 (nudge within 0.25 m) moves two pairs to 1.95 m and
+    # 1.999 m. Merging any close pair and not nudging passes every rule (docs/real_maps.md).
+    merge_along_edges_only: false
+    nudge_epsilon: 0.0
   sanity: {}
-  known_failures:
-    separation: >-
-      builder: one corridor crossing gets two vertices 1.35 m apart that see each other but
-      are not joined by an edge, so pass 3 (merging along edges only, as the authors did)
-      leaves them (docs/real_maps.md)
+  known_failures: {}
 
 noisy_open_spaces:
   preprocess:
     min_obstacle_area: 0.02
     min_free_area: 5.0
     close_gap_width: 0.3
-  graph_builder: {}
+  graph_builder: *noisy_builder
   sanity: {}
-  known_failures:
-    separation: >-
-      builder: after pass 3 every pair is >= 2.02 m apart; pass 4 (nudge within 0.25 m) then
-      moves two joined pairs to 1.95 m and 1.999 m (docs/real_maps.md)
+  known_failures: {}
