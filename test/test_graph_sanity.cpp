@@ -353,7 +353,8 @@ void checkBuiltGraph(const std::string& map_path, const std::string& stem) {
   for (const auto& kv : known) {
     EXPECT_NE(report.rule(kv.first), nullptr) << stem << ": known_failures names no rule '" << kv.first << "'";
   }
-  std::printf("%s: %s", stem.c_str(), text.substr(0, text.find("\n  ")).c_str());
+  const std::string summary = text.substr(0, text.find("\n  "));
+  std::printf("%s: %s%s", stem.c_str(), summary.c_str(), summary.back() == '\n' ? "" : "\n");
 }
 
 }  // namespace
