@@ -93,14 +93,19 @@ install(TARGETS ${PROJECT_NAME}_core ${MRG_ROS_LIBRARIES} ${MRG_EXECUTABLES}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch config rviz maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-file(GLOB MRG_PYTHON_NODES CONFIGURE_DEPENDS nodes/*.py scripts/*.py)
-if(MRG_PYTHON_NODES)
-  catkin_install_python(PROGRAMS ${MRG_PYTHON_NODES}
-    DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-endif()
+# Python nodes have no extension (rosrun NAME); the modules they import sit in scripts/ and are
+# installed beside them.
+file(GLOB MRG_PYTHON_PROGRAMS CONFIGURE_DEPENDS scripts/*.py)
+list(APPEND MRG_PYTHON_PROGRAMS nodes/simulated_human)
+catkin_install_python(PROGRAMS ${MRG_PYTHON_PROGRAMS}
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- Tests: gtest for the core (test/test_*.cpp), rostest for the nodes (test/rostest/*.test)
 if(CATKIN_ENABLE_TESTING)
+  # The source folder may be reached through a link (see the Makefile); tests that look beside
+  # the checkout (../shared) use the real path.
+  get_filename_component(MRG_REAL_PACKAGE_XML ${CMAKE_CURRENT_SOURCE_DIR}/package.xml REALPATH)
+  get_filename_component(MRG_REAL_SOURCE_DIR ${MRG_REAL_PACKAGE_XML} DIRECTORY)
   find_package(GTest REQUIRED)
   file(GLOB MRG_GTEST_SOURCES CONFIGURE_DEPENDS test/test_*.cpp)
   foreach(test_source ${MRG_GTEST_SOURCES})
@@ -109,7 +114,7 @@ if(CATKIN_ENABLE_TESTING)
       WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${test_name} ${PROJECT_NAME}_core GTest::gtest_main)
     target_compile_definitions(${test_name} PRIVATE
-      MRG_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+      MRG_SOURCE_DIR="${MRG_REAL_SOURCE_DIR}")
   endforeach()
 
   find_package(rostest REQUIRED)
@@ -137,8 +142,10 @@ if(CATKIN_ENABLE_TESTING)
   file(GLOB MRG_PYTHON_TESTS CONFIGURE_DEPENDS test/python/test_*.py)
   foreach(py_test ${MRG_PYTHON_TESTS})
     get_filename_component(py_test_name ${py_test} NAME_WE)
+    # The real path, so a test that looks beside the checkout (../shared) finds it.
+    get_filename_component(py_test_real ${py_test} REALPATH)
     add_test(NAME python_${py_test_name}
-      COMMAND ${CATKIN_DEVEL_PREFIX}/env.sh /usr/bin/python3 ${py_test}
+      COMMAND ${CATKIN_DEVEL_PREFIX}/env.sh /usr/bin/python3 ${py_test_real}
       WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   endforeach()
 endif()

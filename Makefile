@@ -13,9 +13,25 @@ JOBS ?= $(shell nproc)
 deps:
 	@scripts/install_deps.sh
 
+# rosrun skips executables below <package source>/build/, and ROS's resource search follows
+# links, so the package is shown to CMake and ROS as $(BUILD_DIR)/src/$(PACKAGE): a folder of
+# links to the checkout's top-level entries (all but build/ and results/). ROS then finds the
+# executables in $(BUILD_DIR)/devel, and no link leads back into the build folder.
+PACKAGE := multi_robot_guidance
+PACKAGE_VIEW := $(BUILD_DIR)/src/$(PACKAGE)
+
 build: deps
-	cmake -S . -B $(BUILD_DIR) -DPYTHON_EXECUTABLE=/usr/bin/python3 \
-	  -DCMAKE_BUILD_TYPE=Release -DCATKIN_ENABLE_TESTING=ON
+	@mkdir -p $(PACKAGE_VIEW)
+	@find $(PACKAGE_VIEW) -mindepth 1 -maxdepth 1 -type l -delete
+	@for entry in $(CURDIR)/*; do \
+	  case "$${entry##*/}" in build|results) ;; *) ln -s "$$entry" $(PACKAGE_VIEW)/ ;; esac; \
+	done
+	@if [ -f $(BUILD_DIR)/CMakeCache.txt ]; then \
+	  cmake $(BUILD_DIR); \
+	else \
+	  cmake -S $(PACKAGE_VIEW) -B $(BUILD_DIR) -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+	    -DCMAKE_BUILD_TYPE=Release -DCATKIN_ENABLE_TESTING=ON; \
+	fi
 	cmake --build $(BUILD_DIR) -j$(JOBS)
 
 test: build
@@ -23,10 +39,10 @@ test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j$(JOBS)
 
 demo: build
-	scripts/demo.sh $(DEMO_ARGS)
+	BUILD_DIR=$(BUILD_DIR) scripts/demo.sh $(DEMO_ARGS)
 
 bench: build
-	scripts/bench.sh
+	BUILD_DIR=$(BUILD_DIR) scripts/bench.sh
 
 clean:
 	rm -rf $(BUILD_DIR)
