@@ -71,8 +71,12 @@ class GuidanceControllerNode {
       placements_pub_ = nh_.advertise<multi_robot_guidance::RobotPlacement>("robot_placements", 50);
       state_pub_ = pnh_.advertise<multi_robot_guidance::GuidanceState>("guidance_state", 1, /*latch=*/true);
       markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, /*latch=*/true);
-      location_sub_ = nh_.subscribe("person_location", 50, &GuidanceControllerNode::onLocation, this);
-      pose_sub_ = nh_.subscribe("person_pose", 10, &GuidanceControllerNode::onPose, this);
+      // No Nagle delay: each location is a small message the person waits on (the echo in
+      // GuidanceState), so batching would only add latency to every step.
+      const ros::TransportHints no_delay = ros::TransportHints().tcpNoDelay();
+      location_sub_ = nh_.subscribe("person_location", 50, &GuidanceControllerNode::onLocation, this,
+                                    no_delay);
+      pose_sub_ = nh_.subscribe("person_pose", 10, &GuidanceControllerNode::onPose, this, no_delay);
       start_srv_ = pnh_.advertiseService("start_episode", &GuidanceControllerNode::onStartEpisode, this);
       stop_srv_ = pnh_.advertiseService("stop_episode", &GuidanceControllerNode::onStopEpisode, this);
       if (use_tf_) {
