@@ -17,7 +17,8 @@ trap 'rm -f "$tmp"' EXIT
   echo
 } > "$tmp"
 found=0
-for bench in "$bin_dir"/bench_*; do
+# bench_pipeline's table (the whole job per map) comes first; the detailed ones follow.
+for bench in "$bin_dir"/bench_pipeline $(ls "$bin_dir"/bench_* | grep -v '/bench_pipeline$'); do
   [ -x "$bench" ] || continue
   found=1
   name=$(basename "$bench")
