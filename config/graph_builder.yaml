@@ -35,6 +35,14 @@ critical_opposite_tolerance: 0.2617993877991494
 split_min_neighbours: 3
 # pass 3 merges close vertices only when an edge joins them
 merge_along_edges_only: true
+# pass 3 repeats the merge until no close vertices are left to merge (SLAM maps)
+merge_repeat: false
+# pass 4 does not move a vertex nearer than vertex_merge_distance to a vertex it sees (SLAM maps)
+nudge_keep_separation: false
+# after pass 5 drop or reroute (via free-path bends) edges that are not a line of sight (SLAM maps)
+repair_blocked_edges: false
+# a blocked edge is dropped when the graph joins its ends within this times their free path
+repair_detour_factor: 1.5
 # worker threads for the distance transform and Voronoi scan (0: one per core)
 threads: 0
 # occupied specks smaller than this with only free cells around become free (0: off) [m^2]

@@ -18,16 +18,19 @@ intel:
     min_obstacle_area: 0.1   # m^2: lone occupied specks (< 10 cells) in free space become free
     min_free_area: 2.0       # m^2: free pockets smaller than a closet become occupied
     close_gap_width: 0.5     # m: wall gaps narrower than this are closed (doors are >= 0.8 m)
-  graph_builder:
-    # Merge any two vertices closer than 2 m, not only those joined by an edge: with the
-    # default (the authors' choice) 4 mutually visible pairs stay 1.29-1.99 m apart.
+  graph_builder: &slam_builder
+    # The builder's fixes for SLAM-made maps (docs/graph_generation.md, docs/real_maps.md):
+    # merge any two vertices closer than 2 m, not only those joined by an edge, and repeat
+    # until none is left; no nudge closer than 2 m to a visible vertex; after pass 5 drop or
+    # reroute (via lines of sight along a free path) every edge that is not a line of sight,
+    # and remove the close pairs that leaves. With the paper's defaults 33 of 156 edges are
+    # blocked and 4 visible pairs are 1.29-1.99 m apart; with these every rule passes.
     merge_along_edges_only: false
+    merge_repeat: true
+    nudge_keep_separation: true
+    repair_blocked_edges: true
   sanity: {}                 # the defaults of graph_sanity.h
-  known_failures:
-    line_of_sight: >-
-      builder: edges join region centroids and, after pass 1 (clique between a split region's
-      critical points) and pass 3 (merged vertex at its group's mean), many no longer see each
-      other through clutter and door jambs (docs/real_maps.md)
+  known_failures: {}
 
 willow:
   # Willow Garage: 1165 x 945 cells at 0.05 m. Walls are thin and broken (no occupied component
@@ -36,14 +39,14 @@ willow:
     min_obstacle_area: 0.1
     min_free_area: 2.0
     close_gap_width: 0.5
-  graph_builder: {}
+  graph_builder: *slam_builder
   sanity: {}
   known_failures:
-    line_of_sight: >-
-      builder: as for intel; most blocked edges cross a wall between two rooms whose door is
-      off the straight line
     separation: >-
-      builder: as for intel
+      builder: one pair of vertices 1.04 m apart that see each other is left (two rerouted
+      edges bend near the same door from different rooms, and no point within 3 m of the pair
+      sees all four of their neighbours); with the defaults 5 pairs from 1.51 m and 39 of 153
+      edges blocked (docs/real_maps.md)
 
 # The project's noisy test maps (scripts/make_noisy_map.py, maps/noisy_*.yaml) with the
 # preprocessing the maps helper suggests for them (test/test_map_preprocessing.cpp,
@@ -53,13 +56,11 @@ noisy_grid:
     min_obstacle_area: 0.02
     min_free_area: 5.0
     close_gap_width: 0.3
-  graph_builder: &noisy_builder
-    # With the defaults one corridor crossing keeps two vertices 1.35 m apart that see each
-    # other but are not joined by an edge (pass 3 merges along edges only, as the authors did),
-    # and on noisy_open_spaces pass 4 (nudge within 0.25 m) moves two pairs to 1.95 m and
-    # 1.999 m. Merging any close pair and not nudging passes every rule (docs/real_maps.md).
-    merge_along_edges_only: false
-    nudge_epsilon: 0.0
+  # With the defaults one corridor crossing keeps two vertices 1.35 m apart that see each
+  # other but are not joined by an edge (pass 3 merges along edges only, as the authors did),
+  # and on noisy_open_spaces pass 4 (nudge within 0.25 m) moves two pairs to 1.95 m and
+  # 1.999 m; the fixes above pass every rule with all edges lines of sight.
+  graph_builder: *slam_builder
   sanity: {}
   known_failures: {}
 
@@ -68,6 +69,6 @@ noisy_open_spaces:
     min_obstacle_area: 0.02
     min_free_area: 5.0
     close_gap_width: 0.3
-  graph_builder: *noisy_builder
+  graph_builder: *slam_builder
   sanity: {}
   known_failures: {}

@@ -43,6 +43,19 @@ struct GraphBuilderParams {
   int split_min_neighbours = 3;
   // Pass 3 merges close vertices only along edges (else any two close vertices).
   bool merge_along_edges_only = true;
+  // The fixes for SLAM-made maps (docs/graph_generation.md, docs/real_maps.md). Their defaults
+  // switch them off, so the paper's maps give the authors' graphs unchanged.
+  // Pass 3 repeats the merge until no group is left to merge (a merged vertex can land closer
+  // than vertex_merge_distance to another one).
+  bool merge_repeat = false;
+  // Pass 4 rejects a point that is closer than vertex_merge_distance to a vertex it sees and
+  // nearer to it than the vertex was before.
+  bool nudge_keep_separation = false;
+  // After pass 5: an edge that is not a line of sight is dropped when the rest of the graph
+  // joins its ends within repair_detour_factor x the length of a free path between them, and
+  // otherwise replaced by a chain along that free path whose links are lines of sight.
+  bool repair_blocked_edges = false;
+  double repair_detour_factor = 1.5;
   // Worker threads for the distance transform and the Voronoi scan (0: one per core, at most
   // 8); the result does not depend on it.
   int threads = 0;
@@ -109,8 +122,30 @@ Graph mergeCloseVertices(const Graph& g, const OccupancyGrid& grid, double dista
 // Pass 4: moves each vertex in id order to the allowed free cell centre within `epsilon` (m) of
 // it that sees the most vertices; it stays unless a point sees strictly more. Ties among the best
 // points are broken by a generator seeded with `seed`, so the result is deterministic per seed.
+// With min_separation > 0 a point is rejected when it is closer than min_separation to a vertex
+// it sees and nearer to it than the current position.
 Graph nudgeVertices(const Graph& g, const OccupancyGrid& grid, double epsilon, int seed,
-                    const VisibilityOptions& visibility, const PlacementMask& allowed = {});
+                    const VisibilityOptions& visibility, const PlacementMask& allowed = {},
+                    double min_separation = 0.0);
+// The blocked-edge repair (after pass 5, GraphBuilderParams::repair_blocked_edges). For each
+// edge uv, in order, that is not a line of sight: a shortest free path from u to v is found
+// over the allowed cells (other free cells cost 20 times more; cost grows near walls, so the
+// path keeps to the middle of passages). The edge is dropped when pathDist(u, v) without it is
+// at most detour_factor x that path's length; else it is replaced by a chain u - b1 - .. - v
+// along the path, each b the furthest allowed path cell the previous vertex sees, moved back
+// along the path where needed so it is at least min_separation from every vertex it sees, or
+// replaced by an existing vertex within min_separation that sees the previous one. Edges whose
+// ends no free path joins are kept. `log` (may be null) gets one line of counts.
+Graph repairBlockedEdges(const Graph& g, const OccupancyGrid& grid, const VisibilityOptions& visibility,
+                         const PlacementMask& allowed, double min_separation, double detour_factor,
+                         std::string* log = nullptr);
+// After the repair: of two vertices closer than min_separation that see each other (closest
+// pair first), one is removed and its edges given to the other when the other sees all its
+// neighbours (so no edge loses its line of sight), else both become one vertex at the allowed
+// cell nearest their midpoint (within min_separation) that sees all their neighbours and no
+// other vertex closer than min_separation; repeated until no such pair can be removed.
+Graph separateCloseVertices(const Graph& g, const OccupancyGrid& grid, const VisibilityOptions& visibility,
+                            const PlacementMask& allowed, double min_separation, std::string* log = nullptr);
 // Pass 5: for each edge uv in order (u < v ascending), removes it when
 // pathDist(u, v) without it <= factor * euclidDist(u, v).
 Graph removeRedundantEdges(const Graph& g, double factor);
