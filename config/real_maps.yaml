@@ -41,12 +41,9 @@ willow:
     close_gap_width: 0.5
   graph_builder: *slam_builder
   sanity: {}
-  known_failures:
-    separation: >-
-      builder: one pair of vertices 1.04 m apart that see each other is left (two rerouted
-      edges bend near the same door from different rooms, and no point within 3 m of the pair
-      sees all four of their neighbours); with the defaults 5 pairs from 1.51 m and 39 of 153
-      edges blocked (docs/real_maps.md)
+  # With the paper's defaults 39 of 153 edges are blocked and 5 visible pairs are from 1.51 m
+  # apart; with the fixes every rule passes (docs/real_maps.md).
+  known_failures: {}
 
 # The project's noisy test maps (scripts/make_noisy_map.py, maps/noisy_*.yaml) with the
 # preprocessing the maps helper suggests for them (test/test_map_preprocessing.cpp,

@@ -813,6 +813,35 @@ Graph repairBlockedEdges(const Graph& g, const OccupancyGrid& grid, const Visibi
         }
       }
       if (pick == at) {
+        // Every bend the anchor sees is crowded: go through a crowding vertex instead when it
+        // sees the anchor and a path cell further on.
+        VertexId via = kNoVertex;
+        size_t via_at = at;
+        for (size_t j = far; j > at && via == kNoVertex; --j) {
+          for (size_t k = 0; k < trial.numVertices() && via == kNoVertex; ++k) {
+            const VertexId kv = static_cast<VertexId>(k);
+            if (std::find(chain.begin(), chain.end(), kv) != chain.end()) continue;
+            const Point2 o = trial.position(kv);
+            if (std::hypot(o.x - points[j].x, o.y - points[j].y) >= min_separation) continue;
+            if (!isVisible(grid, a, o, visibility) || !isVisible(grid, o, a, visibility)) continue;
+            for (size_t i = path.size() - 1; i > j; --i) {
+              if (isVisible(grid, o, points[i], visibility)) {
+                via = kv;
+                via_at = i;
+                break;
+              }
+            }
+          }
+        }
+        if (via != kNoVertex) {
+          trial.addEdge(anchor, via);
+          ++trial_reused;
+          anchor = via;
+          chain.push_back(via);
+          at = via_at - 1;  // the walk goes on from the furthest cell it sees
+          if (via == v) break;
+          continue;
+        }
         pick = fallback;
         crowding = true;
       }

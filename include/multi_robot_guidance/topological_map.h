@@ -134,8 +134,11 @@ Graph nudgeVertices(const Graph& g, const OccupancyGrid& grid, double epsilon, i
 // at most detour_factor x that path's length; else it is replaced by a chain u - b1 - .. - v
 // along the path, each b the furthest allowed path cell the previous vertex sees, moved back
 // along the path where needed so it is at least min_separation from every vertex it sees, or
-// replaced by an existing vertex within min_separation that sees the previous one. Edges whose
-// ends no free path joins are kept. `log` (may be null) gets one line of counts.
+// replaced by an existing vertex within min_separation of it (or, when every bend would be
+// crowded, of any path cell the previous vertex sees) that sees the previous one and further
+// along. A chain that still crowds a vertex is used only for a bridge; otherwise the edge is
+// dropped. Edges whose ends no free path joins are kept. `log` (may be null) gets one line of
+// counts.
 Graph repairBlockedEdges(const Graph& g, const OccupancyGrid& grid, const VisibilityOptions& visibility,
                          const PlacementMask& allowed, double min_separation, double detour_factor,
                          std::string* log = nullptr);
