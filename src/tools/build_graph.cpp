@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "multi_robot_guidance/atomic_file.h"
+#include "multi_robot_guidance/command_line.h"
 #include "multi_robot_guidance/graph_io.h"
 #include "multi_robot_guidance/map_loader.h"
 #include "multi_robot_guidance/map_preprocessing.h"
@@ -50,10 +51,6 @@ void printUsage(std::ostream& out, mrg::GraphBuilderParams builder, mrg::Preproc
       << mrg::describeFields(pre.fields());
 }
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
 struct ToolOptions {
   bool print_params = false;
   std::string map_path;
@@ -62,50 +59,30 @@ struct ToolOptions {
   int image_scale = 0;
 };
 
-// The tool's own options from what applyFlags left over; anything else is an error.
-ToolOptions parseToolOptions(const std::vector<std::string>& rest) {
+// The parameter flags into `fields`' structs, the tool's own options into the result.
+ToolOptions parseToolOptions(const std::vector<mrg::ParamField>& fields,
+                             const std::vector<std::string>& args) {
   ToolOptions options;
-  for (size_t i = 0; i < rest.size(); ++i) {
-    std::string arg = rest[i];
-    std::string value;
-    bool has_value = false;
-    const auto eq = arg.find('=');
-    if (arg.rfind("--", 0) == 0 && eq != std::string::npos) {
-      value = arg.substr(eq + 1);
-      arg = arg.substr(0, eq);
-      has_value = true;
-    }
-    auto take = [&]() -> std::string {
-      if (has_value) return value;
-      if (i + 1 >= rest.size()) throw UsageError(arg + ": missing value");
-      return rest[++i];
-    };
-    if (arg == "--print-params" && !has_value) {
-      options.print_params = true;
-    } else if (arg == "--map") {
-      options.map_path = take();
-    } else if (arg == "--out") {
-      options.out_path = take();
-    } else if (arg == "--images") {
-      options.images_dir = take();
-    } else if (arg == "--image-scale") {
-      const std::string text = take();
-      try {
-        size_t used = 0;
-        options.image_scale = std::stoi(text, &used);
-        if (used != text.size() || options.image_scale < 0) throw std::invalid_argument(text);
-      } catch (const std::exception&) {
-        throw UsageError("--image-scale: '" + text + "' is not a non-negative integer");
-      }
-    } else if (arg.rfind("-", 0) == 0) {
-      throw UsageError("unknown option '" + arg + "' (see --help)");
-    } else {
-      throw UsageError("unexpected argument '" + arg + "' (see --help)");
-    }
-  }
+  mrg::CommandLine command_line;
+  command_line.params(fields)
+      .flag("--print-params", &options.print_params)
+      .option("--map", &options.map_path)
+      .option("--out", &options.out_path)
+      .option("--images", &options.images_dir)
+      .option("--image-scale", [&](const std::string& text) {
+        try {
+          options.image_scale = mrg::parseInteger("--image-scale", text);
+        } catch (const mrg::UsageError&) {
+          options.image_scale = -1;
+        }
+        if (options.image_scale < 0) {
+          throw mrg::UsageError("--image-scale: '" + text + "' is not a non-negative integer");
+        }
+      });
+  command_line.parse(args);
   if (options.print_params) return options;
-  if (options.map_path.empty()) throw UsageError("--map is required (see --help)");
-  if (options.out_path.empty()) throw UsageError("--out is required (see --help)");
+  command_line.require("--map");
+  command_line.require("--out");
   return options;
 }
 
@@ -154,18 +131,16 @@ int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
   mrg::GraphBuilderParams builder_params;
   mrg::PreprocessParams preprocess_params;
-  for (const std::string& a : args) {
-    if (a == "--help" || a == "-h") {
-      printUsage(std::cout, builder_params, preprocess_params);
-      return 0;
-    }
+  if (mrg::wantsHelp(args)) {
+    printUsage(std::cout, builder_params, preprocess_params);
+    return 0;
   }
 
   ToolOptions options;
   std::vector<mrg::ParamField> fields = builder_params.fields();
   for (const auto& f : preprocess_params.fields()) fields.push_back(f);
   try {
-    options = parseToolOptions(mrg::applyFlags(fields, args));
+    options = parseToolOptions(fields, args);
   } catch (const std::exception& e) {
     std::cerr << "build_graph: " << e.what() << "\n";
     return kExitUsage;

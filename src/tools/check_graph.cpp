@@ -14,6 +14,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "multi_robot_guidance/command_line.h"
 #include "multi_robot_guidance/graph_io.h"
 #include "multi_robot_guidance/graph_sanity.h"
 #include "multi_robot_guidance/map_loader.h"
@@ -25,10 +26,6 @@ namespace {
 
 constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
-
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 void printUsage(std::ostream& out, mrg::GraphSanityParams sanity, mrg::PreprocessParams pre) {
   out << "Usage: check_graph --map MAP.yaml --graph GRAPH.yaml [--image OUT.png] [--write-map OUT.yaml]\n"
@@ -60,39 +57,19 @@ struct ToolOptions {
   std::string write_map_path;
 };
 
-ToolOptions parseToolOptions(const std::vector<std::string>& rest) {
+// The parameter flags into `fields`' structs, the tool's own options into the result.
+ToolOptions parseToolOptions(const std::vector<mrg::ParamField>& fields,
+                             const std::vector<std::string>& args) {
   ToolOptions options;
-  for (size_t i = 0; i < rest.size(); ++i) {
-    std::string arg = rest[i];
-    std::string value;
-    bool has_value = false;
-    const auto eq = arg.find('=');
-    if (arg.rfind("--", 0) == 0 && eq != std::string::npos) {
-      value = arg.substr(eq + 1);
-      arg = arg.substr(0, eq);
-      has_value = true;
-    }
-    auto take = [&]() -> std::string {
-      if (has_value) return value;
-      if (i + 1 >= rest.size()) throw UsageError(arg + ": missing value");
-      return rest[++i];
-    };
-    if (arg == "--map") {
-      options.map_path = take();
-    } else if (arg == "--graph") {
-      options.graph_path = take();
-    } else if (arg == "--image") {
-      options.image_path = take();
-    } else if (arg == "--write-map") {
-      options.write_map_path = take();
-    } else if (arg.rfind("-", 0) == 0) {
-      throw UsageError("unknown option '" + arg + "' (see --help)");
-    } else {
-      throw UsageError("unexpected argument '" + arg + "' (see --help)");
-    }
-  }
-  if (options.map_path.empty()) throw UsageError("--map is required (see --help)");
-  if (options.graph_path.empty()) throw UsageError("--graph is required (see --help)");
+  mrg::CommandLine command_line;
+  command_line.params(fields)
+      .option("--map", &options.map_path)
+      .option("--graph", &options.graph_path)
+      .option("--image", &options.image_path)
+      .option("--write-map", &options.write_map_path);
+  command_line.parse(args);
+  command_line.require("--map");
+  command_line.require("--graph");
   return options;
 }
 
@@ -131,17 +108,15 @@ int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
   mrg::GraphSanityParams sanity_params;
   mrg::PreprocessParams preprocess_params;
-  for (const std::string& a : args) {
-    if (a == "--help" || a == "-h") {
-      printUsage(std::cout, sanity_params, preprocess_params);
-      return 0;
-    }
+  if (mrg::wantsHelp(args)) {
+    printUsage(std::cout, sanity_params, preprocess_params);
+    return 0;
   }
   ToolOptions options;
   std::vector<mrg::ParamField> fields = sanity_params.fields();
   for (const auto& f : preprocess_params.fields()) fields.push_back(f);
   try {
-    options = parseToolOptions(mrg::applyFlags(fields, args));
+    options = parseToolOptions(fields, args);
   } catch (const std::exception& e) {
     std::cerr << "check_graph: " << e.what() << "\n";
     return kExitUsage;

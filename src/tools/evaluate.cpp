@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "multi_robot_guidance/atomic_file.h"
+#include "multi_robot_guidance/command_line.h"
 #include "multi_robot_guidance/experiment.h"
 #include "multi_robot_guidance/graph_io.h"
 #include "multi_robot_guidance/guidance_model.h"
@@ -40,9 +41,7 @@ namespace {
 constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
 
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using mrg::UsageError;
 
 void printUsage(std::ostream& out, mrg::ModelParams model, mrg::ValueIterationParams vi,
                 mrg::EpisodeOptions episode) {
@@ -135,28 +134,9 @@ uint64_t parseSeed(const std::string& text) {
   }
 }
 
-int parseInt(const std::string& flag, const std::string& text) {
-  try {
-    size_t used = 0;
-    const int value = std::stoi(text, &used);
-    if (used != text.size()) throw std::invalid_argument(text);
-    return value;
-  } catch (const std::exception&) {
-    throw UsageError(flag + ": '" + text + "' is not an integer");
-  }
-}
-
 // The preset named by --model (applied before the single-field flags, so those override it).
 mrg::ModelParams presetFromArgs(const std::vector<std::string>& args, std::string* preset_name = nullptr) {
-  std::string name = "exp1";
-  for (size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--model") {
-      if (i + 1 >= args.size()) throw UsageError("--model: missing value");
-      name = args[i + 1];
-    } else if (args[i].rfind("--model=", 0) == 0) {
-      name = args[i].substr(8);
-    }
-  }
+  const std::string name = mrg::peekOption(args, "--model", "exp1");
   if (preset_name) *preset_name = name;
   try {
     return mrg::ModelParams::preset(name);
@@ -165,95 +145,73 @@ mrg::ModelParams presetFromArgs(const std::vector<std::string>& args, std::strin
   }
 }
 
-ToolOptions parseToolOptions(const std::vector<std::string>& rest) {
+// The parameter flags into `fields`' structs, the tool's own options into the result.
+ToolOptions parseToolOptions(const std::vector<mrg::ParamField>& fields,
+                             const std::vector<std::string>& args) {
+  using mrg::parseInteger;
   ToolOptions options;
-  for (size_t i = 0; i < rest.size(); ++i) {
-    std::string arg = rest[i];
-    std::string value;
-    bool has_value = false;
-    const auto eq = arg.find('=');
-    if (arg.rfind("--", 0) == 0 && eq != std::string::npos) {
-      value = arg.substr(eq + 1);
-      arg = arg.substr(0, eq);
-      has_value = true;
-    }
-    auto take = [&]() -> std::string {
-      if (has_value) return value;
-      if (i + 1 >= rest.size()) throw UsageError(arg + ": missing value");
-      return rest[++i];
-    };
-    if (arg == "--help" || arg == "-h") {
-      options.help = true;
-    } else if (arg == "--expected-only" && !has_value) {
-      options.expected_only = true;
-    } else if (arg == "--map") {
-      options.map_path = take();
-    } else if (arg == "--graph") {
-      options.graph_path = take();
-    } else if (arg == "--instances") {
-      options.instances_path = take();
-    } else if (arg == "--out") {
-      options.out_path = take();
-    } else if (arg == "--model") {
-      take();  // applied first, by presetFromArgs
-    } else if (arg == "--max-robots") {
-      options.max_robots = parseInt(arg, take());
-      if (options.max_robots < 1) throw UsageError("--max-robots: must be at least 1, got " + std::to_string(options.max_robots));
-    } else if (arg == "--out-dir") {
-      options.out_dir = take();
-    } else if (arg == "--num-instances") {
-      options.num_instances = parseInt(arg, take());
-      if (options.num_instances < 1) throw UsageError("--num-instances: must be at least 1, got " + std::to_string(options.num_instances));
-    } else if (arg == "--seed") {
-      options.seed = parseSeed(take());
-    } else if (arg == "--robots") {
-      const std::string text = take();
-      const auto dots = text.find("..");
-      if (dots == std::string::npos) {
-        options.min_robots = options.last_robots = parseInt(arg, text);
-      } else {
-        options.min_robots = parseInt(arg, text.substr(0, dots));
-        options.last_robots = parseInt(arg, text.substr(dots + 2));
-      }
-      if (options.min_robots < 0 || options.last_robots < options.min_robots) {
-        throw UsageError("--robots: '" + text + "' is not a range A..B with 0 <= A <= B");
-      }
-    } else if (arg == "--policies") {
-      const std::string text = take();
-      options.run_vi = options.run_heuristic = false;
-      std::stringstream list(text);
-      std::string name;
-      while (std::getline(list, name, ',')) {
-        if (name == "vi") options.run_vi = true;
-        else if (name == "heuristic") options.run_heuristic = true;
-        else throw UsageError("--policies: unknown policy '" + name + "' (vi, heuristic)");
-      }
-      if (!options.run_vi && !options.run_heuristic) throw UsageError("--policies: empty list");
-    } else if (arg == "--title") {
-      options.title = take();
-    } else if (arg == "--no-plot" && !has_value) {
-      options.plot = false;
-    } else if (arg == "--plot-script") {
-      options.plot_script = take();
-    } else if (arg == "--threads") {
-      options.threads = parseInt(arg, take());
-      if (options.threads < 0) throw UsageError("--threads: must be >= 0 (0: all cores), got " + std::to_string(options.threads));
-    } else if (arg.rfind("-", 0) == 0) {
-      throw UsageError("unknown option '" + arg + "' (see --help)");
-    } else {
-      throw UsageError("unexpected argument '" + arg + "' (see --help)");
-    }
-  }
+  std::string model_preset;  // applied first, by presetFromArgs
+  mrg::CommandLine command_line;
+  command_line.params(fields)
+      .flag("--help", &options.help)
+      .flag("-h", &options.help)
+      .flag("--expected-only", &options.expected_only)
+      .option("--map", &options.map_path)
+      .option("--graph", &options.graph_path)
+      .option("--instances", &options.instances_path)
+      .option("--out", &options.out_path)
+      .option("--model", &model_preset)
+      .option("--max-robots", [&](const std::string& text) {
+        options.max_robots = parseInteger("--max-robots", text);
+        if (options.max_robots < 1) throw UsageError("--max-robots: must be at least 1, got " + std::to_string(options.max_robots));
+      })
+      .option("--out-dir", &options.out_dir)
+      .option("--num-instances", [&](const std::string& text) {
+        options.num_instances = parseInteger("--num-instances", text);
+        if (options.num_instances < 1) throw UsageError("--num-instances: must be at least 1, got " + std::to_string(options.num_instances));
+      })
+      .option("--seed", [&](const std::string& text) { options.seed = parseSeed(text); })
+      .option("--robots", [&](const std::string& text) {
+        const auto dots = text.find("..");
+        if (dots == std::string::npos) {
+          options.min_robots = options.last_robots = parseInteger("--robots", text);
+        } else {
+          options.min_robots = parseInteger("--robots", text.substr(0, dots));
+          options.last_robots = parseInteger("--robots", text.substr(dots + 2));
+        }
+        if (options.min_robots < 0 || options.last_robots < options.min_robots) {
+          throw UsageError("--robots: '" + text + "' is not a range A..B with 0 <= A <= B");
+        }
+      })
+      .option("--policies", [&](const std::string& text) {
+        options.run_vi = options.run_heuristic = false;
+        std::stringstream list(text);
+        std::string name;
+        while (std::getline(list, name, ',')) {
+          if (name == "vi") options.run_vi = true;
+          else if (name == "heuristic") options.run_heuristic = true;
+          else throw UsageError("--policies: unknown policy '" + name + "' (vi, heuristic)");
+        }
+        if (!options.run_vi && !options.run_heuristic) throw UsageError("--policies: empty list");
+      })
+      .option("--title", &options.title)
+      .flag("--no-plot", &options.plot, false)
+      .option("--plot-script", &options.plot_script)
+      .option("--threads", [&](const std::string& text) {
+        options.threads = parseInteger("--threads", text);
+        if (options.threads < 0) throw UsageError("--threads: must be >= 0 (0: all cores), got " + std::to_string(options.threads));
+      });
+  command_line.parse(args);
   if (options.help) return options;
-  if (options.map_path.empty()) throw UsageError("--map is required (see --help)");
-  if (options.graph_path.empty()) throw UsageError("--graph is required (see --help)");
+  command_line.require("--map");
+  command_line.require("--graph");
   if (options.expected_only) {
-    if (options.instances_path.empty()) throw UsageError("--instances is required with --expected-only (see --help)");
-    if (options.out_path.empty()) throw UsageError("--out is required with --expected-only (see --help)");
+    command_line.require("--instances", "with --expected-only");
+    command_line.require("--out", "with --expected-only");
     return options;
   }
   if (!options.out_path.empty()) throw UsageError("--out is for --expected-only; the simulation writes into --out-dir");
-  if (options.out_dir.empty()) throw UsageError("--out-dir is required (see --help)");
+  command_line.require("--out-dir");
   if (!options.instances_path.empty() && options.num_instances > 0) {
     throw UsageError("give either --instances or --num-instances, not both");
   }
@@ -460,7 +418,7 @@ int main(int argc, char** argv) {
     std::vector<mrg::ParamField> fields = model_params.fields();
     for (const auto& f : vi_params.fields()) fields.push_back(f);
     for (const auto& f : episode.fields()) fields.push_back(f);
-    options = parseToolOptions(mrg::applyFlags(fields, args));
+    options = parseToolOptions(fields, args);
   } catch (const UsageError& e) {
     std::cerr << "evaluate: " << e.what() << "\n";
     return kExitUsage;

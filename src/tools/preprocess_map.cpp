@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "multi_robot_guidance/command_line.h"
 #include "multi_robot_guidance/map_loader.h"
 #include "multi_robot_guidance/map_preprocessing.h"
 #include "multi_robot_guidance/parameters.h"
@@ -35,24 +36,18 @@ void printUsage(std::ostream& out, mrg::PreprocessParams params) {
 int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
   mrg::PreprocessParams params;
-  for (const std::string& a : args) {
-    if (a == "--help" || a == "-h") {
-      printUsage(std::cout, params);
-      return 0;
-    }
+  if (mrg::wantsHelp(args)) {
+    printUsage(std::cout, params);
+    return 0;
   }
   std::vector<std::string> paths;
   try {
-    paths = mrg::applyFlags(params.fields(), args);
-  } catch (const mrg::ParameterError& e) {
+    mrg::CommandLine command_line;
+    command_line.params(params.fields()).positionals(&paths);
+    command_line.parse(args);
+  } catch (const std::exception& e) {
     std::cerr << "preprocess_map: " << e.what() << "\n";
     return kExitUsage;
-  }
-  for (const std::string& p : paths) {
-    if (p.rfind("--", 0) == 0) {
-      std::cerr << "preprocess_map: unknown option " << p << " (see --help)\n";
-      return kExitUsage;
-    }
   }
   if (paths.size() != 2) {
     std::cerr << "preprocess_map: expected IN.yaml OUT.yaml, got " << paths.size()

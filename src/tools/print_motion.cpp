@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "multi_robot_guidance/command_line.h"
 #include "multi_robot_guidance/graph_io.h"
 #include "multi_robot_guidance/guidance_model.h"
 #include "multi_robot_guidance/map_loader.h"
@@ -28,31 +29,37 @@ int usage(const std::string& error) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  if (wantsHelp(args)) return usage("");
   std::string map_path, graph_path, preset = "exp1";
   VertexId goal = kNoVertex;
-  std::vector<std::string> rest;
-  for (size_t i = 0; i < args.size(); ++i) {
-    auto value = [&](const std::string& flag) -> std::string {
-      if (i + 1 >= args.size()) throw ParameterError(flag + " needs a value");
-      return args[++i];
-    };
-    try {
-      if (args[i] == "--map") map_path = value("--map");
-      else if (args[i] == "--graph") graph_path = value("--graph");
-      else if (args[i] == "--model") preset = value("--model");
-      else if (args[i] == "--goal") goal = std::stoi(value("--goal"));
-      else if (args[i] == "--help" || args[i] == "-h") return usage("");
-      else rest.push_back(args[i]);
-    } catch (const std::exception& e) {
-      return usage(e.what());
-    }
+  ModelParams params;
+  CommandLine command_line;
+  try {
+    // The preset first: the model flags then change fields of it.
+    preset = peekOption(args, "--model", preset);
+    params = ModelParams::preset(preset);
+  } catch (const UsageError& e) {
+    return usage(e.what());
+  } catch (const std::exception& e) {
+    std::cerr << "print_motion: " << e.what() << "\n";
+    return 1;
+  }
+  try {
+    command_line.params(params.fields())
+        .option("--map", &map_path)
+        .option("--graph", &graph_path)
+        .option("--model", &preset)
+        .option("--goal", [&](const std::string& text) { goal = parseInteger("--goal", text); });
+    command_line.parse(args);
+  } catch (const UsageError& e) {
+    return usage(e.what());
+  } catch (const std::exception& e) {  // a bad model flag value (ParameterError)
+    std::cerr << "print_motion: " << e.what() << "\n";
+    return 1;
   }
   if (map_path.empty() || graph_path.empty()) return usage("--map and --graph are required");
   try {
-    ModelParams params = ModelParams::preset(preset);
-    const std::vector<std::string> unknown = applyFlags(params.fields(), rest);
-    if (!unknown.empty()) return usage("unknown argument '" + unknown.front() + "'");
     const Graph graph = loadGraphYaml(graph_path);
     if (goal != kNoVertex && !graph.contains(goal)) {
       return usage("--goal " + std::to_string(goal) + " is not a vertex of " + graph_path);

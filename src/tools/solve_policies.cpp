@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "multi_robot_guidance/atomic_file.h"
+#include "multi_robot_guidance/command_line.h"
 #include "multi_robot_guidance/graph_io.h"
 #include "multi_robot_guidance/guidance_model.h"
 #include "multi_robot_guidance/map_loader.h"
@@ -42,85 +43,49 @@ void usage(std::ostream& out, ModelParams& model, ValueIterationParams& solver) 
       << describeFields(solver.fields());
 }
 
-std::string takeValue(const std::vector<std::string>& args, size_t& i) {
-  const std::string& flag = args[i];
-  if (i + 1 >= args.size()) throw ParameterError(flag + ": missing value");
-  return args[++i];
-}
-
-int parsePositiveInt(const std::string& flag, const std::string& text, int min) {
-  size_t used = 0;
-  int v = 0;
-  try {
-    v = std::stoi(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || text.empty()) throw ParameterError(flag + ": '" + text + "' is not an integer");
-  if (v < min) throw ParameterError(flag + ": must be at least " + std::to_string(min) + ", got " + text);
+// At least `min`; the messages are solve_policies' own.
+int parseIntAtLeast(const std::string& flag, const std::string& text, int min) {
+  const int v = parseInteger(flag, text);
+  if (v < min) throw UsageError(flag + ": must be at least " + std::to_string(min) + ", got " + text);
   return v;
 }
 
 int run(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   // The preset comes first: the model flags then change fields of it.
-  std::string model_name = "exp1";
-  for (size_t i = 0; i < args.size(); ++i) {
-    if (args[i] == "--model" && i + 1 < args.size()) model_name = args[i + 1];
-    if (args[i].rfind("--model=", 0) == 0) model_name = args[i].substr(8);
-  }
+  const std::string model_name = peekOption(args, "--model", "exp1");
   ModelParams model_params = ModelParams::preset(model_name);
   ValueIterationParams solver;
   std::vector<ParamField> fields = model_params.fields();
   for (auto& f : solver.fields()) fields.push_back(f);
-  const std::vector<std::string> rest = applyFlags(fields, args);
 
-  std::string map_file, graph_file, out_dir, goals_text = "all";
+  std::string map_file, graph_file, out_dir, goals_text = "all", model_preset;
   int max_robots = 5;
   PolicySolveOptions options;
-  bool merge = false, quiet = false;
-  for (size_t i = 0; i < rest.size(); ++i) {
-    std::string a = rest[i];
-    // --flag=value spelling.
-    const auto eq = a.find('=');
-    std::string inline_value;
-    bool has_inline = false;
-    if (a.rfind("--", 0) == 0 && eq != std::string::npos) {
-      inline_value = a.substr(eq + 1);
-      a = a.substr(0, eq);
-      has_inline = true;
-    }
-    auto value = [&]() { return has_inline ? inline_value : takeValue(rest, i); };
-    if (a == "--help" || a == "-h") {
-      usage(std::cout, model_params, solver);
-      return 0;
-    } else if (a == "--map") {
-      map_file = value();
-    } else if (a == "--graph") {
-      graph_file = value();
-    } else if (a == "--out") {
-      out_dir = value();
-    } else if (a == "--goals") {
-      goals_text = value();
-    } else if (a == "--max-robots") {
-      max_robots = parsePositiveInt("--max-robots", value(), 1);
-    } else if (a == "--model") {
-      value();  // applied above
-    } else if (a == "--threads") {
-      options.threads = parsePositiveInt("--threads", value(), 0);
-    } else if (a == "--shard") {
-      options.shard = parseShard(value(), "--shard");
-    } else if (a == "--merge-shards") {
-      merge = true;
-    } else if (a == "--no-reuse") {
-      options.reuse = false;
-    } else if (a == "--quiet") {
-      quiet = true;
-    } else {
-      throw ParameterError("unknown argument '" + rest[i] + "' (see --help)");
-    }
+  bool help = false, merge = false, quiet = false, no_reuse = false;
+  CommandLine command_line;
+  command_line.params(fields)
+      .flag("--help", &help)
+      .flag("-h", &help)
+      .option("--map", &map_file)
+      .option("--graph", &graph_file)
+      .option("--out", &out_dir)
+      .option("--goals", &goals_text)
+      .option("--max-robots", [&](const std::string& text) { max_robots = parseIntAtLeast("--max-robots", text, 1); })
+      .option("--model", &model_preset)  // applied above
+      .option("--threads", [&](const std::string& text) { options.threads = parseIntAtLeast("--threads", text, 0); })
+      .option("--shard", [&](const std::string& text) { options.shard = parseShard(text, "--shard"); })
+      .flag("--merge-shards", &merge)
+      .flag("--no-reuse", &no_reuse)
+      .flag("--quiet", &quiet);
+  command_line.parse(args);
+  if (help) {
+    usage(std::cout, model_params, solver);
+    return 0;
   }
-  if (out_dir.empty()) throw ParameterError("--out DIR is required (see --help)");
+  if (no_reuse) options.reuse = false;
+  // solve_policies' own wording (naming the value) of the required options.
+  if (out_dir.empty()) throw UsageError("--out DIR is required (see --help)");
 
   if (merge) {
     const PolicyIndex index = mergePolicyIndexPartsInDir(out_dir, /*write_index=*/true);
@@ -128,8 +93,8 @@ int run(int argc, char** argv) {
               << (fs::path(out_dir) / kPolicyIndexFileName).string() << "\n";
     return 0;
   }
-  if (map_file.empty()) throw ParameterError("--map MAP.yaml is required (see --help)");
-  if (graph_file.empty()) throw ParameterError("--graph GRAPH.yaml is required (see --help)");
+  if (map_file.empty()) throw UsageError("--map MAP.yaml is required (see --help)");
+  if (graph_file.empty()) throw UsageError("--graph GRAPH.yaml is required (see --help)");
 
   const OccupancyGrid grid = loadMap(map_file);
   const Graph graph = loadGraphYaml(graph_file);

@@ -1,0 +1,147 @@
+// CommandLine: the one reader of the tools' command lines (parameter flags, options, switches,
+// positionals, required options, errors naming what is wrong).
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "multi_robot_guidance/command_line.h"
+#include "multi_robot_guidance/parameters.h"
+
+namespace mrg {
+namespace {
+
+using Args = std::vector<std::string>;
+
+// The message of the UsageError that `parse` throws, or "" when it throws none.
+template <typename F>
+std::string usageMessage(F parse) {
+  try {
+    parse();
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(CommandLine, ReadsBothOptionSpellingsAndSwitches) {
+  std::string map, out;
+  bool quiet = false, plot = true;
+  CommandLine command_line;
+  command_line.option("--map", &map).option("--out", &out).flag("--quiet", &quiet).flag("--no-plot", &plot, false);
+  command_line.parse({"--map", "a.yaml", "--quiet", "--out=b=c.yaml", "--no-plot"});
+  EXPECT_EQ(map, "a.yaml");
+  EXPECT_EQ(out, "b=c.yaml");  // only the first '=' splits
+  EXPECT_TRUE(quiet);
+  EXPECT_FALSE(plot);
+  EXPECT_TRUE(command_line.given("--map"));
+  EXPECT_TRUE(command_line.given("--quiet"));
+}
+
+TEST(CommandLine, LastValueWinsAndReadersRunInOrder) {
+  std::string map;
+  std::vector<std::string> seen;
+  CommandLine command_line;
+  command_line.option("--map", &map).option("--goal", [&](const std::string& v) { seen.push_back(v); });
+  command_line.parse({"--goal", "3", "--map", "x", "--map=y", "--goal=7"});
+  EXPECT_EQ(map, "y");
+  EXPECT_EQ(seen, (Args{"3", "7"}));
+}
+
+TEST(CommandLine, OptionValueMayLookLikeAnOption) {
+  // As before in every tool: the word after "--title" is its value, whatever it is.
+  std::string title;
+  CommandLine command_line;
+  command_line.option("--title", &title);
+  command_line.parse({"--title", "--weird"});
+  EXPECT_EQ(title, "--weird");
+}
+
+TEST(CommandLine, MissingValueNamesTheOption) {
+  std::string map;
+  CommandLine command_line;
+  command_line.option("--map", &map);
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--map"}); }), "--map: missing value");
+}
+
+TEST(CommandLine, LeftoverArgumentsAreNamed) {
+  std::string map;
+  bool quiet = false;
+  CommandLine command_line;
+  command_line.option("--map", &map).flag("--quiet", &quiet);
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--map", "m", "--bogus", "1"}); }),
+            "unknown option '--bogus' (see --help)");
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--bogus=1"}); }), "unknown option '--bogus' (see --help)");
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"-x"}); }), "unknown option '-x' (see --help)");
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"stray.yaml"}); }),
+            "unexpected argument 'stray.yaml' (see --help)");
+  // A switch takes no value.
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--quiet=yes"}); }), "unknown option '--quiet' (see --help)");
+}
+
+TEST(CommandLine, PositionalsAreCollectedInOrder) {
+  std::vector<std::string> paths;
+  CommandLine command_line;
+  command_line.positionals(&paths);
+  command_line.parse({"in.yaml", "out.yaml"});
+  EXPECT_EQ(paths, (Args{"in.yaml", "out.yaml"}));
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"in.yaml", "--bogus"}); }),
+            "unknown option '--bogus' (see --help)");
+}
+
+TEST(CommandLine, RequiredOptionsNeedANonEmptyValue) {
+  std::string map, out;
+  CommandLine command_line;
+  command_line.option("--map", &map).option("--out", &out);
+  command_line.parse({"--map", "m.yaml"});
+  EXPECT_NO_THROW(command_line.require("--map"));
+  EXPECT_EQ(usageMessage([&] { command_line.require("--out"); }), "--out is required (see --help)");
+  EXPECT_EQ(usageMessage([&] { command_line.require("--out", "with --expected-only"); }),
+            "--out is required with --expected-only (see --help)");
+  command_line.parse({"--out="});
+  EXPECT_FALSE(command_line.given("--map"));  // each parse starts afresh
+  EXPECT_EQ(usageMessage([&] { command_line.require("--out"); }), "--out is required (see --help)");
+}
+
+TEST(CommandLine, ParameterFlagsAnywhereAndBadValuesAreParameterErrors) {
+  double radius = 1.0;
+  int count = 2;
+  bool nudge = true;
+  const std::vector<ParamField> fields = {
+      ParamField::realField("robot_radius", "m", "radius", &radius, 0.0, 10.0),
+      ParamField::integerField("vertex_count", "count", &count, 1, 100),
+      ParamField::flagField("nudge", "nudge", &nudge)};
+  std::string map;
+  CommandLine command_line;
+  command_line.params(fields).option("--map", &map);
+  command_line.parse({"--robot-radius=0.5", "--map", "m", "--vertex-count", "7", "--no-nudge"});
+  EXPECT_DOUBLE_EQ(radius, 0.5);
+  EXPECT_EQ(count, 7);
+  EXPECT_FALSE(nudge);
+  EXPECT_EQ(map, "m");
+  EXPECT_THROW(command_line.parse({"--robot-radius", "11"}), ParameterError);
+  EXPECT_THROW(command_line.parse({"--vertex-count", "x"}), ParameterError);
+  EXPECT_THROW(command_line.parse({"--vertex-count"}), ParameterError);
+}
+
+TEST(CommandLine, HelpAndPeekedOptions) {
+  EXPECT_TRUE(wantsHelp({"--map", "m", "-h"}));
+  EXPECT_TRUE(wantsHelp({"--help"}));
+  EXPECT_FALSE(wantsHelp({"--helpful"}));
+  EXPECT_EQ(peekOption({"--a", "1"}, "--model", "exp1"), "exp1");
+  EXPECT_EQ(peekOption({"--model", "exp2", "--a", "1"}, "--model", "exp1"), "exp2");
+  EXPECT_EQ(peekOption({"--model=exp2", "--model", "exp3"}, "--model", "exp1"), "exp3");
+  EXPECT_EQ(usageMessage([] { peekOption({"--a", "--model"}, "--model", "exp1"); }), "--model: missing value");
+}
+
+TEST(CommandLine, IntegersMustBeWhole) {
+  EXPECT_EQ(parseInteger("--goal", "12"), 12);
+  EXPECT_EQ(parseInteger("--goal", "-3"), -3);
+  EXPECT_EQ(usageMessage([] { parseInteger("--goal", "12x"); }), "--goal: '12x' is not an integer");
+  EXPECT_EQ(usageMessage([] { parseInteger("--goal", ""); }), "--goal: '' is not an integer");
+  EXPECT_EQ(usageMessage([] { parseInteger("--goal", "99999999999"); }),
+            "--goal: '99999999999' is not an integer");
+}
+
+}  // namespace
+}  // namespace mrg
