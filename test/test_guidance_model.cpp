@@ -7,19 +7,12 @@
 
 #include "multi_robot_guidance/guidance_model.h"
 
+#include "guidance_test_graphs.h"
+
 using namespace mrg;
+using namespace mrg_test;
 
 namespace {
-
-// All-free grid of 10 m x 10 m at 0.1 m: every node sees every other.
-OccupancyGrid freeGrid() {
-  OccupancyGrid grid;
-  grid.width = 100;
-  grid.height = 100;
-  grid.resolution = 0.1;
-  grid.data.assign(100 * 100, kCellFree);
-  return grid;
-}
 
 // A "T": 0 (1,5) - 1 (5,5) - 2 (9,5), and 1 - 3 (5,9). From 1: node 0 lies at angle pi,
 // node 2 at 0 and node 3 at pi/2.
@@ -37,16 +30,6 @@ Graph teeGraph() {
 
 GuidanceModel teeModel(ModelParams params = {}, int max_robots = 2) {
   return GuidanceModel(teeGraph(), freeGrid(), params, max_robots);
-}
-
-State makeState(VertexId node, DirectionBin dir, VertexId vis, int point_to, int robots) {
-  State s;
-  s.cur_node = node;
-  s.cur_dir = dir;
-  s.vis_robot = vis;
-  s.point_to = point_to;
-  s.robots_left = robots;
-  return s;
 }
 
 double probabilityOf(const std::vector<MotionOutcome>& outcomes, VertexId v) {

@@ -7,49 +7,15 @@
 
 #include "multi_robot_guidance/heuristic_policy.h"
 
+#include "guidance_test_graphs.h"
+
 using namespace mrg;
+using namespace mrg_test;
 
 namespace {
 
-OccupancyGrid freeGrid(int cells) {
-  OccupancyGrid grid;
-  grid.width = cells;
-  grid.height = cells;
-  grid.resolution = 0.1;
-  grid.data.assign(static_cast<size_t>(cells * cells), kCellFree);
-  return grid;
-}
-
-// 3 x 3 grid graph, node r * 3 + c at (1 + 2c, 1 + 2r):
-//   6 7 8
-//   3 4 5
-//   0 1 2
-Graph gridGraph() {
-  Graph g;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) g.addVertex(1 + 2 * c, 1 + 2 * r);
-  }
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) {
-      if (c < 2) g.addEdge(r * 3 + c, r * 3 + c + 1);
-      if (r < 2) g.addEdge(r * 3 + c, (r + 1) * 3 + c);
-    }
-  }
-  return g;
-}
-
 GuidanceModel gridModel(ModelParams params = {}, int max_robots = 2) {
   return GuidanceModel(gridGraph(), freeGrid(60), params, max_robots);
-}
-
-State makeState(VertexId node, DirectionBin dir, VertexId vis, int point_to, int robots) {
-  State s;
-  s.cur_node = node;
-  s.cur_dir = dir;
-  s.vis_robot = vis;
-  s.point_to = point_to;
-  s.robots_left = robots;
-  return s;
 }
 
 }  // namespace

@@ -8,18 +8,12 @@
 
 #include "multi_robot_guidance/value_iteration.h"
 
+#include "guidance_test_graphs.h"
+
 using namespace mrg;
+using namespace mrg_test;
 
 namespace {
-
-OccupancyGrid freeGrid(int cells = 100) {
-  OccupancyGrid grid;
-  grid.width = cells;
-  grid.height = cells;
-  grid.resolution = 0.1;
-  grid.data.assign(static_cast<size_t>(cells * cells), kCellFree);
-  return grid;
-}
 
 // 0 (1,5) - 1 (3,5) - 2 (5,5): edges of L = 2 m along +x.
 Graph corridor() {
@@ -48,28 +42,9 @@ struct Variant {
 const std::vector<Variant> kVariants{{true, true, true}, {true, true, false}, {true, false, true},
                                      {false, true, true}, {false, false, true}};
 
-State makeState(VertexId node, DirectionBin dir, VertexId vis, int point_to, int robots) {
-  State s;
-  s.cur_node = node;
-  s.cur_dir = dir;
-  s.vis_robot = vis;
-  s.point_to = point_to;
-  s.robots_left = robots;
-  return s;
-}
-
 // A 3 x 3 grid graph (2 m spacing) with a wall hiding some nodes from others.
 GuidanceModel gridModel(int max_robots) {
-  Graph g;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) g.addVertex(1 + 2 * c, 1 + 2 * r);
-  }
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) {
-      if (c < 2) g.addEdge(r * 3 + c, r * 3 + c + 1);
-      if (r < 2) g.addEdge(r * 3 + c, (r + 1) * 3 + c);
-    }
-  }
+  const Graph g = gridGraph();
   OccupancyGrid grid = freeGrid(60);
   // A wall between columns 0 and 1 from y = 0 to y = 2.6 (hides 0, 3 from 1, 2, 4, 5 partly).
   for (int y = 0; y < 26; ++y) grid.data[static_cast<size_t>(grid.index(20, y))] = kCellOccupied;
