@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -305,6 +306,47 @@ std::vector<std::string> writeStageImages(const OccupancyGrid& grid, const Graph
     paths.push_back(path);
   }
   return paths;
+}
+
+cv::Mat renderPreprocessing(const OccupancyGrid& original, const PreprocessParams& params,
+                            const StageImageOptions& options) {
+  // The steps in preprocessMap's order; step k runs with the parameters of steps 1..k only.
+  struct Step {
+    const char* what;
+    cv::Vec3b colour;
+    std::function<void(PreprocessParams&)> enable;
+  };
+  const std::vector<Step> steps = {
+      {"unknown made free", kColourUnknownMadeFree,
+       [&](PreprocessParams& p) { p.unknown_is_free = params.unknown_is_free; }},
+      {"gap cells closed", kColourGapClosed,
+       [&](PreprocessParams& p) { p.close_gap_width = params.close_gap_width; }},
+      {"speck cells removed", kColourSpeckRemoved,
+       [&](PreprocessParams& p) { p.min_obstacle_area = params.min_obstacle_area; }},
+      {"island cells filled", kColourIslandFilled,
+       [&](PreprocessParams& p) { p.min_free_area = params.min_free_area; }},
+  };
+  MapCanvas canvas = renderMap(original, stageImageScale(original, options));
+  PreprocessParams cumulative;
+  OccupancyGrid before = original;
+  std::string caption = "preprocessing:";
+  for (const Step& step : steps) {
+    step.enable(cumulative);
+    const OccupancyGrid after = preprocessMap(original, cumulative);
+    size_t changed = 0;
+    for (int y = 0; y < original.height; ++y) {
+      for (int x = 0; x < original.width; ++x) {
+        if (before.at(x, y) != after.at(x, y)) {
+          canvas.fillCell(Cell{x, y}, step.colour);
+          ++changed;
+        }
+      }
+    }
+    caption += " " + std::to_string(changed) + " " + step.what + (&step == &steps.back() ? "" : ",");
+    before = after;
+  }
+  if (options.captions) drawCaption(canvas, caption);
+  return canvas.image;
 }
 
 }  // namespace mrg

@@ -261,3 +261,42 @@ TEST(StageImages, RejectsAnEmptyGrid) {
   OccupancyGrid g;
   EXPECT_THROW(renderMap(g, 1), std::invalid_argument);
 }
+
+TEST(StageImages, PreprocessingPictureColoursWhatEachStepChanged) {
+  // A 30 x 12 room at 0.1 m: walls around, a one-cell obstacle speck at (10, 6), a 2-cell gap in
+  // an inner wall at x = 20 (rows 1..10 wall but rows 5 and 6 free), and a free 3 x 3 island
+  // inside the thick right wall around (27, 6) (0.3 m wide: gap closing may trim its corners but
+  // leaves its centre, which the island step then fills).
+  OccupancyGrid g;
+  g.width = 30;
+  g.height = 12;
+  g.resolution = 0.1;
+  g.data.assign(static_cast<size_t>(g.width * g.height), kCellFree);
+  auto set = [&](int x, int y, int8_t v) { g.data[static_cast<size_t>(g.index(x, y))] = v; };
+  for (int x = 0; x < g.width; ++x) { set(x, 0, kCellOccupied); set(x, g.height - 1, kCellOccupied); }
+  for (int y = 0; y < g.height; ++y) {
+    set(0, y, kCellOccupied);
+    for (int x = 25; x < 30; ++x) set(x, y, kCellOccupied);
+    if (y != 5 && y != 6) set(20, y, kCellOccupied);
+  }
+  set(10, 6, kCellOccupied);
+  for (int x = 26; x <= 28; ++x) for (int y = 5; y <= 7; ++y) set(x, y, kCellFree);
+  PreprocessParams params;
+  params.min_obstacle_area = 0.015;  // m^2: the 0.01 m^2 speck goes, walls stay
+  params.min_free_area = 0.1;        // the 0.09 m^2 island is filled, the room stays
+  params.close_gap_width = 0.25;     // the 0.2 m gap closes
+  StageImageOptions options;
+  options.scale = 10;
+  options.captions = false;
+  const cv::Mat image = renderPreprocessing(g, params, options);
+  auto at = [&](int x, int y) { return pixel(image, x * 10 + 5, (g.height - 1 - y) * 10 + 5); };
+  EXPECT_EQ(at(10, 6), kColourSpeckRemoved);
+  EXPECT_EQ(at(20, 5), kColourGapClosed);
+  EXPECT_EQ(at(20, 6), kColourGapClosed);
+  EXPECT_EQ(at(27, 6), kColourIslandFilled);
+  EXPECT_EQ(at(5, 5), kColourFree);       // untouched free space keeps the map's colour
+  EXPECT_EQ(at(20, 2), kColourOccupied);  // the wall itself is unchanged
+  // With nothing enabled the picture is the plain map.
+  const cv::Mat plain = renderPreprocessing(g, PreprocessParams{}, options);
+  EXPECT_EQ(pixel(plain, 10 * 10 + 5, (g.height - 1 - 6) * 10 + 5), kColourOccupied);
+}

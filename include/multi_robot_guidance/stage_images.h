@@ -13,6 +13,7 @@
 #include <opencv2/core.hpp>
 
 #include "multi_robot_guidance/graph.h"
+#include "multi_robot_guidance/map_preprocessing.h"
 #include "multi_robot_guidance/occupancy_grid.h"
 #include "multi_robot_guidance/topological_map.h"
 
@@ -28,6 +29,11 @@ const cv::Vec3b kColourCriticalLine(0, 0, 160);     // dark red
 const cv::Vec3b kColourVertex(0, 0, 230);           // red
 const cv::Vec3b kColourEdge(0, 120, 0);             // dark green
 const cv::Vec3b kColourLabel(0, 0, 0);              // black with a white outline
+// What each preprocessing step changed (00_preprocessing.png).
+const cv::Vec3b kColourUnknownMadeFree(230, 170, 60);  // light blue
+const cv::Vec3b kColourGapClosed(0, 140, 255);         // orange
+const cv::Vec3b kColourSpeckRemoved(60, 200, 60);      // green
+const cv::Vec3b kColourIslandFilled(200, 60, 200);     // purple
 
 struct StageImageOptions {
   // Pixels per cell; 0 picks the smallest scale that makes the longer side at least
@@ -87,5 +93,12 @@ std::vector<std::string> stageImageNames();
 std::vector<std::string> writeStageImages(const OccupancyGrid& grid, const GraphBuildResult& result,
                                           const std::string& dir,
                                           const StageImageOptions& options = {});
+
+// The preprocessing picture (00_preprocessing.png): the map as loaded, with the cells each step
+// of preprocessMap changed in that step's colour: unknown made free, wall gaps closed, obstacle
+// specks removed, free islands filled. The steps run cumulatively in preprocessMap's order, so
+// each colour shows exactly what its step did to the map the previous steps left.
+cv::Mat renderPreprocessing(const OccupancyGrid& original, const PreprocessParams& params,
+                            const StageImageOptions& options = {});
 
 }  // namespace mrg

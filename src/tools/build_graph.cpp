@@ -157,6 +157,7 @@ int main(int argc, char** argv) {
     std::cout << stamp(watch) << "map " << options.map_path << ": " << grid.width << " x "
               << grid.height << " cells at " << grid.resolution << " m, " << grid.countFree()
               << " free\n";
+    const mrg::OccupancyGrid loaded = grid;
     if (preprocess_params.enabled()) {
       mrg::PreprocessReport report;
       grid = mrg::preprocessMap(grid, preprocess_params, &report);
@@ -187,7 +188,12 @@ int main(int argc, char** argv) {
     if (!options.images_dir.empty()) {
       mrg::StageImageOptions image_options;
       image_options.scale = options.image_scale;
-      const auto paths = mrg::writeStageImages(grid, result, options.images_dir, image_options);
+      auto paths = mrg::writeStageImages(grid, result, options.images_dir, image_options);
+      if (preprocess_params.enabled()) {
+        const std::string path = options.images_dir + "/00_preprocessing.png";
+        mrg::writePng(path, mrg::renderPreprocessing(loaded, preprocess_params, image_options));
+        paths.insert(paths.begin(), path);
+      }
       std::cout << stamp(watch) << "stage images: " << paths.size() << " PNGs ("
                 << mrg::stageImageScale(grid, image_options) << " px per cell) -> "
                 << options.images_dir << "\n";
