@@ -1,7 +1,7 @@
 // graph_builder: builds the topological graph of a map (from ~map_file, or from every map on the
 // `map` topic), publishes it and the build stages as latched rviz markers, writes the graph YAML
 // and optionally the stage pictures. Only translates: ROS parameters and messages in, core calls
-// (preprocessMap, buildTopologicalGraph, saveGraphYaml, writeStageImages), markers and files out.
+// (buildGraphFromMap, saveGraphYaml, writePipelineImages), markers and files out.
 #include <cstdlib>
 #include <exception>
 #include <string>
@@ -15,10 +15,8 @@
 #include "lib/map_conversions.h"
 #include "lib/ros_params.h"
 #include "multi_robot_guidance/graph_io.h"
+#include "multi_robot_guidance/graph_pipeline.h"
 #include "multi_robot_guidance/map_loader.h"
-#include "multi_robot_guidance/map_preprocessing.h"
-#include "multi_robot_guidance/stage_images.h"
-#include "multi_robot_guidance/topological_map.h"
 
 namespace {
 
@@ -70,11 +68,7 @@ class GraphBuilderNode {
   }
 
  private:
-  std::vector<mrg::ParamField> parameterFields() {
-    std::vector<mrg::ParamField> fields = builder_params_.fields();
-    for (const auto& f : preprocess_params_.fields()) fields.push_back(f);
-    return fields;
-  }
+  std::vector<mrg::ParamField> parameterFields() { return pipeline_params_.fields(); }
 
   void mapCallback(const nav_msgs::OccupancyGrid::ConstPtr& msg) {
     mrg::OccupancyGrid grid;
@@ -94,24 +88,20 @@ class GraphBuilderNode {
     const ros::WallTime started = ros::WallTime::now();
     ROS_INFO("graph_builder: building the graph of the %s: %d x %d cells at %g m", source.c_str(),
              grid.width, grid.height, grid.resolution);
-    mrg::GraphBuildResult result;
-    std::vector<std::string> progress_lines;
+    mrg::GraphPipelineResult pipeline;
+    std::vector<std::string> builder_lines;
     try {
-      if (preprocess_params_.enabled()) {
-        mrg::PreprocessReport report;
-        grid = mrg::preprocessMap(grid, preprocess_params_, &report);
-        for (const std::string& line : report.log) ROS_INFO("preprocess: %s", line.c_str());
-      }
-      result = mrg::buildTopologicalGraph(grid, builder_params_, [&](const std::string& line) {
+      pipeline = mrg::buildGraphFromMap(grid, pipeline_params_, [&](const std::string& line) {
         ROS_INFO("graph_builder: %s", line.c_str());
-        progress_lines.push_back(line);
+        if (line.rfind("preprocess: ", 0) != 0) builder_lines.push_back(line);
       });
     } catch (const std::exception& e) {
       ROS_ERROR("graph_builder: no graph for the %s: %s", source.c_str(), e.what());
       return false;
     }
+    const mrg::GraphBuildResult& result = pipeline.build;
     // The stage log (counts and what was dropped), unless the progress lines said it all.
-    if (result.log != progress_lines) {
+    if (result.log != builder_lines) {
       for (const std::string& line : result.log) ROS_INFO("graph_builder: %s", line.c_str());
     }
     ROS_INFO("graph_builder: graph of the %s: %zu vertices, %zu edges (%.2f s)", source.c_str(),
@@ -128,13 +118,13 @@ class GraphBuilderNode {
     }
     if (!images_dir_.empty()) {
       try {
-        const auto paths = mrg::writeStageImages(grid, result, images_dir_);
+        const auto paths = mrg::writePipelineImages(pipeline, pipeline_params_, images_dir_);
         ROS_INFO("graph_builder: wrote %zu stage pictures to %s", paths.size(), images_dir_.c_str());
       } catch (const std::exception& e) {
         ROS_ERROR("graph_builder: stage pictures: %s", e.what());
       }
     }
-    markers_pub_.publish(mrg_ros::buildResultMarkers(grid, result, ros::Time::now(), marker_options_));
+    markers_pub_.publish(mrg_ros::buildResultMarkers(pipeline.grid, result, ros::Time::now(), marker_options_));
     return true;
   }
 
@@ -167,8 +157,7 @@ class GraphBuilderNode {
 
   ros::NodeHandle nh_;
   ros::NodeHandle private_nh_;
-  mrg::GraphBuilderParams builder_params_;
-  mrg::PreprocessParams preprocess_params_;
+  mrg::GraphPipelineParams pipeline_params_;
   mrg_ros::GraphMarkerOptions marker_options_;
   std::string map_file_, graph_file_, images_dir_;
   ros::Publisher markers_pub_;

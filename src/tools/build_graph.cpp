@@ -17,6 +17,7 @@
 #include "multi_robot_guidance/atomic_file.h"
 #include "multi_robot_guidance/command_line.h"
 #include "multi_robot_guidance/graph_io.h"
+#include "multi_robot_guidance/graph_pipeline.h"
 #include "multi_robot_guidance/map_loader.h"
 #include "multi_robot_guidance/map_preprocessing.h"
 #include "multi_robot_guidance/parameters.h"
@@ -129,16 +130,14 @@ std::string stamp(const Stopwatch& watch) {
 
 int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
-  mrg::GraphBuilderParams builder_params;
-  mrg::PreprocessParams preprocess_params;
+  mrg::GraphPipelineParams params;
   if (mrg::wantsHelp(args)) {
-    printUsage(std::cout, builder_params, preprocess_params);
+    printUsage(std::cout, params.builder, params.preprocess);
     return 0;
   }
 
   ToolOptions options;
-  std::vector<mrg::ParamField> fields = builder_params.fields();
-  for (const auto& f : preprocess_params.fields()) fields.push_back(f);
+  const std::vector<mrg::ParamField> fields = params.fields();
   try {
     options = parseToolOptions(fields, args);
   } catch (const std::exception& e) {
@@ -153,31 +152,23 @@ int main(int argc, char** argv) {
   const Stopwatch watch;
   try {
     checkOutputs(options);
-    mrg::OccupancyGrid grid = mrg::loadMap(options.map_path);
-    std::cout << stamp(watch) << "map " << options.map_path << ": " << grid.width << " x "
-              << grid.height << " cells at " << grid.resolution << " m, " << grid.countFree()
+    const mrg::OccupancyGrid map = mrg::loadMap(options.map_path);
+    std::cout << stamp(watch) << "map " << options.map_path << ": " << map.width << " x "
+              << map.height << " cells at " << map.resolution << " m, " << map.countFree()
               << " free\n";
-    const mrg::OccupancyGrid loaded = grid;
-    if (preprocess_params.enabled()) {
-      mrg::PreprocessReport report;
-      grid = mrg::preprocessMap(grid, preprocess_params, &report);
-      for (const std::string& line : report.log) std::cout << stamp(watch) << "preprocess: " << line << "\n";
-      std::cout << stamp(watch) << "preprocess: " << report.obstacle_specks_removed
-                << " obstacle specks removed, " << report.free_islands_removed
-                << " free islands removed, " << report.gap_cells_closed << " gap cells closed\n";
-    }
     std::cout << stamp(watch) << "parameters:";
-    for (const auto& f : builder_params.fields()) std::cout << " " << f.name << "=" << f.valueString();
+    for (const auto& f : params.builder.fields()) std::cout << " " << f.name << "=" << f.valueString();
     std::cout << "\n";
-    std::vector<std::string> progress_lines;
-    const mrg::GraphBuildResult result = mrg::buildTopologicalGraph(
-        grid, builder_params, [&](const std::string& line) {
+    std::vector<std::string> builder_lines;
+    const mrg::GraphPipelineResult pipeline =
+        mrg::buildGraphFromMap(map, params, [&](const std::string& line) {
           std::cout << stamp(watch) << line << "\n" << std::flush;
-          progress_lines.push_back(line);
+          if (line.rfind("preprocess: ", 0) != 0) builder_lines.push_back(line);
         });
+    const mrg::GraphBuildResult& result = pipeline.build;
     // The stage log (counts after each stage and what was dropped), unless the progress lines
     // already said it all.
-    if (result.log != progress_lines) {
+    if (result.log != builder_lines) {
       std::cout << "stages:\n";
       for (const std::string& line : result.log) std::cout << "  " << line << "\n";
     }
@@ -188,14 +179,9 @@ int main(int argc, char** argv) {
     if (!options.images_dir.empty()) {
       mrg::StageImageOptions image_options;
       image_options.scale = options.image_scale;
-      auto paths = mrg::writeStageImages(grid, result, options.images_dir, image_options);
-      if (preprocess_params.enabled()) {
-        const std::string path = options.images_dir + "/00_preprocessing.png";
-        mrg::writePng(path, mrg::renderPreprocessing(loaded, preprocess_params, image_options));
-        paths.insert(paths.begin(), path);
-      }
+      const auto paths = mrg::writePipelineImages(pipeline, params, options.images_dir, image_options);
       std::cout << stamp(watch) << "stage images: " << paths.size() << " PNGs ("
-                << mrg::stageImageScale(grid, image_options) << " px per cell) -> "
+                << mrg::stageImageScale(pipeline.grid, image_options) << " px per cell) -> "
                 << options.images_dir << "\n";
     }
   } catch (const std::exception& e) {
