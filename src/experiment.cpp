@@ -1,7 +1,6 @@
 #include "multi_robot_guidance/experiment.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,9 +12,9 @@
 #include <mutex>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "multi_robot_guidance/heuristic_policy.h"
+#include "multi_robot_guidance/parallel.h"
 
 namespace mrg {
 
@@ -297,88 +296,62 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
   for (size_t i = 0; i < instances.size(); ++i) by_goal[instances[i].goal_node].push_back(i);
   std::vector<std::pair<VertexId, std::vector<size_t>>> goals(by_goal.begin(), by_goal.end());
 
-  std::mutex mutex;  // guards the progress counters, the callback and the first error
+  std::mutex mutex;  // guards the progress counters and the callback
   size_t done = 0;
-  std::exception_ptr error;
-  std::atomic<size_t> next_goal{0};
-  std::atomic<bool> stop{false};
   double vi_seconds = 0.0;
 
-  auto work = [&]() {
-    while (!stop) {
-      const size_t g = next_goal++;
-      if (g >= goals.size()) return;
-      try {
-        const VertexId goal = goals[g].first;
-        std::unique_ptr<ValueIterationPolicy> vi;
-        if (options.run_vi) {
-          auto solution = std::make_shared<ValueIterationSolution>(solveValueIteration(model, goal, options.vi));
-          {
-            std::lock_guard<std::mutex> lock(mutex);
-            vi_seconds += solution->stats.seconds;
-            ++result.goals_solved;
-          }
-          vi = std::make_unique<ValueIterationPolicy>(model, solution);
-        }
-        std::unique_ptr<HeuristicPolicy> heuristic;
-        if (options.run_heuristic) heuristic = std::make_unique<HeuristicPolicy>(model, goal);
-        const std::vector<double> to_goal = shortestPathDistances(graph, goal);
-        for (size_t index : goals[g].second) {
-          if (stop) return;
-          const ProblemInstance& inst = instances[index];
-          InstanceRuns runs;
-          runs.instance = inst;
-          runs.path_distance = to_goal[static_cast<size_t>(inst.start_node)];
-          if (!(runs.path_distance > 0.0) || std::isinf(runs.path_distance)) {
-            throw std::invalid_argument("runExperiment1: instance " + std::to_string(inst.id) +
-                                        ": the goal cannot be reached from the start");
-          }
-          for (int k = options.min_robots; k <= options.max_robots; ++k) {
-            const State start = model.startState(inst.start_node, inst.start_dir, k);
-            if (vi) {
-              std::mt19937_64 rng(episodeSeed(options.seed, inst.id, k, vi->name()));
-              runs.vi.push_back(simulateEpisode(model, *vi, start, rng, options.episode));
-              runs.vi_expected.push_back(vi->expectedDistance(start));
-            }
-            if (heuristic) {
-              std::mt19937_64 rng(episodeSeed(options.seed, inst.id, k, heuristic->name()));
-              runs.heuristic.push_back(simulateEpisode(model, *heuristic, start, rng, options.episode));
-            }
-          }
-          result.runs[index] = std::move(runs);
-          std::lock_guard<std::mutex> lock(mutex);
-          ++done;
-          if (progress) {
-            Experiment1Progress p;
-            p.done = done;
-            p.total = instances.size();
-            p.goals_solved = result.goals_solved;
-            p.elapsed_seconds =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-            p.remaining_seconds = p.elapsed_seconds / static_cast<double>(done) *
-                                  static_cast<double>(p.total - done);
-            progress(p);
-          }
-        }
-      } catch (...) {
+  parallelFor(goals.size(), options.threads, [&](size_t g) {
+    const VertexId goal = goals[g].first;
+    std::unique_ptr<ValueIterationPolicy> vi;
+    if (options.run_vi) {
+      auto solution = std::make_shared<ValueIterationSolution>(solveValueIteration(model, goal, options.vi));
+      {
         std::lock_guard<std::mutex> lock(mutex);
-        if (!error) error = std::current_exception();
-        stop = true;
-        return;
+        vi_seconds += solution->stats.seconds;
+        ++result.goals_solved;
+      }
+      vi = std::make_unique<ValueIterationPolicy>(model, solution);
+    }
+    std::unique_ptr<HeuristicPolicy> heuristic;
+    if (options.run_heuristic) heuristic = std::make_unique<HeuristicPolicy>(model, goal);
+    const std::vector<double> to_goal = shortestPathDistances(graph, goal);
+    for (size_t index : goals[g].second) {
+      const ProblemInstance& inst = instances[index];
+      InstanceRuns runs;
+      runs.instance = inst;
+      runs.path_distance = to_goal[static_cast<size_t>(inst.start_node)];
+      if (!(runs.path_distance > 0.0) || std::isinf(runs.path_distance)) {
+        throw std::invalid_argument("runExperiment1: instance " + std::to_string(inst.id) +
+                                    ": the goal cannot be reached from the start");
+      }
+      for (int k = options.min_robots; k <= options.max_robots; ++k) {
+        const State start = model.startState(inst.start_node, inst.start_dir, k);
+        if (vi) {
+          std::mt19937_64 rng(episodeSeed(options.seed, inst.id, k, vi->name()));
+          runs.vi.push_back(simulateEpisode(model, *vi, start, rng, options.episode));
+          runs.vi_expected.push_back(vi->expectedDistance(start));
+        }
+        if (heuristic) {
+          std::mt19937_64 rng(episodeSeed(options.seed, inst.id, k, heuristic->name()));
+          runs.heuristic.push_back(simulateEpisode(model, *heuristic, start, rng, options.episode));
+        }
+      }
+      result.runs[index] = std::move(runs);
+      std::lock_guard<std::mutex> lock(mutex);
+      ++done;
+      if (progress) {
+        Experiment1Progress p;
+        p.done = done;
+        p.total = instances.size();
+        p.goals_solved = result.goals_solved;
+        p.elapsed_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+        p.remaining_seconds = p.elapsed_seconds / static_cast<double>(done) *
+                              static_cast<double>(p.total - done);
+        progress(p);
       }
     }
-  };
-
-  int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::max(1, std::min<int>(threads, static_cast<int>(goals.size())));
-  if (threads == 1) {
-    work();
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t) pool.emplace_back(work);
-    for (auto& t : pool) t.join();
-  }
-  if (error) std::rethrow_exception(error);
+  });
   result.vi_seconds = vi_seconds;
   result.summary = summarizeExperiment1(result.runs, options.min_robots, options.max_robots, options.run_vi,
                                         options.run_heuristic);

@@ -3,7 +3,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <atomic>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -15,10 +14,10 @@
 #include <regex>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "multi_robot_guidance/atomic_file.h"
 #include "multi_robot_guidance/parameters.h"
+#include "multi_robot_guidance/parallel.h"
 
 namespace mrg {
 namespace fs = std::filesystem;
@@ -538,46 +537,18 @@ PolicySolveResult solvePolicies(const GuidanceModel& model, const PolicySolveOpt
   const std::vector<VertexId> mine = shardGoals(goals, options.shard);
   PolicySolveResult result;
   result.index = makePolicyIndex(model, options, goals);
-  int threads = options.threads > 0 ? options.threads
-                                    : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::max(1, std::min<int>(threads, static_cast<int>(std::max<size_t>(mine.size(), 1))));
-  result.threads = threads;
-
   std::vector<PolicyIndexEntry> entries(mine.size());
-  std::atomic<size_t> next{0};
-  std::atomic<bool> failed{false};
-  std::mutex mutex;  // guards done, the counters, first_error and the callback
+  std::mutex mutex;  // guards done, the counters and the callback
   size_t done = 0;
-  std::exception_ptr first_error;
-  auto worker = [&]() {
-    while (!failed.load()) {
-      const size_t i = next.fetch_add(1);
-      if (i >= mine.size()) return;
-      try {
-        GoalSolveReport report =
-            solveOrReusePolicy(model, mine[i], options.out_dir, options.solver, options.reuse,
-                               &entries[i]);
-        std::lock_guard<std::mutex> lock(mutex);
-        report.done = ++done;
-        report.total = mine.size();
-        (report.reused ? result.reused : result.solved) += 1;
-        if (progress) progress(report);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!first_error) first_error = std::current_exception();
-        failed = true;
-        return;
-      }
-    }
-  };
-  if (threads == 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
-  }
-  if (first_error) std::rethrow_exception(first_error);
+  result.threads = parallelFor(mine.size(), options.threads, [&](size_t i) {
+    GoalSolveReport report = solveOrReusePolicy(model, mine[i], options.out_dir, options.solver,
+                                                options.reuse, &entries[i]);
+    std::lock_guard<std::mutex> lock(mutex);
+    report.done = ++done;
+    report.total = mine.size();
+    (report.reused ? result.reused : result.solved) += 1;
+    if (progress) progress(report);
+  });
 
   result.index.entries = entries;  // already in goal order: `mine` is sorted
   if (options.write_index) {

@@ -1,15 +1,13 @@
 #include "multi_robot_guidance/value_iteration.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <map>
-#include <mutex>
 #include <stdexcept>
-#include <thread>
+
+#include "multi_robot_guidance/parallel.h"
 
 namespace mrg {
 
@@ -310,34 +308,9 @@ void solveGoalsInParallel(const GuidanceModel& model, const std::vector<VertexId
       throw std::out_of_range("solveGoalsInParallel: goal " + std::to_string(g) + " is not in the graph");
     }
   }
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::max(1, std::min<int>(threads, static_cast<int>(goals.size())));
-  std::atomic<size_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto worker = [&]() {
-    while (true) {
-      const size_t i = next.fetch_add(1);
-      if (i >= goals.size()) return;
-      try {
-        const ValueIterationSolution solution = solveValueIteration(model, goals[i], params);
-        on_solved(goals[i], solution);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        next = goals.size();  // stop the others early
-        return;
-      }
-    }
-  };
-  if (threads == 1) {
-    worker();
-  } else {
-    std::vector<std::thread> pool;
-    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-    for (auto& t : pool) t.join();
-  }
-  if (error) std::rethrow_exception(error);
+  parallelFor(goals.size(), threads, [&](size_t i) {
+    on_solved(goals[i], solveValueIteration(model, goals[i], params));
+  });
 }
 
 std::vector<std::vector<double>> expectedDistances(const GuidanceModel& model,
