@@ -13,7 +13,7 @@ trap 'rm -f "$tmp"' EXIT
   echo "# Benchmarks"
   echo
   echo "Written by \`make bench\` on $(date -u +%Y-%m-%d): $(nproc) cores, $(awk '/MemTotal/ {printf "%.0f GiB", $2/1048576}' /proc/meminfo) memory, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')."
-  echo "Timings are whole-program medians printed by each benchmark; peak memory is the process's maximum resident set."
+  echo "Each section says what it times (medians of repeated runs inside the program); peak memory is the maximum resident set of the benchmark process."
   echo
 } > "$tmp"
 found=0
