@@ -40,7 +40,7 @@ def main():
 
     def say(text):
         with print_lock:  # callbacks run in threads of their own
-            say(text)
+            print(text, flush=True)
 
     def stamp():
         now = rospy.get_time()
