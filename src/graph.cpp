@@ -174,26 +174,20 @@ std::vector<VertexId> shortestPath(const Graph& g, VertexId u, VertexId v) {
   return path;
 }
 
+bool blocksSight(const OccupancyGrid& grid, int x, int y, bool unknown_blocks) {
+  if (!grid.inBounds(x, y)) return true;
+  const int8_t value = grid.at(x, y);
+  return value != kCellFree && (value != kCellUnknown || unknown_blocks);
+}
+
 bool isVisible(const OccupancyGrid& grid, const Point2& a, const Point2& b,
                const VisibilityOptions& options) {
   if (options.max_range < kInfinity && std::hypot(b.x - a.x, b.y - a.y) >= options.max_range) {
     return false;
   }
-  const Cell c0 = grid.worldToCell(a);
-  const Cell c1 = grid.worldToCell(b);
-  int x = c0.x, y = c0.y;
-  const int dx = std::abs(c1.x - c0.x), dy = -std::abs(c1.y - c0.y);
-  const int sx = c0.x < c1.x ? 1 : -1, sy = c0.y < c1.y ? 1 : -1;
-  int err = dx + dy;
-  while (true) {
-    if (!grid.inBounds(x, y)) return false;
-    const int8_t value = grid.at(x, y);
-    if (value != kCellFree && (value != kCellUnknown || options.unknown_blocks)) return false;
-    if (x == c1.x && y == c1.y) return true;
-    const int e2 = 2 * err;
-    if (e2 >= dy) { err += dy; x += sx; }
-    if (e2 <= dx) { err += dx; y += sy; }
-  }
+  return walkLineCells(grid, a, b, [&](int x, int y) {
+    return !blocksSight(grid, x, y, options.unknown_blocks);
+  });
 }
 
 VisibilityTable::VisibilityTable(const Graph& g, const OccupancyGrid& grid,

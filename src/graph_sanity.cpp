@@ -27,25 +27,13 @@ std::string pointText(const Point2& p) {
   return "(" + fmt("%.2f", p.x) + ", " + fmt("%.2f", p.y) + ")";
 }
 
-bool blocksSight(const OccupancyGrid& grid, int x, int y, bool unknown_blocks) {
-  if (!grid.inBounds(x, y)) return true;
-  const int8_t value = grid.at(x, y);
-  return value != kCellFree && (value != kCellUnknown || unknown_blocks);
-}
-
-// The Bresenham line isVisible walks (graph.cpp), counted instead of stopped at the first
+// The Bresenham line isVisible walks (graph.h), counted instead of stopped at the first
 // blocking cell, so a blocked edge can be described (how much of it runs through walls).
 BlockedEdge describeLine(const OccupancyGrid& grid, const Point2& a, const Point2& b,
                          bool unknown_blocks) {
   BlockedEdge info;
-  const Cell c0 = grid.worldToCell(a);
-  const Cell c1 = grid.worldToCell(b);
-  int x = c0.x, y = c0.y;
-  const int dx = std::abs(c1.x - c0.x), dy = -std::abs(c1.y - c0.y);
-  const int sx = c0.x < c1.x ? 1 : -1, sy = c0.y < c1.y ? 1 : -1;
-  int err = dx + dy;
   bool first = true;
-  while (true) {
+  walkLineCells(grid, a, b, [&](int x, int y) {
     ++info.line_cells;
     if (blocksSight(grid, x, y, unknown_blocks)) {
       ++info.blocked_cells;
@@ -54,11 +42,8 @@ BlockedEdge describeLine(const OccupancyGrid& grid, const Point2& a, const Point
         first = false;
       }
     }
-    if (x == c1.x && y == c1.y) break;
-    const int e2 = 2 * err;
-    if (e2 >= dy) { err += dy; x += sx; }
-    if (e2 <= dx) { err += dx; y += sy; }
-  }
+    return true;
+  });
   return info;
 }
 

@@ -74,6 +74,30 @@ struct VisibilityOptions {
   bool unknown_blocks = true;    // unknown (-1) cells block sight (the authors' choice)
 };
 
+// Calls visit(x, y) for each cell of the Bresenham line from a's cell to b's cell, endpoints
+// included, in order; stops early when visit returns false. Returns true when it reached b's
+// cell. Cells may lie outside the grid (visit decides what that means).
+template <class Visit>
+bool walkLineCells(const OccupancyGrid& grid, const Point2& a, const Point2& b, Visit&& visit) {
+  const Cell c0 = grid.worldToCell(a);
+  const Cell c1 = grid.worldToCell(b);
+  int x = c0.x, y = c0.y;
+  const int dx = c1.x > c0.x ? c1.x - c0.x : c0.x - c1.x;
+  const int dy = -(c1.y > c0.y ? c1.y - c0.y : c0.y - c1.y);
+  const int sx = c0.x < c1.x ? 1 : -1, sy = c0.y < c1.y ? 1 : -1;
+  int err = dx + dy;
+  while (true) {
+    if (!visit(x, y)) return false;
+    if (x == c1.x && y == c1.y) return true;
+    const int e2 = 2 * err;
+    if (e2 >= dy) { err += dy; x += sx; }
+    if (e2 <= dx) { err += dx; y += sy; }
+  }
+}
+
+// Whether cell (x, y) blocks sight: outside the map, occupied, or unknown when unknown_blocks.
+bool blocksSight(const OccupancyGrid& grid, int x, int y, bool unknown_blocks);
+
 // Line of sight on the grid: the Bresenham line between the two points' cells, endpoints
 // included; blocked by any occupied cell (and by unknown cells when unknown_blocks), and by
 // leaving the map.
