@@ -47,6 +47,9 @@ import sys
 import tempfile
 import time
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from mrg_files import write_atomically  # noqa: E402  (beside this script)
+
 PART_PATTERN = re.compile(r"^index\.part-(\d+)-of-(\d+)\.yaml$")
 
 
@@ -137,20 +140,6 @@ def read_bytes(path):
             return handle.read()
     except OSError as err:
         raise RunnerError(f"{path}: cannot read: {err.strerror}")
-
-
-def write_atomically(path, data):
-    folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".tmp", dir=folder)
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def run_shard(task):

@@ -47,9 +47,11 @@ Needs only Python 3 and numpy.
 """
 import os
 import sys
-import tempfile
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from mrg_files import write_atomically  # noqa: E402  (beside this script)
 
 FREE, WALL, UNKNOWN = 254, 0, 205
 STATES = {"free": FREE, "wall": WALL, "unknown": UNKNOWN}
@@ -213,22 +215,6 @@ def parse_and_draw(path):
         else:
             raise DescriptionError(f"{where}: unknown command '{command}'")
     return ensure_canvas(f"{path}:end"), origin
-
-
-def write_atomically(path, data):
-    """Writes bytes to a temporary file beside `path`, then renames it into place."""
-    folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".tmp",
-                               dir=folder)
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def pgm_bytes(pixels_bottom_up):

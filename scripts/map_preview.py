@@ -17,11 +17,13 @@ import argparse
 import os
 import struct
 import sys
-import tempfile
 import zlib
 
 import numpy as np
 import yaml
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from mrg_files import write_atomically  # noqa: E402  (beside this script)
 
 
 def read_pgm(path):
@@ -125,17 +127,7 @@ def main(argv):
         strip = np.full((12, small.shape[1]), 255, dtype=np.uint8)
         strip[5:8, 4:4 + bar] = 0
         small = np.vstack([small, strip])
-    folder = os.path.dirname(os.path.abspath(args.output_png))
-    fd, tmp = tempfile.mkstemp(prefix=".preview.", suffix=".tmp", dir=folder)
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(png_bytes(small))
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, args.output_png)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    write_atomically(args.output_png, png_bytes(small))
     return 0
 
 

@@ -23,6 +23,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from mrg_files import write_with  # noqa: E402  (beside this script)
+
 HEURISTIC_COLOUR = "#d95f02"
 VI_COLOUR = "#1b9e77"
 
@@ -123,14 +126,7 @@ def main(argv=None):
     fig.tight_layout()
     out_dir = os.path.dirname(os.path.abspath(args.out))
     os.makedirs(out_dir, exist_ok=True)
-    # written beside the target and renamed, so a reader never sees half a PNG
-    tmp = os.path.join(out_dir, ".%s.tmp.png" % os.path.basename(args.out))
-    try:
-        fig.savefig(tmp, dpi=110)
-        os.replace(tmp, args.out)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+    write_with(args.out, lambda tmp: fig.savefig(tmp, dpi=110, format="png"))
     print("plot_experiment: wrote %s" % args.out)
     return 0
 

@@ -11,12 +11,14 @@ Writes OUT.png atomically (a temporary file renamed into place). Needs matplotli
 import csv
 import os
 import sys
-import tempfile
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from mrg_files import write_with  # noqa: E402  (beside this script)
 
 RANGE_COLOURS = {"15": "tab:blue", "30": "tab:orange", "inf": "tab:green"}
 MARKERS = ["o", "s", "^", "D", "v", "P", "X"]
@@ -78,17 +80,7 @@ def plot(rows, out_path):
     axes[0].legend(handles=handles, fontsize=8, loc="upper left")
     fig.suptitle("bench_scale: one value-iteration solve per goal; each line runs over robots 1..10")
     fig.tight_layout()
-    folder = os.path.dirname(os.path.abspath(out_path))
-    fd, tmp = tempfile.mkstemp(prefix=".plot.", suffix=".png", dir=folder)
-    os.close(fd)
-    try:
-        fig.savefig(tmp, dpi=80, format="png")
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, out_path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    write_with(out_path, lambda tmp: fig.savefig(tmp, dpi=80, format="png"))
     plt.close(fig)
 
 

@@ -23,6 +23,9 @@ import os
 import re
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from mrg_files import write_atomically  # noqa: E402  (beside this script)
+
 
 def read_summary(folder):
     path = os.path.join(folder, "summary.csv") if os.path.isdir(folder) else folder
@@ -175,12 +178,8 @@ def compare(args):
 
 def emit(text, out):
     if out:
-        directory = os.path.dirname(os.path.abspath(out))
-        os.makedirs(directory, exist_ok=True)
-        tmp = os.path.join(directory, ".%s.tmp" % os.path.basename(out))
-        with open(tmp, "w") as f:
-            f.write(text)
-        os.replace(tmp, out)
+        os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
+        write_atomically(out, text)
     else:
         sys.stdout.write(text)
 
