@@ -18,12 +18,14 @@
 #include <string>
 #include <vector>
 
+#include "bench_util.h"
 #include "multi_robot_guidance/map_loader.h"
 #include "multi_robot_guidance/topological_map.h"
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using mrg_bench::Clock;
+using mrg_bench::median;
 constexpr int kRuns = 5;
 
 double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
@@ -34,11 +36,6 @@ double processCpuSeconds() {
   timespec t{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
 }
 
 // Runs in the child: prints one table row.

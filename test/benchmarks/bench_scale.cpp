@@ -35,6 +35,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_util.h"
 #include "multi_robot_guidance/atomic_file.h"
 #include "multi_robot_guidance/graph_io.h"
 #include "multi_robot_guidance/guidance_model.h"
@@ -43,13 +44,11 @@
 #include "multi_robot_guidance/value_iteration.h"
 
 using namespace mrg;
+using mrg_bench::secondsSince;
+using mrg_bench::threadCpuSeconds;
 namespace fs = std::filesystem;
 
 namespace {
-
-double secondsSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 template <typename T>
 T median(std::vector<T> v) {
@@ -92,12 +91,6 @@ int childBuild(const std::string& map, const std::string& out) {
   saveGraphYaml(result.graph, out);
   std::printf("%zu %zu %.6f\n", result.graph.numVertices(), result.graph.numEdges(), seconds);
   return 0;
-}
-
-double threadCpuSeconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 // --child-solve MAP GRAPH RANGE ROBOTS GOALS BY_COMPONENT: builds the model and solves GOALS goals

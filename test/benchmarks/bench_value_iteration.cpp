@@ -15,39 +15,19 @@
 #include <string>
 #include <vector>
 
+#include "bench_util.h"
 #include "multi_robot_guidance/graph_io.h"
 #include "multi_robot_guidance/map_loader.h"
 #include "multi_robot_guidance/value_iteration.h"
 
 using namespace mrg;
+using namespace mrg_bench;
 
 namespace {
 
 struct Case {
   std::string name, map, graph;
 };
-
-double seconds(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// CPU time of the calling thread: unlike wall time, not inflated when other programs share the cores.
-double threadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
-
-double peakMegabytes() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return usage.ru_maxrss / 1024.0;  // ru_maxrss is in KiB on Linux
-}
 
 std::vector<Case> findCases(int argc, char** argv) {
   namespace fs = std::filesystem;
@@ -106,7 +86,7 @@ int main(int argc, char** argv) {
       for (int i = 0; i < build_runs; ++i) {
         const auto t0 = std::chrono::steady_clock::now();
         const GuidanceModel m(graph, grid, ModelParams{}, robots);
-        build_times.push_back(seconds(t0));
+        build_times.push_back(secondsSince(t0));
       }
       const GuidanceModel model(graph, grid, ModelParams{}, robots);
       const size_t n = graph.numVertices();
@@ -131,7 +111,7 @@ int main(int argc, char** argv) {
       const auto t_all = std::chrono::steady_clock::now();
       solveGoalsInParallel(model, goals, ValueIterationParams{}, 2,
                            [&](VertexId, const ValueIterationSolution&) { ++solved; });
-      const double all_seconds = seconds(t_all);
+      const double all_seconds = secondsSince(t_all);
 
       std::sort(sweeps.begin(), sweeps.end());
       std::printf("| %s | %zu / %zu | %zu | %.3f | %.1f | %.3f / %.3f | %.0f / %.0f / %.0f | %.1f | %.2f / %d | %.2f (%zu goals) |\n",
