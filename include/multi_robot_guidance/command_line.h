@@ -14,6 +14,11 @@
 
 namespace mrg {
 
+// Exit statuses of every tool: 1 for bad input or output (a file, a value in it), 2 for a bad
+// command line.
+constexpr int kExitFailure = 1;
+constexpr int kExitUsage = 2;
+
 // A bad command line (unknown option, missing value, missing required option, bad value of a
 // tool option). The tools print "TOOL: what()" and exit with their usage status.
 struct UsageError : std::runtime_error {

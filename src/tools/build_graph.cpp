@@ -26,8 +26,8 @@
 
 namespace {
 
-constexpr int kExitFailure = 1;
-constexpr int kExitUsage = 2;
+using mrg::kExitFailure;
+using mrg::kExitUsage;
 
 void printUsage(std::ostream& out, mrg::GraphBuilderParams builder, mrg::PreprocessParams pre) {
   out << "Usage: build_graph --map MAP.yaml --out GRAPH.yaml [--images DIR] [parameters]\n"

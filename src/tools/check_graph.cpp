@@ -24,8 +24,8 @@
 
 namespace {
 
-constexpr int kExitFailure = 1;
-constexpr int kExitUsage = 2;
+using mrg::kExitFailure;
+using mrg::kExitUsage;
 
 void printUsage(std::ostream& out, mrg::GraphSanityParams sanity, mrg::PreprocessParams pre) {
   out << "Usage: check_graph --map MAP.yaml --graph GRAPH.yaml [--image OUT.png] [--write-map OUT.yaml]\n"

@@ -38,8 +38,8 @@
 
 namespace {
 
-constexpr int kExitFailure = 1;
-constexpr int kExitUsage = 2;
+using mrg::kExitFailure;
+using mrg::kExitUsage;
 
 using mrg::UsageError;
 

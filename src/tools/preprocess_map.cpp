@@ -16,8 +16,8 @@
 
 namespace {
 
-constexpr int kExitFailure = 1;
-constexpr int kExitUsage = 2;
+using mrg::kExitFailure;
+using mrg::kExitUsage;
 
 void printUsage(std::ostream& out, mrg::PreprocessParams params) {
   out << "Usage: preprocess_map IN.yaml OUT.yaml [parameters]\n"
