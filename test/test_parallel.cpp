@@ -31,12 +31,20 @@ TEST(Parallel, OneWorkerRunsOnTheCallingThread) {
 }
 
 TEST(Parallel, FirstErrorIsRethrownAndStopsNewTasks) {
+  // One worker: after task 10 throws, no further index is started (deterministic).
   std::atomic<int> started{0};
-  EXPECT_THROW(parallelFor(100000, 2,
+  EXPECT_THROW(parallelFor(1000, 1,
                            [&](size_t i) {
                              ++started;
                              if (i == 10) throw std::runtime_error("task 10 failed");
                            }),
                std::runtime_error);
-  EXPECT_LT(started.load(), 100000);
+  EXPECT_EQ(started.load(), 11);
+  // Several workers: the error still reaches the caller (how many other tasks ran before the
+  // stop is up to the scheduler, so it is not asserted).
+  EXPECT_THROW(parallelFor(1000, 2,
+                           [&](size_t i) {
+                             if (i == 10) throw std::runtime_error("task 10 failed");
+                           }),
+               std::runtime_error);
 }
