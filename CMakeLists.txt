@@ -8,12 +8,22 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra)
 
+# MRG_WITH_ROS=OFF builds only the ROS-free core, its command-line tools, gtests and benchmarks
+# with plain CMake (no catkin): `cmake -S . -B build-core -DMRG_WITH_ROS=OFF`.
+option(MRG_WITH_ROS "Build the catkin package (ROS nodes, messages, rostests)" ON)
+option(MRG_BUILD_TESTS "Build the core's gtests (catkin: with CATKIN_ENABLE_TESTING)" ON)
+
+if(NOT MRG_WITH_ROS)
+  enable_testing()
+  add_subdirectory(src)
+  set(MRG_EXECUTABLES ${MRG_TOOLS})
+  include(cmake/core_tests.cmake)
+  return()
+endif()
+
 find_package(catkin REQUIRED COMPONENTS
   roscpp std_msgs std_srvs geometry_msgs nav_msgs visualization_msgs
   tf2 tf2_ros tf2_geometry_msgs message_generation)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-find_package(yaml-cpp REQUIRED)
-find_package(Threads REQUIRED)
 
 # ---- ROS interfaces -------------------------------------------------------------------------
 file(GLOB MRG_MSG_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/msg CONFIGURE_DEPENDS msg/*.msg)
@@ -36,21 +46,11 @@ catkin_package(
                  visualization_msgs tf2 tf2_ros tf2_geometry_msgs
   DEPENDS OpenCV)
 
-# ---- Core library: the algorithms, no ROS ---------------------------------------------------
-file(GLOB MRG_CORE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
-add_library(${PROJECT_NAME}_core ${MRG_CORE_SOURCES})
-target_include_directories(${PROJECT_NAME}_core PUBLIC include ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME}_core PUBLIC ${OpenCV_LIBS} yaml-cpp Threads::Threads)
-
-# ---- Command-line tools: one executable per src/tools/*.cpp ---------------------------------
-file(GLOB MRG_TOOL_SOURCES CONFIGURE_DEPENDS src/tools/*.cpp)
-set(MRG_EXECUTABLES)
-foreach(tool_source ${MRG_TOOL_SOURCES})
-  get_filename_component(tool_name ${tool_source} NAME_WE)
-  add_executable(${tool_name} ${tool_source})
-  target_link_libraries(${tool_name} ${PROJECT_NAME}_core)
-  list(APPEND MRG_EXECUTABLES ${tool_name})
-endforeach()
+# ---- Core library and command-line tools (src/CMakeLists.txt): the algorithms, no ROS --------
+add_subdirectory(src)
+set(MRG_EXECUTABLES ${MRG_TOOLS})
+# Benchmarks and the core's gtests: the same file as the plain-CMake build.
+include(cmake/core_tests.cmake)
 
 # ---- ROS nodes: nodes/lib holds message <-> core conversions, nodes/*.cpp one node each ------
 file(GLOB MRG_ROS_LIB_SOURCES CONFIGURE_DEPENDS nodes/lib/*.cpp)
@@ -70,15 +70,6 @@ foreach(node_source ${MRG_NODE_SOURCES})
   target_link_libraries(${node_name} ${MRG_ROS_LIBRARIES} ${PROJECT_NAME}_core ${catkin_LIBRARIES})
   add_dependencies(${node_name} ${PROJECT_NAME}_generate_messages_cpp)
   list(APPEND MRG_EXECUTABLES ${node_name})
-endforeach()
-
-# ---- Benchmarks (make bench): plain timing programs, never run as tests ---------------------
-file(GLOB MRG_BENCH_SOURCES CONFIGURE_DEPENDS test/benchmarks/*.cpp)
-foreach(bench_source ${MRG_BENCH_SOURCES})
-  get_filename_component(bench_name ${bench_source} NAME_WE)
-  add_executable(${bench_name} ${bench_source})
-  target_link_libraries(${bench_name} ${PROJECT_NAME}_core)
-  list(APPEND MRG_EXECUTABLES ${bench_name})
 endforeach()
 
 if(MRG_EXECUTABLES)
@@ -102,21 +93,6 @@ catkin_install_python(PROGRAMS ${MRG_PYTHON_PROGRAMS}
 
 # ---- Tests: gtest for the core (test/test_*.cpp), rostest for the nodes (test/rostest/*.test)
 if(CATKIN_ENABLE_TESTING)
-  # The source folder may be reached through a link (see the Makefile); tests that look beside
-  # the checkout (../shared) use the real path.
-  get_filename_component(MRG_REAL_PACKAGE_XML ${CMAKE_CURRENT_SOURCE_DIR}/package.xml REALPATH)
-  get_filename_component(MRG_REAL_SOURCE_DIR ${MRG_REAL_PACKAGE_XML} DIRECTORY)
-  find_package(GTest REQUIRED)
-  file(GLOB MRG_GTEST_SOURCES CONFIGURE_DEPENDS test/test_*.cpp)
-  foreach(test_source ${MRG_GTEST_SOURCES})
-    get_filename_component(test_name ${test_source} NAME_WE)
-    catkin_add_gtest(${test_name} ${test_source}
-      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(${test_name} ${PROJECT_NAME}_core GTest::gtest_main)
-    target_compile_definitions(${test_name} PRIVATE
-      MRG_SOURCE_DIR="${MRG_REAL_SOURCE_DIR}")
-  endforeach()
-
   find_package(rostest REQUIRED)
   file(GLOB MRG_ROSTESTS CONFIGURE_DEPENDS test/rostest/*.test)
   foreach(rostest_file ${MRG_ROSTESTS})

@@ -14,9 +14,9 @@
 #include "lib/graph_markers.h"
 #include "lib/map_conversions.h"
 #include "lib/ros_params.h"
-#include "multi_robot_guidance/graph_io.h"
-#include "multi_robot_guidance/graph_pipeline.h"
-#include "multi_robot_guidance/map_loader.h"
+#include "multi_robot_guidance/graph/graph_io.h"
+#include "multi_robot_guidance/topology/graph_pipeline.h"
+#include "multi_robot_guidance/map/map_loader.h"
 
 namespace {
 

@@ -23,12 +23,12 @@
 #include "multi_robot_guidance/PersonLocation.h"
 #include "multi_robot_guidance/RobotPlacement.h"
 #include "multi_robot_guidance/StartEpisode.h"
-#include "multi_robot_guidance/graph_io.h"
-#include "multi_robot_guidance/guidance_tracker.h"
-#include "multi_robot_guidance/heuristic_policy.h"
-#include "multi_robot_guidance/map_loader.h"
-#include "multi_robot_guidance/policy_file.h"
-#include "multi_robot_guidance/value_iteration.h"
+#include "multi_robot_guidance/graph/graph_io.h"
+#include "multi_robot_guidance/guidance/guidance_tracker.h"
+#include "multi_robot_guidance/guidance/heuristic_policy.h"
+#include "multi_robot_guidance/map/map_loader.h"
+#include "multi_robot_guidance/guidance/policy_file.h"
+#include "multi_robot_guidance/guidance/value_iteration.h"
 
 namespace {
 

@@ -16,8 +16,8 @@
 
 #include "lib/map_conversions.h"
 #include "lib/ros_params.h"
-#include "multi_robot_guidance/map_loader.h"
-#include "multi_robot_guidance/parameters.h"
+#include "multi_robot_guidance/map/map_loader.h"
+#include "multi_robot_guidance/util/parameters.h"
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "map_publisher");

@@ -11,10 +11,10 @@
 #include "lib/guidance_conversions.h"
 #include "lib/ros_params.h"
 #include "multi_robot_guidance/GetPolicy.h"
-#include "multi_robot_guidance/graph_io.h"
-#include "multi_robot_guidance/guidance_model.h"
-#include "multi_robot_guidance/map_loader.h"
-#include "multi_robot_guidance/policy_solving.h"
+#include "multi_robot_guidance/graph/graph_io.h"
+#include "multi_robot_guidance/guidance/guidance_model.h"
+#include "multi_robot_guidance/map/map_loader.h"
+#include "multi_robot_guidance/guidance/policy_solving.h"
 
 namespace fs = std::filesystem;
 

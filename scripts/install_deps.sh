@@ -17,7 +17,7 @@ PACKAGES=(
   ros-tf2-msgs libtf2-ros-dev python3-tf2-ros libtf2-geometry-msgs-dev python3-tf2-geometry-msgs
   ros-std-srvs libstd-srvs-dev python3-std-srvs
   libopencv-dev libeigen3-dev libboost-dev libyaml-cpp-dev libgtest-dev libgmock-dev
-  libbenchmark-dev
+  libbenchmark-dev libboost-program-options-dev
   python3-numpy python3-scipy python3-matplotlib python3-yaml python3-distributed python3-dask
 )
 

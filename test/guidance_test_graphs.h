@@ -2,9 +2,9 @@
 // Small synthetic inputs shared by the guidance tests (test_guidance_model,
 // test_value_iteration, test_heuristic_policy): an all-free grid, the 3 x 3 grid graph and a
 // State built field by field. Known answers in those tests depend on these exact coordinates.
-#include "multi_robot_guidance/graph.h"
-#include "multi_robot_guidance/guidance_model.h"
-#include "multi_robot_guidance/occupancy_grid.h"
+#include "multi_robot_guidance/graph/graph.h"
+#include "multi_robot_guidance/guidance/guidance_model.h"
+#include "multi_robot_guidance/map/occupancy_grid.h"
 
 namespace mrg_test {
 

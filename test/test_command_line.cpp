@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "multi_robot_guidance/command_line.h"
-#include "multi_robot_guidance/parameters.h"
+#include "command_line.h"
+#include "multi_robot_guidance/util/parameters.h"
 
 namespace mrg {
 namespace {

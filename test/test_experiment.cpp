@@ -6,9 +6,9 @@
 #include <memory>
 #include <set>
 
-#include "multi_robot_guidance/experiment.h"
-#include "multi_robot_guidance/heuristic_policy.h"
-#include "multi_robot_guidance/value_iteration.h"
+#include "multi_robot_guidance/experiment/experiment.h"
+#include "multi_robot_guidance/guidance/heuristic_policy.h"
+#include "multi_robot_guidance/guidance/value_iteration.h"
 
 using namespace mrg;
 

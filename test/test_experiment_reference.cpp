@@ -13,9 +13,9 @@
 #include <sstream>
 #include <string>
 
-#include "multi_robot_guidance/experiment.h"
-#include "multi_robot_guidance/graph_io.h"
-#include "multi_robot_guidance/map_loader.h"
+#include "multi_robot_guidance/experiment/experiment.h"
+#include "multi_robot_guidance/graph/graph_io.h"
+#include "multi_robot_guidance/map/map_loader.h"
 
 using namespace mrg;
 

@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "multi_robot_guidance/direction.h"
-#include "multi_robot_guidance/graph.h"
-#include "multi_robot_guidance/graph_io.h"
+#include "multi_robot_guidance/graph/direction.h"
+#include "multi_robot_guidance/graph/graph.h"
+#include "multi_robot_guidance/graph/graph_io.h"
 
 using namespace mrg;
 

@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "multi_robot_guidance/graph_pipeline.h"
+#include "multi_robot_guidance/topology/graph_pipeline.h"
 
 using namespace mrg;
 

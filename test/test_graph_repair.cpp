@@ -6,8 +6,8 @@
 #include <cmath>
 #include <string>
 
-#include "multi_robot_guidance/graph.h"
-#include "multi_robot_guidance/topological_map.h"
+#include "multi_robot_guidance/graph/graph.h"
+#include "multi_robot_guidance/topology/topological_map.h"
 
 namespace mrg {
 namespace {

@@ -13,10 +13,10 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "multi_robot_guidance/graph_sanity.h"
-#include "multi_robot_guidance/map_loader.h"
-#include "multi_robot_guidance/map_preprocessing.h"
-#include "multi_robot_guidance/topological_map.h"
+#include "multi_robot_guidance/topology/graph_sanity.h"
+#include "multi_robot_guidance/map/map_loader.h"
+#include "multi_robot_guidance/map/map_preprocessing.h"
+#include "multi_robot_guidance/topology/topological_map.h"
 
 using namespace mrg;
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <set>
 
-#include "multi_robot_guidance/guidance_model.h"
+#include "multi_robot_guidance/guidance/guidance_model.h"
 
 #include "guidance_test_graphs.h"
 

@@ -6,7 +6,7 @@
 #include <functional>
 #include <memory>
 
-#include "multi_robot_guidance/guidance_tracker.h"
+#include "multi_robot_guidance/guidance/guidance_tracker.h"
 
 using namespace mrg;
 

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "multi_robot_guidance/heuristic_policy.h"
+#include "multi_robot_guidance/guidance/heuristic_policy.h"
 
 #include "guidance_test_graphs.h"
 

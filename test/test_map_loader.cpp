@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "multi_robot_guidance/map_loader.h"
+#include "multi_robot_guidance/map/map_loader.h"
 
 using namespace mrg;
 namespace fs = std::filesystem;

@@ -7,8 +7,8 @@
 #include <utility>
 #include <vector>
 
-#include "multi_robot_guidance/map_loader.h"
-#include "multi_robot_guidance/map_preprocessing.h"
+#include "multi_robot_guidance/map/map_loader.h"
+#include "multi_robot_guidance/map/map_preprocessing.h"
 
 using namespace mrg;
 

@@ -5,7 +5,7 @@
 #include <thread>
 #include <vector>
 
-#include "multi_robot_guidance/parallel.h"
+#include "multi_robot_guidance/util/parallel.h"
 
 using namespace mrg;
 

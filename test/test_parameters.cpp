@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "multi_robot_guidance/parameters.h"
+#include "multi_robot_guidance/util/parameters.h"
 
 using namespace mrg;
 

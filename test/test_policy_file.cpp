@@ -10,7 +10,7 @@
 #include <random>
 #include <sstream>
 
-#include "multi_robot_guidance/policy_file.h"
+#include "multi_robot_guidance/guidance/policy_file.h"
 
 namespace fs = std::filesystem;
 using namespace mrg;

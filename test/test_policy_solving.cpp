@@ -11,11 +11,11 @@
 #include <set>
 #include <sstream>
 
-#include "multi_robot_guidance/atomic_file.h"
-#include "multi_robot_guidance/parameters.h"
-#include "multi_robot_guidance/policy_file.h"
-#include "multi_robot_guidance/policy_solving.h"
-#include "multi_robot_guidance/value_iteration.h"
+#include "multi_robot_guidance/util/atomic_file.h"
+#include "multi_robot_guidance/util/parameters.h"
+#include "multi_robot_guidance/guidance/policy_file.h"
+#include "multi_robot_guidance/guidance/policy_solving.h"
+#include "multi_robot_guidance/guidance/value_iteration.h"
 
 namespace fs = std::filesystem;
 using namespace mrg;

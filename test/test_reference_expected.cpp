@@ -13,10 +13,10 @@
 #include <set>
 #include <sstream>
 
-#include "multi_robot_guidance/experiment.h"
-#include "multi_robot_guidance/graph_io.h"
-#include "multi_robot_guidance/map_loader.h"
-#include "multi_robot_guidance/value_iteration.h"
+#include "multi_robot_guidance/experiment/experiment.h"
+#include "multi_robot_guidance/graph/graph_io.h"
+#include "multi_robot_guidance/map/map_loader.h"
+#include "multi_robot_guidance/guidance/value_iteration.h"
 
 using namespace mrg;
 

@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <string>
 
-#include "multi_robot_guidance/graph_io.h"
-#include "multi_robot_guidance/map_loader.h"
-#include "multi_robot_guidance/topological_map.h"
+#include "multi_robot_guidance/graph/graph_io.h"
+#include "multi_robot_guidance/map/map_loader.h"
+#include "multi_robot_guidance/topology/topological_map.h"
 
 namespace mrg {
 namespace {

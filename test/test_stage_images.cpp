@@ -11,8 +11,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "multi_robot_guidance/atomic_file.h"
-#include "multi_robot_guidance/stage_images.h"
+#include "multi_robot_guidance/util/atomic_file.h"
+#include "multi_robot_guidance/topology/stage_images.h"
 
 namespace fs = std::filesystem;
 using namespace mrg;

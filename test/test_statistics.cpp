@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "multi_robot_guidance/statistics.h"
+#include "multi_robot_guidance/experiment/statistics.h"
 
 using namespace mrg;
 

@@ -9,8 +9,8 @@
 #include <set>
 #include <string>
 
-#include "multi_robot_guidance/topological_map.h"
-#include "multi_robot_guidance/voronoi.h"
+#include "multi_robot_guidance/topology/topological_map.h"
+#include "multi_robot_guidance/topology/voronoi.h"
 
 namespace mrg {
 namespace {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <memory>
 
-#include "multi_robot_guidance/value_iteration.h"
+#include "multi_robot_guidance/guidance/value_iteration.h"
 
 #include "guidance_test_graphs.h"
 

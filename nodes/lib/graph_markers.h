@@ -14,9 +14,9 @@
 #include <ros/time.h>
 #include <visualization_msgs/MarkerArray.h>
 
-#include "multi_robot_guidance/graph.h"
-#include "multi_robot_guidance/occupancy_grid.h"
-#include "multi_robot_guidance/topological_map.h"
+#include "multi_robot_guidance/graph/graph.h"
+#include "multi_robot_guidance/map/occupancy_grid.h"
+#include "multi_robot_guidance/topology/topological_map.h"
 
 namespace mrg_ros {
 

@@ -6,9 +6,9 @@
 
 #include <xmlrpcpp/XmlRpcValue.h>
 
-#include "multi_robot_guidance/parameters.h"
-#include "multi_robot_guidance/policy_solving.h"
-#include "multi_robot_guidance/value_iteration.h"
+#include "multi_robot_guidance/util/parameters.h"
+#include "multi_robot_guidance/guidance/policy_solving.h"
+#include "multi_robot_guidance/guidance/value_iteration.h"
 
 namespace mrg_ros {
 

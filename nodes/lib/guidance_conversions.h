@@ -19,10 +19,10 @@
 
 #include "multi_robot_guidance/GuidanceState.h"
 #include "multi_robot_guidance/RobotPlacement.h"
-#include "multi_robot_guidance/graph.h"
-#include "multi_robot_guidance/guidance_model.h"
-#include "multi_robot_guidance/guidance_tracker.h"
-#include "multi_robot_guidance/policy.h"
+#include "multi_robot_guidance/graph/graph.h"
+#include "multi_robot_guidance/guidance/guidance_model.h"
+#include "multi_robot_guidance/guidance/guidance_tracker.h"
+#include "multi_robot_guidance/guidance/policy.h"
 
 namespace mrg_ros {
 

@@ -12,7 +12,7 @@
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/time.h>
 
-#include "multi_robot_guidance/occupancy_grid.h"
+#include "multi_robot_guidance/map/occupancy_grid.h"
 
 namespace mrg_ros {
 

@@ -7,7 +7,7 @@
 
 #include <ros/node_handle.h>
 
-#include "multi_robot_guidance/parameters.h"
+#include "multi_robot_guidance/util/parameters.h"
 
 namespace mrg_ros {
 

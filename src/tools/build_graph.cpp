@@ -14,15 +14,15 @@
 #include <string>
 #include <vector>
 
-#include "multi_robot_guidance/atomic_file.h"
-#include "multi_robot_guidance/command_line.h"
-#include "multi_robot_guidance/graph_io.h"
-#include "multi_robot_guidance/graph_pipeline.h"
-#include "multi_robot_guidance/map_loader.h"
-#include "multi_robot_guidance/map_preprocessing.h"
-#include "multi_robot_guidance/parameters.h"
-#include "multi_robot_guidance/stage_images.h"
-#include "multi_robot_guidance/topological_map.h"
+#include "multi_robot_guidance/util/atomic_file.h"
+#include "command_line.h"
+#include "multi_robot_guidance/graph/graph_io.h"
+#include "multi_robot_guidance/topology/graph_pipeline.h"
+#include "multi_robot_guidance/map/map_loader.h"
+#include "multi_robot_guidance/map/map_preprocessing.h"
+#include "multi_robot_guidance/util/parameters.h"
+#include "multi_robot_guidance/topology/stage_images.h"
+#include "multi_robot_guidance/topology/topological_map.h"
 
 namespace {
 

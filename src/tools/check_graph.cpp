@@ -14,13 +14,13 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "multi_robot_guidance/command_line.h"
-#include "multi_robot_guidance/graph_io.h"
-#include "multi_robot_guidance/graph_sanity.h"
-#include "multi_robot_guidance/map_loader.h"
-#include "multi_robot_guidance/map_preprocessing.h"
-#include "multi_robot_guidance/parameters.h"
-#include "multi_robot_guidance/stage_images.h"
+#include "command_line.h"
+#include "multi_robot_guidance/graph/graph_io.h"
+#include "multi_robot_guidance/topology/graph_sanity.h"
+#include "multi_robot_guidance/map/map_loader.h"
+#include "multi_robot_guidance/map/map_preprocessing.h"
+#include "multi_robot_guidance/util/parameters.h"
+#include "multi_robot_guidance/topology/stage_images.h"
 
 namespace {
 

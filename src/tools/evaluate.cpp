@@ -27,14 +27,14 @@
 #include <thread>
 #include <vector>
 
-#include "multi_robot_guidance/atomic_file.h"
-#include "multi_robot_guidance/command_line.h"
-#include "multi_robot_guidance/experiment.h"
-#include "multi_robot_guidance/graph_io.h"
-#include "multi_robot_guidance/guidance_model.h"
-#include "multi_robot_guidance/map_loader.h"
-#include "multi_robot_guidance/parameters.h"
-#include "multi_robot_guidance/value_iteration.h"
+#include "multi_robot_guidance/util/atomic_file.h"
+#include "command_line.h"
+#include "multi_robot_guidance/experiment/experiment.h"
+#include "multi_robot_guidance/graph/graph_io.h"
+#include "multi_robot_guidance/guidance/guidance_model.h"
+#include "multi_robot_guidance/map/map_loader.h"
+#include "multi_robot_guidance/util/parameters.h"
+#include "multi_robot_guidance/guidance/value_iteration.h"
 
 namespace {
 

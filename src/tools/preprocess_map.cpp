@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "multi_robot_guidance/command_line.h"
-#include "multi_robot_guidance/map_loader.h"
-#include "multi_robot_guidance/map_preprocessing.h"
-#include "multi_robot_guidance/parameters.h"
+#include "command_line.h"
+#include "multi_robot_guidance/map/map_loader.h"
+#include "multi_robot_guidance/map/map_preprocessing.h"
+#include "multi_robot_guidance/util/parameters.h"
 
 namespace {
 

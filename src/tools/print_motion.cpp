@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "multi_robot_guidance/command_line.h"
-#include "multi_robot_guidance/graph_io.h"
-#include "multi_robot_guidance/guidance_model.h"
-#include "multi_robot_guidance/map_loader.h"
+#include "command_line.h"
+#include "multi_robot_guidance/graph/graph_io.h"
+#include "multi_robot_guidance/guidance/guidance_model.h"
+#include "multi_robot_guidance/map/map_loader.h"
 
 using namespace mrg;
 

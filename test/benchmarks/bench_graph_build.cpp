@@ -19,8 +19,8 @@
 #include <vector>
 
 #include "bench_util.h"
-#include "multi_robot_guidance/map_loader.h"
-#include "multi_robot_guidance/topological_map.h"
+#include "multi_robot_guidance/map/map_loader.h"
+#include "multi_robot_guidance/topology/topological_map.h"
 
 namespace {
 

@@ -12,10 +12,10 @@
 #include <vector>
 
 #include "bench_util.h"
-#include "multi_robot_guidance/experiment.h"
-#include "multi_robot_guidance/map_loader.h"
-#include "multi_robot_guidance/topological_map.h"
-#include "multi_robot_guidance/value_iteration.h"
+#include "multi_robot_guidance/experiment/experiment.h"
+#include "multi_robot_guidance/map/map_loader.h"
+#include "multi_robot_guidance/topology/topological_map.h"
+#include "multi_robot_guidance/guidance/value_iteration.h"
 
 using namespace mrg;
 using namespace mrg_bench;

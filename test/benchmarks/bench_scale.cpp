@@ -36,12 +36,12 @@
 #include <vector>
 
 #include "bench_util.h"
-#include "multi_robot_guidance/atomic_file.h"
-#include "multi_robot_guidance/graph_io.h"
-#include "multi_robot_guidance/guidance_model.h"
-#include "multi_robot_guidance/map_loader.h"
-#include "multi_robot_guidance/topological_map.h"
-#include "multi_robot_guidance/value_iteration.h"
+#include "multi_robot_guidance/util/atomic_file.h"
+#include "multi_robot_guidance/graph/graph_io.h"
+#include "multi_robot_guidance/guidance/guidance_model.h"
+#include "multi_robot_guidance/map/map_loader.h"
+#include "multi_robot_guidance/topology/topological_map.h"
+#include "multi_robot_guidance/guidance/value_iteration.h"
 
 using namespace mrg;
 using mrg_bench::secondsSince;

@@ -16,9 +16,9 @@
 #include <vector>
 
 #include "bench_util.h"
-#include "multi_robot_guidance/graph_io.h"
-#include "multi_robot_guidance/map_loader.h"
-#include "multi_robot_guidance/value_iteration.h"
+#include "multi_robot_guidance/graph/graph_io.h"
+#include "multi_robot_guidance/map/map_loader.h"
+#include "multi_robot_guidance/guidance/value_iteration.h"
 
 using namespace mrg;
 using namespace mrg_bench;

@@ -28,10 +28,10 @@
 
 #include "lib/graph_markers.h"
 #include "lib/ros_params.h"
-#include "multi_robot_guidance/graph_io.h"
-#include "multi_robot_guidance/map_preprocessing.h"
-#include "multi_robot_guidance/parameters.h"
-#include "multi_robot_guidance/topological_map.h"
+#include "multi_robot_guidance/graph/graph_io.h"
+#include "multi_robot_guidance/map/map_preprocessing.h"
+#include "multi_robot_guidance/util/parameters.h"
+#include "multi_robot_guidance/topology/topological_map.h"
 
 namespace fs = std::filesystem;
 using visualization_msgs::Marker;

@@ -20,7 +20,7 @@
 #include <ros/ros.h>
 
 #include "lib/map_conversions.h"
-#include "multi_robot_guidance/map_loader.h"
+#include "multi_robot_guidance/map/map_loader.h"
 
 namespace fs = std::filesystem;
 

@@ -1,0 +1,41 @@
+# Benchmarks (make bench) and the core's gtests, shared by the catkin build and the plain-CMake
+# core build (MRG_WITH_ROS=OFF). Expects the target multi_robot_guidance_core and MRG_EXECUTABLES.
+
+# ---- Benchmarks: timing programs, never run as tests ----------------------------------------
+find_package(benchmark QUIET)
+file(GLOB MRG_BENCH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/benchmarks/*.cpp)
+foreach(bench_source ${MRG_BENCH_SOURCES})
+  get_filename_component(bench_name ${bench_source} NAME_WE)
+  add_executable(${bench_name} ${bench_source})
+  target_link_libraries(${bench_name} multi_robot_guidance_core)
+  if(benchmark_FOUND)
+    target_link_libraries(${bench_name} benchmark::benchmark)
+  endif()
+  list(APPEND MRG_EXECUTABLES ${bench_name})
+endforeach()
+
+# ---- gtests of the core (test/test_*.cpp): built by the `tests` target, run by ctest ---------
+if(MRG_WITH_ROS)
+  set(MRG_TESTS_ENABLED ${CATKIN_ENABLE_TESTING})
+else()
+  set(MRG_TESTS_ENABLED ${MRG_BUILD_TESTS})
+endif()
+if(MRG_TESTS_ENABLED)
+  find_package(GTest REQUIRED)
+  if(NOT TARGET tests)
+    add_custom_target(tests)
+  endif()
+  # The source folder may be reached through a link (see the Makefile); tests that look beside
+  # the checkout (../shared) use the real path.
+  get_filename_component(MRG_REAL_PACKAGE_XML ${PROJECT_SOURCE_DIR}/package.xml REALPATH)
+  get_filename_component(MRG_REAL_SOURCE_DIR ${MRG_REAL_PACKAGE_XML} DIRECTORY)
+  file(GLOB MRG_GTEST_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/test_*.cpp)
+  foreach(test_source ${MRG_GTEST_SOURCES})
+    get_filename_component(test_name ${test_source} NAME_WE)
+    add_executable(${test_name} EXCLUDE_FROM_ALL ${test_source})
+    target_link_libraries(${test_name} multi_robot_guidance_tools GTest::gtest_main)
+    target_compile_definitions(${test_name} PRIVATE MRG_SOURCE_DIR="${MRG_REAL_SOURCE_DIR}")
+    add_dependencies(tests ${test_name})
+    add_test(NAME ${test_name} COMMAND ${test_name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endforeach()
+endif()

@@ -1,0 +1,177 @@
+#pragma once
+// The paper's Experiment 1 ("Simulated Human Agent"): a simulated person who draws every move
+// from the hand-coded human motion model, guided by a Policy (value iteration or the heuristic)
+// until the goal or a distance cap; problem instances <startNode, startDir, goalNode>; and the
+// statistics of Fig. 4 (normalised distance means with standard errors, heuristic/VI ratio,
+// Student's t-test, capped episodes).
+//
+// Determinism: every episode has its own std::mt19937_64, seeded from (global seed, instance id,
+// robot count, policy name) by episodeSeed(), so results do not depend on the number of threads
+// or on the order in which episodes run.
+#include <cstdint>
+#include <functional>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "multi_robot_guidance/guidance/guidance_model.h"
+#include "multi_robot_guidance/util/parameters.h"
+#include "multi_robot_guidance/guidance/policy.h"
+#include "multi_robot_guidance/experiment/statistics.h"
+#include "multi_robot_guidance/guidance/value_iteration.h"
+
+namespace mrg {
+
+// ---- Problem instances ----------------------------------------------------------------------
+
+struct ProblemInstance {
+  int id = 0;
+  VertexId start_node = kNoVertex;
+  DirectionBin start_dir = 0;
+  VertexId goal_node = kNoVertex;
+};
+
+struct InstanceFormatError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// `count` instances: start != goal drawn uniformly over the vertices, start_dir uniformly over
+// the 16 bins, ids 0..count-1. Pairs whose goal cannot be reached from the start are drawn again
+// (on a connected graph this never happens). Deterministic for a seed on every platform.
+// Throws std::invalid_argument when the graph has no two connected vertices.
+std::vector<ProblemInstance> randomInstances(const Graph& graph, int count, uint64_t seed);
+
+// Reads a CSV with a header naming at least id, start_node, start_dir, goal_node (found by
+// name; other columns, such as a previous run's results, are ignored). Throws
+// InstanceFormatError naming the file, the line and what is wrong (missing column, not an
+// integer, node outside the graph, direction outside 0..15, start == goal, duplicate id).
+// `graph` may be null to skip the node range check.
+std::vector<ProblemInstance> loadInstancesCsv(const std::string& path, const Graph* graph = nullptr);
+std::vector<ProblemInstance> parseInstancesCsv(const std::string& text, const std::string& source_name,
+                                               const Graph* graph = nullptr);
+
+// ---- One episode ------------------------------------------------------------------------------
+
+struct EpisodeOptions {
+  double distance_cap = 300.0;  // m: the episode ends once this much is walked (crossing step counted)
+  // Guard against a policy that never waits: more deterministic actions in a row than this
+  // (placing robots and giving arrows can take at most robots + 1) throws std::logic_error.
+  int max_actions_between_moves = 64;
+  std::vector<ParamField> fields();
+};
+
+struct EpisodeOutcome {
+  double distance = 0.0;  // metres walked, including the step that crossed the cap
+  int steps = 0;          // moves from node to node
+  int robots_placed = 0;
+  bool reached_goal = false;
+  bool capped = false;    // ended by the distance cap (then reached_goal is false)
+};
+
+// What happened in an episode, for tests, logs and the ROS comparison.
+struct EpisodeEvent {
+  State state;          // the state the action was taken in
+  Action action;
+  VertexId moved_to = kNoVertex;  // for wait: the node the person walked to
+  double distance = 0.0;          // metres walked after this event
+};
+
+// A uniform double in [0, 1) from the top 53 bits of one draw (the same on every platform,
+// unlike std::uniform_real_distribution).
+double uniformUnit(std::mt19937_64& rng);
+// Draws a node from a motion distribution (one uniform draw; the probabilities need not sum
+// to exactly 1: the last outcome with positive probability takes the rest). Throws
+// std::invalid_argument for an empty distribution or one with no positive probability.
+VertexId sampleMotion(const std::vector<MotionOutcome>& outcomes, std::mt19937_64& rng);
+
+// Runs the policy from `start` until the policy's goal or the cap: the policy acts until it
+// waits, then the person moves to a node drawn from model.humanMotion. `trace` (optional)
+// receives every action.
+EpisodeOutcome simulateEpisode(const GuidanceModel& model, const Policy& policy, const State& start,
+                               std::mt19937_64& rng, const EpisodeOptions& options = {},
+                               std::vector<EpisodeEvent>* trace = nullptr);
+
+// The seed of one episode (splitmix64 mixing of the four inputs).
+uint64_t episodeSeed(uint64_t global_seed, int instance_id, int robots, const std::string& policy_name);
+
+// ---- Experiment 1 -----------------------------------------------------------------------------
+
+struct Experiment1Options {
+  int min_robots = 1;
+  int max_robots = 5;  // <= the model's maxRobots; one VI solve per goal serves every count
+  uint64_t seed = 0;
+  int threads = 0;     // 0 = std::thread::hardware_concurrency()
+  bool run_vi = true;
+  bool run_heuristic = true;
+  EpisodeOptions episode;
+  ValueIterationParams vi;
+};
+
+// Results of one instance; the vectors are indexed by robots - min_robots.
+struct InstanceRuns {
+  ProblemInstance instance;
+  double path_distance = 0.0;  // pathDist(start, goal), the normaliser
+  std::vector<EpisodeOutcome> vi;
+  std::vector<EpisodeOutcome> heuristic;
+  std::vector<double> vi_expected;  // minus V(start state): expected metres under VI
+};
+
+struct RobotCountSummary {
+  int robots = 0;
+  SampleStats vi;           // normalised distance (distance / pathDist)
+  SampleStats heuristic;
+  SampleStats vi_expected;  // normalised expected distance
+  double ratio = 0.0;       // heuristic mean / VI mean
+  TTestResult ttest;        // Student's two-sample t-test, heuristic vs VI
+  int vi_capped = 0;
+  int heuristic_capped = 0;
+};
+
+struct Experiment1Progress {
+  size_t done = 0;   // instances finished
+  size_t total = 0;
+  size_t goals_solved = 0;
+  double elapsed_seconds = 0.0;
+  double remaining_seconds = 0.0;  // estimate: elapsed / done * (total - done); NaN before the first
+};
+using Experiment1ProgressCallback = std::function<void(const Experiment1Progress&)>;
+
+struct Experiment1Result {
+  int min_robots = 1;
+  int max_robots = 5;
+  std::vector<InstanceRuns> runs;  // in the order of the instances given
+  std::vector<RobotCountSummary> summary;  // per robot count, min_robots first
+  size_t goals_solved = 0;
+  double vi_seconds = 0.0;     // summed over threads
+  double wall_seconds = 0.0;
+};
+
+// Runs every instance once per policy for each robot count, in parallel over goals (one VI
+// solve per goal with the model's maxRobots, shared by every instance and robot count with that
+// goal). The episode of (instance, k, policy) uses episodeSeed(seed, instance.id, k, policy).
+// The callback is called (serialised, from worker threads) after each instance.
+// Throws std::invalid_argument for bad options or an instance outside the model's graph.
+Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<ProblemInstance>& instances,
+                                 const Experiment1Options& options,
+                                 const Experiment1ProgressCallback& progress = {});
+
+// Fig. 4 statistics from the runs (robot counts min_robots..max_robots).
+std::vector<RobotCountSummary> summarizeExperiment1(const std::vector<InstanceRuns>& runs, int min_robots,
+                                                    int max_robots, bool have_vi = true,
+                                                    bool have_heuristic = true);
+
+// Output tables. Per-instance CSV (the reference instance files' naming): id,start_node,
+// start_dir,goal_node,path_distance, then for each k: vi_distance_kK,heuristic_distance_kK,
+// vi_expected_kK,vi_capped_kK,heuristic_capped_kK (empty where a policy was not run).
+std::string experiment1InstancesCsv(const Experiment1Result& result);
+// Per robot count: robots, means and s.e. of both policies, ratio, t, p, capped counts,
+// mean normalised expected distance.
+std::string experiment1SummaryCsv(const Experiment1Result& result);
+// The same as a Markdown table (the reference README's layout), with a title line.
+std::string experiment1SummaryMarkdown(const Experiment1Result& result, const std::string& title);
+
+// "1h 02m", "3m 05s", "12s".
+std::string formatDuration(double seconds);
+
+}  // namespace mrg

@@ -1,0 +1,475 @@
+#include "multi_robot_guidance/experiment/experiment.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <sstream>
+
+#include "multi_robot_guidance/guidance/heuristic_policy.h"
+#include "multi_robot_guidance/util/parallel.h"
+
+namespace mrg {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// An unbiased integer in [0, n) (rejection sampling; std::uniform_int_distribution differs
+// between standard libraries, and instances must be the same everywhere for a seed).
+uint64_t uniformIndex(std::mt19937_64& rng, uint64_t n) {
+  const uint64_t max = std::numeric_limits<uint64_t>::max();
+  const uint64_t limit = max - max % n;
+  uint64_t draw;
+  do {
+    draw = rng();
+  } while (draw >= limit);
+  return draw % n;
+}
+
+uint64_t splitmix64(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+std::string trim(const std::string& s) {
+  const size_t b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return "";
+  const size_t e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
+std::vector<std::string> splitCsvLine(const std::string& line) {
+  std::vector<std::string> fields;
+  std::string field;
+  std::istringstream in(line);
+  while (std::getline(in, field, ',')) fields.push_back(trim(field));
+  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  return fields;
+}
+
+bool parseInt(const std::string& text, long long* value) {
+  if (text.empty()) return false;
+  size_t used = 0;
+  try {
+    *value = std::stoll(text, &used);
+  } catch (const std::exception&) {
+    return false;
+  }
+  return used == text.size();
+}
+
+std::string formatNumber(double v, const char* format = "%.6g") {
+  if (std::isnan(v)) return "nan";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+}  // namespace
+
+std::vector<ParamField> EpisodeOptions::fields() {
+  return {
+      ParamField::realField("distance_cap", "m",
+                            "an episode ends once the person has walked this far (crossing step counted)",
+                            &distance_cap, 0.0),
+      ParamField::integerField("max_actions_between_moves",
+                               "more placements/arrows in a row than this is a policy error",
+                               &max_actions_between_moves, 1),
+  };
+}
+
+// ---- Problem instances ------------------------------------------------------------------------
+
+std::vector<ProblemInstance> randomInstances(const Graph& graph, int count, uint64_t seed) {
+  if (count < 0) throw std::invalid_argument("randomInstances: count must be >= 0");
+  const size_t n = graph.numVertices();
+  bool any_pair = false;
+  for (const auto& component : graph.connectedComponents()) any_pair |= component.size() >= 2;
+  if (count > 0 && !any_pair) {
+    throw std::invalid_argument("randomInstances: the graph has no two connected vertices");
+  }
+  std::vector<std::vector<double>> distance_cache(n);
+  std::mt19937_64 rng(seed);
+  std::vector<ProblemInstance> instances;
+  instances.reserve(static_cast<size_t>(count));
+  while (static_cast<int>(instances.size()) < count) {
+    ProblemInstance inst;
+    inst.id = static_cast<int>(instances.size());
+    inst.start_node = static_cast<VertexId>(uniformIndex(rng, n));
+    // goal uniform over the other n - 1 vertices
+    VertexId goal = static_cast<VertexId>(uniformIndex(rng, n - 1));
+    if (goal >= inst.start_node) ++goal;
+    inst.goal_node = goal;
+    inst.start_dir = static_cast<DirectionBin>(uniformIndex(rng, kNumDirections));
+    auto& dist = distance_cache[static_cast<size_t>(inst.start_node)];
+    if (dist.empty()) dist = shortestPathDistances(graph, inst.start_node);
+    if (std::isinf(dist[static_cast<size_t>(goal)])) continue;  // unreachable: draw again
+    instances.push_back(inst);
+  }
+  return instances;
+}
+
+std::vector<ProblemInstance> parseInstancesCsv(const std::string& text, const std::string& source_name,
+                                               const Graph* graph) {
+  std::istringstream in(text);
+  std::string line;
+  int line_number = 0;
+  auto fail = [&](const std::string& what) -> InstanceFormatError {
+    return InstanceFormatError(source_name + ":" + std::to_string(line_number) + ": " + what);
+  };
+  // header: the first non-empty line
+  std::vector<std::string> header;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (!trim(line).empty()) {
+      header = splitCsvLine(line);
+      break;
+    }
+  }
+  if (header.empty()) {
+    throw InstanceFormatError(source_name + ": empty file (expected a header with id,start_node,start_dir,goal_node)");
+  }
+  const std::vector<std::string> required{"id", "start_node", "start_dir", "goal_node"};
+  std::vector<size_t> column(required.size());
+  for (size_t r = 0; r < required.size(); ++r) {
+    const auto it = std::find(header.begin(), header.end(), required[r]);
+    if (it == header.end()) throw fail("the header has no column '" + required[r] + "'");
+    column[r] = static_cast<size_t>(it - header.begin());
+  }
+  std::vector<ProblemInstance> instances;
+  std::set<int> ids;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (trim(line).empty()) continue;
+    const std::vector<std::string> fields = splitCsvLine(line);
+    long long values[4];
+    for (size_t r = 0; r < required.size(); ++r) {
+      if (column[r] >= fields.size()) throw fail("missing value for '" + required[r] + "'");
+      if (!parseInt(fields[column[r]], &values[r])) {
+        throw fail("'" + required[r] + "' is not an integer: '" + fields[column[r]] + "'");
+      }
+    }
+    ProblemInstance inst;
+    inst.id = static_cast<int>(values[0]);
+    inst.start_node = static_cast<VertexId>(values[1]);
+    inst.start_dir = static_cast<DirectionBin>(values[2]);
+    inst.goal_node = static_cast<VertexId>(values[3]);
+    if (values[0] < 0 || values[0] > std::numeric_limits<int>::max()) throw fail("id out of range");
+    if (!ids.insert(inst.id).second) throw fail("duplicate id " + std::to_string(inst.id));
+    if (values[2] < 0 || values[2] >= kNumDirections) {
+      throw fail("start_dir " + std::to_string(values[2]) + " is not a direction bin 0..15");
+    }
+    for (long long node : {values[1], values[3]}) {
+      if (node < 0 || (graph && !graph->contains(static_cast<VertexId>(node)))) {
+        throw fail("node " + std::to_string(node) + " is not a vertex of the graph" +
+                   (graph ? " (0.." + std::to_string(graph->numVertices() - 1) + ")" : ""));
+      }
+    }
+    if (inst.start_node == inst.goal_node) throw fail("start_node equals goal_node");
+    instances.push_back(inst);
+  }
+  return instances;
+}
+
+std::vector<ProblemInstance> loadInstancesCsv(const std::string& path, const Graph* graph) {
+  std::ifstream file(path);
+  if (!file) throw InstanceFormatError(path + ": cannot open the instance file");
+  std::stringstream buffer;
+  buffer << file.rdbuf();
+  return parseInstancesCsv(buffer.str(), path, graph);
+}
+
+// ---- Episodes ---------------------------------------------------------------------------------
+
+double uniformUnit(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0);  // 2^-53
+}
+
+VertexId sampleMotion(const std::vector<MotionOutcome>& outcomes, std::mt19937_64& rng) {
+  VertexId last_positive = kNoVertex;
+  for (const auto& o : outcomes) {
+    if (o.probability > 0.0) last_positive = o.next;
+  }
+  if (last_positive == kNoVertex) {
+    throw std::invalid_argument("sampleMotion: the motion distribution has no outcome with positive probability");
+  }
+  const double u = uniformUnit(rng);
+  double cumulative = 0.0;
+  for (const auto& o : outcomes) {
+    if (o.probability <= 0.0) continue;
+    cumulative += o.probability;
+    if (u < cumulative) return o.next;
+  }
+  return last_positive;  // rounding: the sum fell just short of 1
+}
+
+uint64_t episodeSeed(uint64_t global_seed, int instance_id, int robots, const std::string& policy_name) {
+  uint64_t name_hash = 1469598103934665603ULL;  // FNV-1a
+  for (unsigned char c : policy_name) {
+    name_hash ^= c;
+    name_hash *= 1099511628211ULL;
+  }
+  uint64_t h = splitmix64(global_seed);
+  h = splitmix64(h ^ static_cast<uint64_t>(static_cast<uint32_t>(instance_id)));
+  h = splitmix64(h ^ static_cast<uint64_t>(static_cast<uint32_t>(robots)));
+  return splitmix64(h ^ name_hash);
+}
+
+// ---- Episodes: simulation -----------------------------------------------------------------------
+
+EpisodeOutcome simulateEpisode(const GuidanceModel& model, const Policy& policy, const State& start,
+                               std::mt19937_64& rng, const EpisodeOptions& options,
+                               std::vector<EpisodeEvent>* trace) {
+  const VertexId goal = policy.goal();
+  const Graph& graph = model.graph();
+  EpisodeOutcome outcome;
+  State s = start;
+  int actions_since_move = 0;
+  while (s.cur_node != goal) {
+    const Action a = policy.act(s);
+    if (a.type != ActionType::Wait) {
+      if (++actions_since_move > options.max_actions_between_moves) {
+        throw std::logic_error("simulateEpisode: policy '" + policy.name() + "' took more than " +
+                               std::to_string(options.max_actions_between_moves) +
+                               " actions without waiting, at " + toString(s));
+      }
+      if (a.type == ActionType::PlaceRobot) ++outcome.robots_placed;
+      if (trace) trace->push_back(EpisodeEvent{s, a, kNoVertex, outcome.distance});
+      s = model.applyDeterministic(s, a);
+      continue;
+    }
+    actions_since_move = 0;
+    const VertexId next = sampleMotion(model.humanMotion(s, goal), rng);
+    outcome.distance += euclidDist(graph, s.cur_node, next);
+    ++outcome.steps;
+    if (trace) trace->push_back(EpisodeEvent{s, a, next, outcome.distance});
+    s = model.moveTo(s, next);
+    if (s.cur_node != goal && outcome.distance >= options.distance_cap) {
+      outcome.capped = true;
+      break;
+    }
+  }
+  outcome.reached_goal = s.cur_node == goal;
+  return outcome;
+}
+
+// ---- Experiment 1 ---------------------------------------------------------------------------------
+
+Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<ProblemInstance>& instances,
+                                 const Experiment1Options& options,
+                                 const Experiment1ProgressCallback& progress) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const Graph& graph = model.graph();
+  if (options.min_robots < 0 || options.max_robots < options.min_robots) {
+    throw std::invalid_argument("runExperiment1: robot counts " + std::to_string(options.min_robots) + ".." +
+                                std::to_string(options.max_robots) + " are not a range");
+  }
+  if (options.max_robots > model.maxRobots()) {
+    throw std::invalid_argument("runExperiment1: " + std::to_string(options.max_robots) +
+                                " robots asked, the model has maxRobots = " + std::to_string(model.maxRobots()));
+  }
+  for (const auto& inst : instances) {
+    if (!graph.contains(inst.start_node) || !graph.contains(inst.goal_node) || inst.start_node == inst.goal_node ||
+        inst.start_dir < 0 || inst.start_dir >= kNumDirections) {
+      throw std::invalid_argument("runExperiment1: instance " + std::to_string(inst.id) + " (start " +
+                                  std::to_string(inst.start_node) + ", dir " + std::to_string(inst.start_dir) +
+                                  ", goal " + std::to_string(inst.goal_node) + ") does not fit the graph of " +
+                                  std::to_string(graph.numVertices()) + " vertices");
+    }
+  }
+
+  Experiment1Result result;
+  result.min_robots = options.min_robots;
+  result.max_robots = options.max_robots;
+  result.runs.resize(instances.size());
+  std::map<VertexId, std::vector<size_t>> by_goal;
+  for (size_t i = 0; i < instances.size(); ++i) by_goal[instances[i].goal_node].push_back(i);
+  std::vector<std::pair<VertexId, std::vector<size_t>>> goals(by_goal.begin(), by_goal.end());
+
+  std::mutex mutex;  // guards the progress counters and the callback
+  size_t done = 0;
+  double vi_seconds = 0.0;
+
+  parallelFor(goals.size(), options.threads, [&](size_t g) {
+    const VertexId goal = goals[g].first;
+    std::unique_ptr<ValueIterationPolicy> vi;
+    if (options.run_vi) {
+      auto solution = std::make_shared<ValueIterationSolution>(solveValueIteration(model, goal, options.vi));
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        vi_seconds += solution->stats.seconds;
+        ++result.goals_solved;
+      }
+      vi = std::make_unique<ValueIterationPolicy>(model, solution);
+    }
+    std::unique_ptr<HeuristicPolicy> heuristic;
+    if (options.run_heuristic) heuristic = std::make_unique<HeuristicPolicy>(model, goal);
+    const std::vector<double> to_goal = shortestPathDistances(graph, goal);
+    for (size_t index : goals[g].second) {
+      const ProblemInstance& inst = instances[index];
+      InstanceRuns runs;
+      runs.instance = inst;
+      runs.path_distance = to_goal[static_cast<size_t>(inst.start_node)];
+      if (!(runs.path_distance > 0.0) || std::isinf(runs.path_distance)) {
+        throw std::invalid_argument("runExperiment1: instance " + std::to_string(inst.id) +
+                                    ": the goal cannot be reached from the start");
+      }
+      for (int k = options.min_robots; k <= options.max_robots; ++k) {
+        const State start = model.startState(inst.start_node, inst.start_dir, k);
+        if (vi) {
+          std::mt19937_64 rng(episodeSeed(options.seed, inst.id, k, vi->name()));
+          runs.vi.push_back(simulateEpisode(model, *vi, start, rng, options.episode));
+          runs.vi_expected.push_back(vi->expectedDistance(start));
+        }
+        if (heuristic) {
+          std::mt19937_64 rng(episodeSeed(options.seed, inst.id, k, heuristic->name()));
+          runs.heuristic.push_back(simulateEpisode(model, *heuristic, start, rng, options.episode));
+        }
+      }
+      result.runs[index] = std::move(runs);
+      std::lock_guard<std::mutex> lock(mutex);
+      ++done;
+      if (progress) {
+        Experiment1Progress p;
+        p.done = done;
+        p.total = instances.size();
+        p.goals_solved = result.goals_solved;
+        p.elapsed_seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+        p.remaining_seconds = p.elapsed_seconds / static_cast<double>(done) *
+                              static_cast<double>(p.total - done);
+        progress(p);
+      }
+    }
+  });
+  result.vi_seconds = vi_seconds;
+  result.summary = summarizeExperiment1(result.runs, options.min_robots, options.max_robots, options.run_vi,
+                                        options.run_heuristic);
+  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+// ---- Statistics and tables ----------------------------------------------------------------------
+
+std::vector<RobotCountSummary> summarizeExperiment1(const std::vector<InstanceRuns>& runs, int min_robots,
+                                                    int max_robots, bool have_vi, bool have_heuristic) {
+  std::vector<RobotCountSummary> summary;
+  for (int k = min_robots; k <= max_robots; ++k) {
+    const size_t i = static_cast<size_t>(k - min_robots);
+    RobotCountSummary s;
+    s.robots = k;
+    std::vector<double> vi, heuristic, expected;
+    for (const auto& r : runs) {
+      if (have_vi && i < r.vi.size()) {
+        vi.push_back(r.vi[i].distance / r.path_distance);
+        s.vi_capped += r.vi[i].capped ? 1 : 0;
+      }
+      if (have_vi && i < r.vi_expected.size()) expected.push_back(r.vi_expected[i] / r.path_distance);
+      if (have_heuristic && i < r.heuristic.size()) {
+        heuristic.push_back(r.heuristic[i].distance / r.path_distance);
+        s.heuristic_capped += r.heuristic[i].capped ? 1 : 0;
+      }
+    }
+    s.vi = sampleStats(vi);
+    s.heuristic = sampleStats(heuristic);
+    s.vi_expected = sampleStats(expected);
+    s.ratio = (!vi.empty() && !heuristic.empty()) ? s.heuristic.mean / s.vi.mean : kNaN;
+    if (!vi.empty() && !heuristic.empty() && vi.size() + heuristic.size() >= 3) {
+      s.ttest = studentTTest(heuristic, vi);
+    } else {
+      s.ttest.t = s.ttest.dof = s.ttest.p = kNaN;
+    }
+    summary.push_back(s);
+  }
+  return summary;
+}
+
+std::string experiment1InstancesCsv(const Experiment1Result& result) {
+  std::ostringstream out;
+  out << "id,start_node,start_dir,goal_node,path_distance";
+  for (int k = result.min_robots; k <= result.max_robots; ++k) {
+    out << ",vi_distance_k" << k << ",heuristic_distance_k" << k << ",vi_expected_k" << k << ",vi_capped_k"
+        << k << ",heuristic_capped_k" << k;
+  }
+  out << "\n";
+  for (const auto& r : result.runs) {
+    out << r.instance.id << "," << r.instance.start_node << "," << r.instance.start_dir << ","
+        << r.instance.goal_node << "," << formatNumber(r.path_distance, "%.6f");
+    for (int k = result.min_robots; k <= result.max_robots; ++k) {
+      const size_t i = static_cast<size_t>(k - result.min_robots);
+      const bool vi = i < r.vi.size(), h = i < r.heuristic.size(), e = i < r.vi_expected.size();
+      out << "," << (vi ? formatNumber(r.vi[i].distance, "%.6f") : "")
+          << "," << (h ? formatNumber(r.heuristic[i].distance, "%.6f") : "")
+          << "," << (e ? formatNumber(r.vi_expected[i], "%.6f") : "")
+          << "," << (vi ? (r.vi[i].capped ? "1" : "0") : "")
+          << "," << (h ? (r.heuristic[i].capped ? "1" : "0") : "");
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+std::string experiment1SummaryCsv(const Experiment1Result& result) {
+  std::ostringstream out;
+  out << "robots,instances,heuristic_mean,heuristic_se,vi_mean,vi_se,ratio,t,dof,p,"
+         "heuristic_capped,vi_capped,vi_expected_mean,vi_expected_se\n";
+  for (const auto& s : result.summary) {
+    out << s.robots << "," << std::max(s.vi.n, s.heuristic.n) << "," << formatNumber(s.heuristic.mean)
+        << "," << formatNumber(s.heuristic.standard_error) << "," << formatNumber(s.vi.mean) << ","
+        << formatNumber(s.vi.standard_error) << "," << formatNumber(s.ratio) << ","
+        << formatNumber(s.ttest.t) << "," << formatNumber(s.ttest.dof) << ","
+        << formatNumber(s.ttest.p, "%.3e") << "," << s.heuristic_capped << "," << s.vi_capped << ","
+        << formatNumber(s.vi_expected.mean) << "," << formatNumber(s.vi_expected.standard_error) << "\n";
+  }
+  return out.str();
+}
+
+std::string experiment1SummaryMarkdown(const Experiment1Result& result, const std::string& title) {
+  auto meanSe = [](const SampleStats& s) {
+    if (s.n == 0) return std::string("-");
+    return formatNumber(s.mean, "%.3f") + " ± " + formatNumber(s.standard_error, "%.3f");
+  };
+  std::ostringstream out;
+  out << "### " << title << "\n\n";
+  const size_t n = result.summary.empty() ? 0 : std::max(result.summary[0].vi.n, result.summary[0].heuristic.n);
+  out << n << " instances; distance normalised by pathDist(start, goal); Student two-sample t-test; "
+      << "bold p < 0.05.\n\n";
+  out << "| robots | heuristic mean ± s.e. | VI mean ± s.e. | heuristic/VI | t-test p | episodes capped "
+         "(heuristic/VI) | VI expected mean ± s.e. |\n";
+  out << "|---|---|---|---|---|---|---|\n";
+  for (const auto& s : result.summary) {
+    std::string p = std::isnan(s.ttest.p) ? "-" : formatNumber(s.ttest.p, "%.1e");
+    if (!std::isnan(s.ttest.p) && s.ttest.p < 0.05) p = "**" + p + "**";
+    out << "| " << s.robots << " | " << meanSe(s.heuristic) << " | " << meanSe(s.vi) << " | "
+        << (std::isnan(s.ratio) ? "-" : formatNumber(s.ratio, "%.3f")) << " | " << p << " | "
+        << (s.heuristic.n ? std::to_string(s.heuristic_capped) : "-") << "/"
+        << (s.vi.n ? std::to_string(s.vi_capped) : "-") << " | " << meanSe(s.vi_expected) << " |\n";
+  }
+  return out.str();
+}
+
+std::string formatDuration(double seconds) {
+  if (std::isnan(seconds) || seconds < 0) return "?";
+  const long long total = static_cast<long long>(std::llround(seconds));
+  char buf[64];
+  if (total >= 3600) {
+    std::snprintf(buf, sizeof buf, "%lldh %02lldm", total / 3600, (total % 3600) / 60);
+  } else if (total >= 60) {
+    std::snprintf(buf, sizeof buf, "%lldm %02llds", total / 60, total % 60);
+  } else {
+    std::snprintf(buf, sizeof buf, "%llds", total);
+  }
+  return buf;
+}
+
+}  // namespace mrg

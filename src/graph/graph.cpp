@@ -1,0 +1,233 @@
+#include "multi_robot_guidance/graph/graph.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <queue>
+
+namespace mrg {
+
+VertexId Graph::addVertex(double x, double y, double size) {
+  vertices_.push_back(Vertex{x, y, size});
+  adjacency_.emplace_back();
+  return static_cast<VertexId>(vertices_.size() - 1);
+}
+
+void Graph::addEdge(VertexId a, VertexId b) {
+  if (!contains(a) || !contains(b)) throw std::out_of_range("Graph::addEdge: unknown vertex");
+  if (a == b || hasEdge(a, b)) return;
+  auto insert_sorted = [](std::vector<VertexId>& list, VertexId v) {
+    list.insert(std::upper_bound(list.begin(), list.end(), v), v);
+  };
+  insert_sorted(adjacency_[static_cast<size_t>(a)], b);
+  insert_sorted(adjacency_[static_cast<size_t>(b)], a);
+}
+
+void Graph::removeEdge(VertexId a, VertexId b) {
+  if (!contains(a) || !contains(b)) return;
+  auto erase = [](std::vector<VertexId>& list, VertexId v) {
+    auto it = std::lower_bound(list.begin(), list.end(), v);
+    if (it != list.end() && *it == v) list.erase(it);
+  };
+  erase(adjacency_[static_cast<size_t>(a)], b);
+  erase(adjacency_[static_cast<size_t>(b)], a);
+}
+
+bool Graph::hasEdge(VertexId a, VertexId b) const {
+  if (!contains(a) || !contains(b)) return false;
+  const auto& list = adjacency_[static_cast<size_t>(a)];
+  return std::binary_search(list.begin(), list.end(), b);
+}
+
+size_t Graph::numEdges() const {
+  size_t twice = 0;
+  for (const auto& list : adjacency_) twice += list.size();
+  return twice / 2;
+}
+
+std::vector<VertexId> Graph::keepVertices(const std::vector<VertexId>& keep) {
+  std::vector<VertexId> old_to_new(vertices_.size(), kNoVertex);
+  for (size_t i = 0; i < keep.size(); ++i) old_to_new.at(static_cast<size_t>(keep[i])) = static_cast<VertexId>(i);
+  Graph result;
+  for (VertexId old_id : keep) {
+    const Vertex& v = vertices_[static_cast<size_t>(old_id)];
+    result.addVertex(v.x, v.y, v.size);
+  }
+  for (VertexId old_id : keep) {
+    for (VertexId nb : adjacency_[static_cast<size_t>(old_id)]) {
+      VertexId a = old_to_new[static_cast<size_t>(old_id)];
+      VertexId b = old_to_new[static_cast<size_t>(nb)];
+      if (b != kNoVertex) result.addEdge(a, b);
+    }
+  }
+  *this = std::move(result);
+  return old_to_new;
+}
+
+std::vector<std::vector<VertexId>> Graph::connectedComponents() const {
+  std::vector<int> component(vertices_.size(), -1);
+  std::vector<std::vector<VertexId>> components;
+  for (size_t start = 0; start < vertices_.size(); ++start) {
+    if (component[start] >= 0) continue;
+    const int c = static_cast<int>(components.size());
+    components.emplace_back();
+    std::vector<VertexId> stack{static_cast<VertexId>(start)};
+    component[start] = c;
+    while (!stack.empty()) {
+      VertexId v = stack.back();
+      stack.pop_back();
+      components[static_cast<size_t>(c)].push_back(v);
+      for (VertexId nb : adjacency_[static_cast<size_t>(v)]) {
+        if (component[static_cast<size_t>(nb)] < 0) {
+          component[static_cast<size_t>(nb)] = c;
+          stack.push_back(nb);
+        }
+      }
+    }
+    std::sort(components.back().begin(), components.back().end());
+  }
+  std::stable_sort(components.begin(), components.end(),
+                   [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  return components;
+}
+
+uint64_t Graph::hash() const {
+  uint64_t h = 1469598103934665603ULL;
+  auto mix = [&h](int64_t value) {
+    for (int i = 0; i < 8; ++i) {
+      h ^= static_cast<uint64_t>(value >> (8 * i)) & 0xffU;
+      h *= 1099511628211ULL;
+    }
+  };
+  mix(static_cast<int64_t>(vertices_.size()));
+  for (size_t i = 0; i < vertices_.size(); ++i) {
+    mix(std::llround(vertices_[i].x * 1e6));
+    mix(std::llround(vertices_[i].y * 1e6));
+    mix(static_cast<int64_t>(adjacency_[i].size()));
+    for (VertexId nb : adjacency_[i]) mix(nb);
+  }
+  return h;
+}
+
+double euclidDist(const Graph& g, VertexId u, VertexId v) {
+  const Vertex& a = g.vertex(u);
+  const Vertex& b = g.vertex(v);
+  return std::hypot(b.x - a.x, b.y - a.y);
+}
+
+double nodeAngle(const Graph& g, VertexId u, VertexId v) {
+  const Vertex& a = g.vertex(u);
+  const Vertex& b = g.vertex(v);
+  return std::atan2(b.y - a.y, b.x - a.x);
+}
+
+namespace {
+// Dijkstra with predecessor tracking; ties keep the lower predecessor id.
+void dijkstra(const Graph& g, VertexId source, std::vector<double>& dist,
+              std::vector<VertexId>* pred) {
+  const size_t n = g.numVertices();
+  dist.assign(n, kInfinity);
+  if (pred) pred->assign(n, kNoVertex);
+  if (!g.contains(source)) return;
+  using Item = std::pair<double, VertexId>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  dist[static_cast<size_t>(source)] = 0.0;
+  queue.push({0.0, source});
+  while (!queue.empty()) {
+    auto [d, v] = queue.top();
+    queue.pop();
+    if (d > dist[static_cast<size_t>(v)]) continue;
+    for (VertexId nb : g.adjacentNodes(v)) {
+      const double nd = d + euclidDist(g, v, nb);
+      double& cur = dist[static_cast<size_t>(nb)];
+      if (nd < cur) {
+        cur = nd;
+        if (pred) (*pred)[static_cast<size_t>(nb)] = v;
+        queue.push({nd, nb});
+      } else if (pred && nd == cur && v < (*pred)[static_cast<size_t>(nb)]) {
+        (*pred)[static_cast<size_t>(nb)] = v;
+      }
+    }
+  }
+}
+}  // namespace
+
+std::vector<double> shortestPathDistances(const Graph& g, VertexId source) {
+  std::vector<double> dist;
+  dijkstra(g, source, dist, nullptr);
+  return dist;
+}
+
+double pathDist(const Graph& g, VertexId u, VertexId v) {
+  return shortestPathDistances(g, u).at(static_cast<size_t>(v));
+}
+
+std::vector<VertexId> shortestPath(const Graph& g, VertexId u, VertexId v) {
+  std::vector<double> dist;
+  std::vector<VertexId> pred;
+  dijkstra(g, u, dist, &pred);
+  if (!g.contains(v) || dist[static_cast<size_t>(v)] == kInfinity) return {};
+  std::vector<VertexId> path;
+  for (VertexId cur = v; cur != kNoVertex; cur = pred[static_cast<size_t>(cur)]) path.push_back(cur);
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+bool blocksSight(const OccupancyGrid& grid, int x, int y, bool unknown_blocks) {
+  if (!grid.inBounds(x, y)) return true;
+  const int8_t value = grid.at(x, y);
+  return value != kCellFree && (value != kCellUnknown || unknown_blocks);
+}
+
+bool isVisible(const OccupancyGrid& grid, const Point2& a, const Point2& b,
+               const VisibilityOptions& options) {
+  if (options.max_range < kInfinity && std::hypot(b.x - a.x, b.y - a.y) >= options.max_range) {
+    return false;
+  }
+  return walkLineCells(grid, a, b, [&](int x, int y) {
+    return !blocksSight(grid, x, y, options.unknown_blocks);
+  });
+}
+
+VisibilityTable::VisibilityTable(const Graph& g, const OccupancyGrid& grid,
+                                 const VisibilityOptions& options)
+    : n_(g.numVertices()), bits_(n_ * n_, 0), lists_(n_) {
+  for (size_t u = 0; u < n_; ++u) {
+    bits_[u * n_ + u] = 1;
+    for (size_t v = u + 1; v < n_; ++v) {
+      const bool vis = isVisible(grid, g.position(static_cast<VertexId>(u)),
+                                 g.position(static_cast<VertexId>(v)), options);
+      bits_[u * n_ + v] = bits_[v * n_ + u] = vis ? 1 : 0;
+    }
+  }
+  for (size_t u = 0; u < n_; ++u) {
+    for (size_t v = 0; v < n_; ++v) {
+      if (bits_[u * n_ + v]) lists_[u].push_back(static_cast<VertexId>(v));
+    }
+  }
+}
+
+VertexId nearestVertex(const Graph& g, const Point2& p) {
+  VertexId best = kNoVertex;
+  double best_d = kInfinity;
+  for (size_t i = 0; i < g.numVertices(); ++i) {
+    const double d = std::hypot(g.vertices()[i].x - p.x, g.vertices()[i].y - p.y);
+    if (d < best_d) { best_d = d; best = static_cast<VertexId>(i); }
+  }
+  return best;
+}
+
+VertexId locateVertex(const Graph& g, const OccupancyGrid& grid, const Point2& p,
+                      const VisibilityOptions& options) {
+  VertexId best = kNoVertex;
+  double best_d = kInfinity;
+  for (size_t i = 0; i < g.numVertices(); ++i) {
+    const Point2 q = g.position(static_cast<VertexId>(i));
+    const double d = std::hypot(q.x - p.x, q.y - p.y);
+    if (d < best_d && isVisible(grid, p, q, options)) { best_d = d; best = static_cast<VertexId>(i); }
+  }
+  return best == kNoVertex ? nearestVertex(g, p) : best;
+}
+
+}  // namespace mrg

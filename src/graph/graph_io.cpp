@@ -1,0 +1,105 @@
+#include "multi_robot_guidance/graph/graph_io.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <fstream>
+#include <sstream>
+
+#include "multi_robot_guidance/util/atomic_file.h"
+
+namespace mrg {
+
+namespace {
+std::string shortest(double value) {
+  char buf[64];
+  auto res = std::to_chars(buf, buf + sizeof(buf), value);
+  return std::string(buf, res.ptr);
+}
+
+double number(const YAML::Node& entry, const char* key, size_t index, const std::string& src) {
+  const YAML::Node field = entry[key];
+  if (!field) {
+    throw GraphFormatError(src + ": vertex entry " + std::to_string(index) + " has no '" + key + "'");
+  }
+  try {
+    return field.as<double>();
+  } catch (const YAML::Exception&) {
+    throw GraphFormatError(src + ": vertex entry " + std::to_string(index) + ": '" + key +
+                           "' is not a number");
+  }
+}
+}  // namespace
+
+Graph parseGraphYaml(const std::string& text, const std::string& src) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw GraphFormatError(src + ": not valid YAML: " + e.what());
+  }
+  if (!root.IsSequence()) throw GraphFormatError(src + ": expected a YAML list of vertices");
+  if (root.size() == 0) throw GraphFormatError(src + ": the graph has no vertices");
+  Graph g;
+  std::vector<std::vector<long>> edges(root.size());
+  for (size_t i = 0; i < root.size(); ++i) {
+    const YAML::Node entry = root[i];
+    if (!entry.IsMap()) throw GraphFormatError(src + ": vertex entry " + std::to_string(i) + " is not a map");
+    const double id = number(entry, "id", i, src);
+    if (id != static_cast<double>(i)) {
+      throw GraphFormatError(src + ": vertex entry " + std::to_string(i) + " has id " +
+                             shortest(id) + "; ids must be 0..n-1 in order");
+    }
+    const double x = number(entry, "x", i, src), y = number(entry, "y", i, src);
+    const double size = entry["size"] ? number(entry, "size", i, src) : 0.0;
+    g.addVertex(x, y, size);
+    const YAML::Node e = entry["edges"];
+    if (e && !e.IsNull()) {
+      if (!e.IsSequence()) throw GraphFormatError(src + ": vertex " + std::to_string(i) + ": 'edges' is not a list");
+      for (const auto& nb : e) {
+        try {
+          edges[i].push_back(nb.as<long>());
+        } catch (const YAML::Exception&) {
+          throw GraphFormatError(src + ": vertex " + std::to_string(i) + ": edge '" + nb.Scalar() + "' is not an id");
+        }
+      }
+    }
+  }
+  for (size_t i = 0; i < edges.size(); ++i) {
+    for (long nb : edges[i]) {
+      if (nb < 0 || static_cast<size_t>(nb) >= g.numVertices()) {
+        throw GraphFormatError(src + ": vertex " + std::to_string(i) + " has an edge to unknown id " + std::to_string(nb));
+      }
+      g.addEdge(static_cast<VertexId>(i), static_cast<VertexId>(nb));
+    }
+  }
+  return g;
+}
+
+Graph loadGraphYaml(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw GraphFormatError(path + ": cannot open graph file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parseGraphYaml(ss.str(), path);
+}
+
+std::string graphToYaml(const Graph& g) {
+  std::ostringstream out;
+  for (size_t i = 0; i < g.numVertices(); ++i) {
+    const Vertex& v = g.vertices()[i];
+    out << "- id: " << i << "\n  x: " << shortest(v.x) << "\n  y: " << shortest(v.y) << "\n";
+    if (v.size > 0) out << "  size: " << shortest(v.size) << "\n";
+    out << "  edges: [";
+    const auto& adj = g.adjacentNodes(static_cast<VertexId>(i));
+    for (size_t k = 0; k < adj.size(); ++k) out << (k ? ", " : "") << adj[k];
+    out << "]\n";
+  }
+  return out.str();
+}
+
+void saveGraphYaml(const Graph& g, const std::string& path) {
+  writeFileAtomically(path, graphToYaml(g));
+}
+
+}  // namespace mrg

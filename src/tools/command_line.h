@@ -1,0 +1,87 @@
+#pragma once
+// One command-line reader for the tools in src/tools: the ParamField flags of the parameter
+// structs (applyFlags), the tool's own "--name value" / "--name=value" options and "--name"
+// switches, positional arguments, required options, and an error naming anything left over.
+// Each tool used to repeat this loop; reading it in one place keeps the spellings and the
+// messages the same in every tool.
+#include <functional>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "multi_robot_guidance/util/parameters.h"
+
+namespace mrg {
+
+// Exit statuses of every tool: 1 for bad input or output (a file, a value in it), 2 for a bad
+// command line.
+constexpr int kExitFailure = 1;
+constexpr int kExitUsage = 2;
+
+// A bad command line (unknown option, missing value, missing required option, bad value of a
+// tool option). The tools print "TOOL: what()" and exit with their usage status.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// True when "--help" or "-h" is among the arguments: the tools that print their usage before
+// reading anything else (so --help works even with an otherwise bad command line) ask this.
+bool wantsHelp(const std::vector<std::string>& args);
+
+// The value of the last "--name value" / "--name=value" in `args`, else `fallback`; for an
+// option that has to be known before the others are read (a model preset that the parameter
+// flags then change field by field). Throws UsageError "--name: missing value" when "--name" is
+// the last argument.
+std::string peekOption(const std::vector<std::string>& args, const std::string& name,
+                       const std::string& fallback);
+
+// `text` as a whole int (std::stoi, nothing left over), else UsageError
+// "NAME: 'TEXT' is not an integer". Range checks, with the tool's own message, are the caller's.
+int parseInteger(const std::string& name, const std::string& text);
+
+class CommandLine {
+ public:
+  using Reader = std::function<void(const std::string& value)>;
+
+  // "--name value" or "--name=value"; the last one given wins.
+  CommandLine& option(const std::string& name, std::string* value);
+  // The same, with the value handed to `read` (which may throw UsageError for a bad value), in
+  // the order the options appear on the command line.
+  CommandLine& option(const std::string& name, Reader read);
+  // "--name" alone sets *value = value_when_given; "--name=..." is an unknown option.
+  CommandLine& flag(const std::string& name, bool* value, bool value_when_given = true);
+  // ParamField flags (applyFlags spellings: --field-name value / =value / --no-flag), read
+  // before the options above and in any position. May be called for several structs.
+  CommandLine& params(const std::vector<ParamField>& fields);
+  // Arguments not starting with '-' are collected here; without this they are an error.
+  CommandLine& positionals(std::vector<std::string>* values);
+
+  // Reads `args` (argv without the program name). Throws ParameterError (unchanged, from
+  // ParamField::set) for a bad parameter value, UsageError for "--name: missing value",
+  // "unknown option '--name' (see --help)" and "unexpected argument 'X' (see --help)".
+  void parse(const std::vector<std::string>& args);
+
+  // Whether option or flag `name` appeared in the last parse().
+  bool given(const std::string& name) const;
+  // Throws UsageError "NAME is required[ CONTEXT] (see --help)" unless option `name` was given
+  // with a non-empty value ("--out=" is as good as no --out).
+  void require(const std::string& name, const std::string& context = "") const;
+
+ private:
+  struct Spec {
+    std::string name;
+    bool takes_value = false;
+    Reader read;                // takes_value
+    bool* flag = nullptr;       // !takes_value
+    bool flag_value = true;
+  };
+  const Spec* find(const std::string& name) const;
+
+  std::vector<Spec> specs_;
+  std::vector<ParamField> fields_;
+  std::vector<std::string>* positionals_ = nullptr;
+  std::map<std::string, std::string> given_;  // name -> last value ("" for a flag)
+};
+
+}  // namespace mrg
