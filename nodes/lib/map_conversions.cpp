@@ -1,6 +1,7 @@
 #include "lib/map_conversions.h"
 
-#include <charconv>
+#include "multi_robot_guidance/util/numbers.h"
+
 #include <cmath>
 #include <cstdlib>
 
@@ -11,10 +12,7 @@ namespace {
 // form back as a double gives 0.05 again rather than 0.0500000007, so that cell arithmetic on
 // a map received over ROS agrees with the same map loaded from its file.
 double floatAsWritten(float value) {
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof(buf) - 1, value);
-  *res.ptr = '\0';
-  return std::strtod(buf, nullptr);
+  return std::strtod(mrg::shortestDecimal(value).c_str(), nullptr);
 }
 }  // namespace
 

@@ -1,4 +1,6 @@
 #include "multi_robot_guidance/graph/graph_io.h"
+#include "multi_robot_guidance/util/numbers.h"
+#include "multi_robot_guidance/util/files.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -11,12 +13,6 @@
 namespace mrg {
 
 namespace {
-std::string shortest(double value) {
-  char buf[64];
-  auto res = std::to_chars(buf, buf + sizeof(buf), value);
-  return std::string(buf, res.ptr);
-}
-
 double number(const YAML::Node& entry, const char* key, size_t index, const std::string& src) {
   const YAML::Node field = entry[key];
   if (!field) {
@@ -48,7 +44,7 @@ Graph parseGraphYaml(const std::string& text, const std::string& src) {
     const double id = number(entry, "id", i, src);
     if (id != static_cast<double>(i)) {
       throw GraphFormatError(src + ": vertex entry " + std::to_string(i) + " has id " +
-                             shortest(id) + "; ids must be 0..n-1 in order");
+                             shortestDecimal(id) + "; ids must be 0..n-1 in order");
     }
     const double x = number(entry, "x", i, src), y = number(entry, "y", i, src);
     const double size = entry["size"] ? number(entry, "size", i, src) : 0.0;
@@ -77,19 +73,23 @@ Graph parseGraphYaml(const std::string& text, const std::string& src) {
 }
 
 Graph loadGraphYaml(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw GraphFormatError(path + ": cannot open graph file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseGraphYaml(ss.str(), path);
+  std::string text;
+  try {
+    text = readWholeFile(path);
+  } catch (const FileReadError& e) {
+    throw GraphFormatError(path + (e.problem == FileReadError::Problem::CannotOpen
+                                       ? ": cannot open graph file"
+                                       : ": error while reading graph file"));
+  }
+  return parseGraphYaml(text, path);
 }
 
 std::string graphToYaml(const Graph& g) {
   std::ostringstream out;
   for (size_t i = 0; i < g.numVertices(); ++i) {
     const Vertex& v = g.vertices()[i];
-    out << "- id: " << i << "\n  x: " << shortest(v.x) << "\n  y: " << shortest(v.y) << "\n";
-    if (v.size > 0) out << "  size: " << shortest(v.size) << "\n";
+    out << "- id: " << i << "\n  x: " << shortestDecimal(v.x) << "\n  y: " << shortestDecimal(v.y) << "\n";
+    if (v.size > 0) out << "  size: " << shortestDecimal(v.size) << "\n";
     out << "  edges: [";
     const auto& adj = g.adjacentNodes(static_cast<VertexId>(i));
     for (size_t k = 0; k < adj.size(); ++k) out << (k ? ", " : "") << adj[k];

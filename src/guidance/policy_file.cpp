@@ -1,4 +1,5 @@
 #include "multi_robot_guidance/guidance/policy_file.h"
+#include "multi_robot_guidance/util/files.h"
 
 #include <algorithm>
 #include <chrono>
@@ -197,13 +198,15 @@ PolicyFileHeader decodeHeader(const unsigned char* p, size_t available, uint64_t
   return h;
 }
 
-std::string readWholeFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw PolicyFileError(Kind::Unreadable, path, "cannot open policy file");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  if (in.bad()) throw PolicyFileError(Kind::Unreadable, path, "error reading policy file");
-  return buf.str();
+std::string readPolicyBytes(const std::string& path) {
+  try {
+    return readWholeFile(path);
+  } catch (const FileReadError& e) {
+    throw PolicyFileError(Kind::Unreadable, path,
+                          e.problem == FileReadError::Problem::CannotOpen
+                              ? "cannot open policy file"
+                              : "error reading policy file");
+  }
 }
 
 std::string encodePayload(const ValueIterationSolution& s) {
@@ -393,7 +396,7 @@ void checkPolicyFileHeader(const PolicyFileHeader& h, const PolicyFileExpectatio
 ValueIterationSolution loadPolicyFile(const std::string& path,
                                       const PolicyFileExpectation& expected,
                                       PolicyFileHeader* header_out) {
-  const std::string bytes = readWholeFile(path);
+  const std::string bytes = readPolicyBytes(path);
   const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
   const PolicyFileHeader h =
       decodeHeader(p, std::min(bytes.size(), kPolicyHeaderSize), bytes.size(), path);

@@ -1,4 +1,5 @@
 #include "multi_robot_guidance/guidance/policy_solving.h"
+#include "multi_robot_guidance/util/numbers.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -31,9 +32,7 @@ constexpr int kIndexVersion = 1;
 std::string numberText(double v) {
   if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
   if (std::isnan(v)) return ".nan";
-  char buf[64];
-  auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
+  return shortestDecimal(v);
 }
 
 std::string quoted(const std::string& s) {

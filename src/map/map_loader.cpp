@@ -1,4 +1,6 @@
 #include "multi_robot_guidance/map/map_loader.h"
+#include "multi_robot_guidance/util/numbers.h"
+#include "multi_robot_guidance/util/files.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -20,12 +22,6 @@ namespace mrg {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string shortest(double value) {
-  char buf[64];
-  auto res = std::to_chars(buf, buf + sizeof(buf), value);
-  return std::string(buf, res.ptr);
-}
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(),
@@ -88,12 +84,15 @@ void checkReadable(const std::string& path) {
   if (!in) throw MapLoadError(path + ": cannot open image file for reading");
 }
 
-std::string readWholeFile(const std::string& path) {
+std::string readImageFile(const std::string& path) {
   checkReadable(path);
-  std::ifstream in(path, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw MapLoadError(path + ": error while reading image file");
-  return bytes;
+  try {
+    return mrg::readWholeFile(path);
+  } catch (const FileReadError& e) {
+    throw MapLoadError(path + (e.problem == FileReadError::Problem::CannotOpen
+                                   ? ": cannot open image file for reading"
+                                   : ": error while reading image file"));
+  }
 }
 
 // Netpbm header tokens: separated by whitespace, '#' starts a comment up to the end of line.
@@ -139,7 +138,7 @@ class PnmHeader {
 };
 
 RawImage readPgm(const std::string& path) {
-  const std::string bytes = readWholeFile(path);
+  const std::string bytes = readImageFile(path);
   if (bytes.size() < 2 || bytes[0] != 'P' || (bytes[1] != '5' && bytes[1] != '2')) {
     throw MapLoadError(path + ": wrong magic number: not a PGM image (expected 'P5' or 'P2')");
   }
@@ -257,19 +256,19 @@ bool looksLikePgm(const std::string& path) {
 
 void checkMetadata(const MapMetadata& meta, const std::string& src) {
   if (!(meta.resolution > 0.0)) {
-    throw MapLoadError(src + ": 'resolution' must be > 0 (got " + shortest(meta.resolution) + ")");
+    throw MapLoadError(src + ": 'resolution' must be > 0 (got " + shortestDecimal(meta.resolution) + ")");
   }
   if (meta.occupied_thresh < 0.0 || meta.occupied_thresh > 1.0) {
     throw MapLoadError(src + ": 'occupied_thresh' must be within [0, 1] (got " +
-                       shortest(meta.occupied_thresh) + ")");
+                       shortestDecimal(meta.occupied_thresh) + ")");
   }
   if (meta.free_thresh < 0.0 || meta.free_thresh > 1.0) {
     throw MapLoadError(src + ": 'free_thresh' must be within [0, 1] (got " +
-                       shortest(meta.free_thresh) + ")");
+                       shortestDecimal(meta.free_thresh) + ")");
   }
   if (meta.free_thresh >= meta.occupied_thresh) {
-    throw MapLoadError(src + ": 'free_thresh' (" + shortest(meta.free_thresh) +
-                       ") must be below 'occupied_thresh' (" + shortest(meta.occupied_thresh) + ")");
+    throw MapLoadError(src + ": 'free_thresh' (" + shortestDecimal(meta.free_thresh) +
+                       ") must be below 'occupied_thresh' (" + shortestDecimal(meta.occupied_thresh) + ")");
   }
   if (meta.mode != "trinary" && meta.mode != "scale" && meta.mode != "raw") {
     throw MapLoadError(src + ": unknown 'mode' '" + meta.mode +
@@ -284,15 +283,18 @@ MapMetadata loadMapMetadata(const std::string& yaml_path) {
   std::error_code ec;
   if (!fs::exists(yaml_path, ec)) throw MapLoadError(src + ": map file does not exist");
   if (fs::is_directory(yaml_path, ec)) throw MapLoadError(src + ": map path is a directory");
-  std::ifstream in(yaml_path);
-  if (!in) throw MapLoadError(src + ": cannot open map file for reading");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw MapLoadError(src + ": error while reading map file");
+  std::string yaml_text;
+  try {
+    yaml_text = readWholeFile(yaml_path);
+  } catch (const FileReadError& e) {
+    throw MapLoadError(src + (e.problem == FileReadError::Problem::CannotOpen
+                                  ? ": cannot open map file for reading"
+                                  : ": error while reading map file"));
+  }
 
   YAML::Node root;
   try {
-    root = YAML::Load(buffer.str());
+    root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
     throw MapLoadError(src + ": not valid YAML: " + e.what());
   }
@@ -408,7 +410,7 @@ void saveMap(const OccupancyGrid& grid, const std::string& yaml_path) {
   }
   if (!(grid.resolution > 0.0)) {
     throw MapLoadError(yaml_path + ": cannot save a grid with resolution " +
-                       shortest(grid.resolution));
+                       shortestDecimal(grid.resolution));
   }
   const fs::path yaml(yaml_path);
   const std::string image_name = yaml.stem().string() + ".pgm";
@@ -435,9 +437,9 @@ void saveMap(const OccupancyGrid& grid, const std::string& yaml_path) {
   }
   std::ostringstream y;
   y << "image: " << image_name << "\n"
-    << "resolution: " << shortest(grid.resolution) << "\n"
-    << "origin: [" << shortest(grid.origin_x) << ", " << shortest(grid.origin_y) << ", "
-    << shortest(grid.origin_yaw) << "]\n"
+    << "resolution: " << shortestDecimal(grid.resolution) << "\n"
+    << "origin: [" << shortestDecimal(grid.origin_x) << ", " << shortestDecimal(grid.origin_y) << ", "
+    << shortestDecimal(grid.origin_yaw) << "]\n"
     << "negate: 0\n"
     << "occupied_thresh: 0.65\n"
     << "free_thresh: 0.196\n";

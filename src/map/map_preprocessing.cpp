@@ -1,7 +1,7 @@
 #include "multi_robot_guidance/map/map_preprocessing.h"
+#include "multi_robot_guidance/util/numbers.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -14,7 +14,6 @@ namespace mrg {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // Orientations of the lines along which gap closing measures free runs (every 180/16 degrees):
 // a wall at any angle is within 5.6 degrees of one of them.
 constexpr int kGapOrientations = 16;
@@ -23,12 +22,6 @@ constexpr int kGapOrientations = 16;
 // 1..100 as occupied.
 inline bool isFreeValue(int8_t v) { return v == kCellFree; }
 inline bool isOccupiedValue(int8_t v) { return v > 0; }
-
-std::string shortest(double value) {
-  char buf[64];
-  auto res = std::to_chars(buf, buf + sizeof(buf), value);
-  return std::string(buf, res.ptr);
-}
 
 std::string areaText(size_t cells, double resolution) {
   char buf[64];
@@ -209,7 +202,7 @@ OccupancyGrid preprocessMap(const OccupancyGrid& grid, const PreprocessParams& p
     // Decided on the map before closing, so that the result does not depend on scan order.
     for (int c : closed) out.data[static_cast<size_t>(c)] = kCellOccupied;
     rep.gap_cells_closed = static_cast<int>(closed.size());
-    rep.log.push_back("close_gap_width " + shortest(params.close_gap_width) + " m: " +
+    rep.log.push_back("close_gap_width " + shortestDecimal(params.close_gap_width) + " m: " +
                       areaText(closed.size(), grid.resolution) + " closed");
   }
 
@@ -231,7 +224,7 @@ OccupancyGrid preprocessMap(const OccupancyGrid& grid, const PreprocessParams& p
           ++rep.obstacle_specks_removed;
           cells_removed += cells.size();
         });
-    rep.log.push_back("min_obstacle_area " + shortest(params.min_obstacle_area) + " m^2: " +
+    rep.log.push_back("min_obstacle_area " + shortestDecimal(params.min_obstacle_area) + " m^2: " +
                       std::to_string(rep.obstacle_specks_removed) + " specks (" +
                       areaText(cells_removed, grid.resolution) + ") made free");
   }
@@ -250,7 +243,7 @@ OccupancyGrid preprocessMap(const OccupancyGrid& grid, const PreprocessParams& p
           ++rep.free_islands_removed;
           cells_filled += cells.size();
         });
-    rep.log.push_back("min_free_area " + shortest(params.min_free_area) + " m^2: " +
+    rep.log.push_back("min_free_area " + shortestDecimal(params.min_free_area) + " m^2: " +
                       std::to_string(rep.free_islands_removed) + " free islands (" +
                       areaText(cells_filled, grid.resolution) + ") made occupied; largest free "
                       "component " + areaText(largest, grid.resolution));

@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -33,6 +34,7 @@
 #include "multi_robot_guidance/graph/graph_io.h"
 #include "multi_robot_guidance/guidance/guidance_model.h"
 #include "multi_robot_guidance/map/map_loader.h"
+#include "multi_robot_guidance/util/parallel.h"
 #include "multi_robot_guidance/util/parameters.h"
 #include "multi_robot_guidance/guidance/value_iteration.h"
 
@@ -255,8 +257,7 @@ int runExpectedOnly(const ToolOptions& options, const mrg::ModelParams& model_pa
   std::vector<mrg::ExpectedDistanceQuery> queries;
   queries.reserve(instances.size());
   for (const auto& inst : instances) queries.push_back({inst.start_node, inst.start_dir, inst.goal_node});
-  const int threads = options.threads > 0 ? options.threads
-                                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = mrg::workerThreads(options.threads, queries.size());
   const auto t_solve = std::chrono::steady_clock::now();
   const auto expected = mrg::expectedDistances(model, queries, vi_params, threads);
   std::set<mrg::VertexId> goals;
@@ -380,7 +381,7 @@ int runSimulation(const ToolOptions& options, const mrg::ModelParams& model_para
   std::ostringstream md;
   md << mrg::experiment1SummaryMarkdown(result, title) << "\n"
      << settingsText(options, model_params, vi_params, episode, preset)
-     << "- time: " << std::setprecision(1) << result.wall_seconds << " s wall on " << (options.threads > 0 ? options.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())))
+     << "- time: " << std::setprecision(1) << result.wall_seconds << " s wall on " << mrg::workerThreads(options.threads, std::numeric_limits<size_t>::max())
      << " threads, " << result.goals_solved << " VI solves taking " << result.vi_seconds << " s in all ("
      << (result.goals_solved ? result.vi_seconds / result.goals_solved : 0.0) << " s each)\n";
   mrg::writeFileAtomically((dir / "summary.md").string(), md.str());

@@ -15,17 +15,18 @@
 #include <utility>
 
 #include "multi_robot_guidance/topology/voronoi.h"
+#include "multi_robot_guidance/util/numbers.h"
+#include "multi_robot_guidance/util/parallel.h"
 
 namespace mrg {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
+// The distance transform and the Voronoi scan split rows over threads; past 8 the split costs
+// more than it gains on the maps measured (docs/benchmarks.md).
 unsigned threadCount(int requested) {
   if (requested > 0) return static_cast<unsigned>(requested);
-  const unsigned cores = std::thread::hardware_concurrency();
-  return cores == 0 ? 1u : std::min(cores, 8u);
+  return static_cast<unsigned>(workerThreads(0, 8));
 }
 
 std::string countsLine(const std::string& name, const Graph& g) {

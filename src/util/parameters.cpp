@@ -1,4 +1,5 @@
 #include "multi_robot_guidance/util/parameters.h"
+#include "multi_robot_guidance/util/numbers.h"
 
 #include <charconv>
 #include <cmath>
@@ -95,9 +96,7 @@ std::string ParamField::valueString() const {
   if (kind == Kind::Flag) return *flag ? "true" : "false";
   if (kind == Kind::Integer) return std::to_string(*integer);
   if (std::isinf(*real)) return "inf";
-  char buf[64];
-  auto res = std::to_chars(buf, buf + sizeof(buf), *real);
-  return std::string(buf, res.ptr);
+  return shortestDecimal(*real);
 }
 
 std::string flagName(const std::string& param_name) {

@@ -4,11 +4,12 @@
 // bin 0 is +x, counter-clockwise; a bin stands for its centre angle k * pi / 8.
 #include <cmath>
 
+#include "multi_robot_guidance/util/numbers.h"
+
 namespace mrg {
 
 using DirectionBin = int;
 constexpr int kNumDirections = 16;
-constexpr double kPi = 3.14159265358979323846;
 
 // Angle in [0, 2pi).
 inline double normalizeAngle(double a) {
