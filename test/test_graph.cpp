@@ -4,6 +4,7 @@
 
 #include "multi_robot_guidance/graph/direction.h"
 #include "multi_robot_guidance/graph/graph.h"
+#include "multi_robot_guidance/graph/visibility.h"
 #include "multi_robot_guidance/graph/graph_io.h"
 
 using namespace mrg;

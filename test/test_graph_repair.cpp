@@ -7,6 +7,7 @@
 #include <string>
 
 #include "multi_robot_guidance/graph/graph.h"
+#include "multi_robot_guidance/graph/visibility.h"
 #include "multi_robot_guidance/topology/topological_map.h"
 
 namespace mrg {

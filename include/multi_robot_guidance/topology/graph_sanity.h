@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "multi_robot_guidance/graph/graph.h"
+#include "multi_robot_guidance/graph/visibility.h"
 #include "multi_robot_guidance/map/occupancy_grid.h"
 #include "multi_robot_guidance/util/parameters.h"
 
