@@ -1,4 +1,5 @@
 #include "multi_robot_guidance/experiment/experiment.h"
+#include "multi_robot_guidance/util/hash.h"
 
 #include <algorithm>
 #include <chrono>
@@ -214,11 +215,7 @@ VertexId sampleMotion(const std::vector<MotionOutcome>& outcomes, std::mt19937_6
 }
 
 uint64_t episodeSeed(uint64_t global_seed, int instance_id, int robots, const std::string& policy_name) {
-  uint64_t name_hash = 1469598103934665603ULL;  // FNV-1a
-  for (unsigned char c : policy_name) {
-    name_hash ^= c;
-    name_hash *= 1099511628211ULL;
-  }
+  const uint64_t name_hash = fnv1a64(policy_name.data(), policy_name.size(), kFnvRecordSeed);
   uint64_t h = splitmix64(global_seed);
   h = splitmix64(h ^ static_cast<uint64_t>(static_cast<uint32_t>(instance_id)));
   h = splitmix64(h ^ static_cast<uint64_t>(static_cast<uint32_t>(robots)));
@@ -270,12 +267,12 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
                                  const Experiment1ProgressCallback& progress) {
   const auto wall_start = std::chrono::steady_clock::now();
   const Graph& graph = model.graph();
-  if (options.min_robots < 0 || options.max_robots < options.min_robots) {
-    throw std::invalid_argument("runExperiment1: robot counts " + std::to_string(options.min_robots) + ".." +
-                                std::to_string(options.max_robots) + " are not a range");
+  if (options.first_robot_count < 0 || options.last_robot_count < options.first_robot_count) {
+    throw std::invalid_argument("runExperiment1: robot counts " + std::to_string(options.first_robot_count) + ".." +
+                                std::to_string(options.last_robot_count) + " are not a range");
   }
-  if (options.max_robots > model.maxRobots()) {
-    throw std::invalid_argument("runExperiment1: " + std::to_string(options.max_robots) +
+  if (options.last_robot_count > model.maxRobots()) {
+    throw std::invalid_argument("runExperiment1: " + std::to_string(options.last_robot_count) +
                                 " robots asked, the model has maxRobots = " + std::to_string(model.maxRobots()));
   }
   for (const auto& inst : instances) {
@@ -289,8 +286,8 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
   }
 
   Experiment1Result result;
-  result.min_robots = options.min_robots;
-  result.max_robots = options.max_robots;
+  result.first_robot_count = options.first_robot_count;
+  result.last_robot_count = options.last_robot_count;
   result.runs.resize(instances.size());
   std::map<VertexId, std::vector<size_t>> by_goal;
   for (size_t i = 0; i < instances.size(); ++i) by_goal[instances[i].goal_node].push_back(i);
@@ -324,7 +321,7 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
         throw std::invalid_argument("runExperiment1: instance " + std::to_string(inst.id) +
                                     ": the goal cannot be reached from the start");
       }
-      for (int k = options.min_robots; k <= options.max_robots; ++k) {
+      for (int k = options.first_robot_count; k <= options.last_robot_count; ++k) {
         const State start = model.startState(inst.start_node, inst.start_dir, k);
         if (vi) {
           std::mt19937_64 rng(episodeSeed(options.seed, inst.id, k, vi->name()));
@@ -353,7 +350,7 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
     }
   });
   result.vi_seconds = vi_seconds;
-  result.summary = summarizeExperiment1(result.runs, options.min_robots, options.max_robots, options.run_vi,
+  result.summary = summarizeExperiment1(result.runs, options.first_robot_count, options.last_robot_count, options.run_vi,
                                         options.run_heuristic);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
@@ -361,11 +358,11 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
 
 // ---- Statistics and tables ----------------------------------------------------------------------
 
-std::vector<RobotCountSummary> summarizeExperiment1(const std::vector<InstanceRuns>& runs, int min_robots,
-                                                    int max_robots, bool have_vi, bool have_heuristic) {
+std::vector<RobotCountSummary> summarizeExperiment1(const std::vector<InstanceRuns>& runs, int first_robot_count,
+                                                    int last_robot_count, bool have_vi, bool have_heuristic) {
   std::vector<RobotCountSummary> summary;
-  for (int k = min_robots; k <= max_robots; ++k) {
-    const size_t i = static_cast<size_t>(k - min_robots);
+  for (int k = first_robot_count; k <= last_robot_count; ++k) {
+    const size_t i = static_cast<size_t>(k - first_robot_count);
     RobotCountSummary s;
     s.robots = k;
     std::vector<double> vi, heuristic, expected;
@@ -397,7 +394,7 @@ std::vector<RobotCountSummary> summarizeExperiment1(const std::vector<InstanceRu
 std::string experiment1InstancesCsv(const Experiment1Result& result) {
   std::ostringstream out;
   out << "id,start_node,start_dir,goal_node,path_distance";
-  for (int k = result.min_robots; k <= result.max_robots; ++k) {
+  for (int k = result.first_robot_count; k <= result.last_robot_count; ++k) {
     out << ",vi_distance_k" << k << ",heuristic_distance_k" << k << ",vi_expected_k" << k << ",vi_capped_k"
         << k << ",heuristic_capped_k" << k;
   }
@@ -405,8 +402,8 @@ std::string experiment1InstancesCsv(const Experiment1Result& result) {
   for (const auto& r : result.runs) {
     out << r.instance.id << "," << r.instance.start_node << "," << r.instance.start_dir << ","
         << r.instance.goal_node << "," << formatNumber(r.path_distance, "%.6f");
-    for (int k = result.min_robots; k <= result.max_robots; ++k) {
-      const size_t i = static_cast<size_t>(k - result.min_robots);
+    for (int k = result.first_robot_count; k <= result.last_robot_count; ++k) {
+      const size_t i = static_cast<size_t>(k - result.first_robot_count);
       const bool vi = i < r.vi.size(), h = i < r.heuristic.size(), e = i < r.vi_expected.size();
       out << "," << (vi ? formatNumber(r.vi[i].distance, "%.6f") : "")
           << "," << (h ? formatNumber(r.heuristic[i].distance, "%.6f") : "")

@@ -1,4 +1,5 @@
 #include "multi_robot_guidance/graph/graph.h"
+#include "multi_robot_guidance/util/hash.h"
 
 #include <algorithm>
 #include <cmath>
@@ -93,13 +94,8 @@ std::vector<std::vector<VertexId>> Graph::connectedComponents() const {
 }
 
 uint64_t Graph::hash() const {
-  uint64_t h = 1469598103934665603ULL;
-  auto mix = [&h](int64_t value) {
-    for (int i = 0; i < 8; ++i) {
-      h ^= static_cast<uint64_t>(value >> (8 * i)) & 0xffU;
-      h *= 1099511628211ULL;
-    }
-  };
+  uint64_t h = kFnvRecordSeed;
+  auto mix = [&h](int64_t value) { h = fnv1a64Int(value, h); };
   mix(static_cast<int64_t>(vertices_.size()));
   for (size_t i = 0; i < vertices_.size(); ++i) {
     mix(std::llround(vertices_[i].x * 1e6));

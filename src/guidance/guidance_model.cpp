@@ -1,4 +1,5 @@
 #include "multi_robot_guidance/guidance/guidance_model.h"
+#include "multi_robot_guidance/util/hash.h"
 
 #include <algorithm>
 #include <cmath>
@@ -50,14 +51,8 @@ std::vector<ParamField> ModelParams::fields() {
 uint64_t ModelParams::hash() const {
   // Every field through fields(), so a field added there is hashed without touching this.
   ModelParams copy = *this;
-  uint64_t h = 1469598103934665603ULL;
-  auto mix_bytes = [&h](const void* data, size_t size) {
-    const auto* bytes = static_cast<const unsigned char*>(data);
-    for (size_t i = 0; i < size; ++i) {
-      h ^= bytes[i];
-      h *= 1099511628211ULL;
-    }
-  };
+  uint64_t h = kFnvRecordSeed;
+  auto mix_bytes = [&h](const void* data, size_t size) { h = fnv1a64(data, size, h); };
   for (const ParamField& f : copy.fields()) {
     mix_bytes(f.name.data(), f.name.size());
     switch (f.kind) {

@@ -248,16 +248,6 @@ const char* toString(PolicyFileError::Kind kind) {
   return "?";
 }
 
-uint64_t fnv1a64(const void* data, size_t size, uint64_t seed) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  uint64_t h = seed;
-  for (size_t i = 0; i < size; ++i) {
-    h ^= p[i];
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-
 uint64_t visibilityHash(const VisibilityTable& visibility) {
   // The sorted visible lists determine the table; hash their lengths and ids as 32-bit words.
   const uint32_t n = static_cast<uint32_t>(visibility.size());

@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "multi_robot_guidance/util/hash.h"
 #include "multi_robot_guidance/guidance/guidance_model.h"
 #include "multi_robot_guidance/guidance/value_iteration.h"
 
@@ -92,8 +93,6 @@ struct PolicyFileExpectation {
                                         const ValueIterationParams& params);
 };
 
-// FNV-1a 64 (the hash Graph::hash uses), exposed for the index and the tests.
-uint64_t fnv1a64(const void* data, size_t size, uint64_t seed = 0xcbf29ce484222325ULL);
 uint64_t visibilityHash(const VisibilityTable& visibility);
 // Over every field of ValueIterationParams::fields() (names and values).
 uint64_t solverParamsHash(const ValueIterationParams& params);
