@@ -165,7 +165,7 @@ TEST(Summary, MeansRatioTTestAndCaps) {
   EXPECT_NEAR(s.ttest.p, 0.3190004227503701, 1e-9);
 
   Experiment1Result result;
-  result.min_robots = result.max_robots = 1;
+  result.first_robot_count = result.last_robot_count = 1;
   result.runs = {a, b};
   result.summary = summary;
   const std::string csv = experiment1InstancesCsv(result);
@@ -324,7 +324,7 @@ TEST(Experiment1, DeterministicForASeedWhateverTheThreads) {
   const GuidanceModel model(gridGraph(), openGrid(), ModelParams{}, 3);
   const auto instances = randomInstances(model.graph(), 40, 2024);
   Experiment1Options options;
-  options.max_robots = 3;
+  options.last_robot_count = 3;
   options.seed = 9;
   options.threads = 1;
   std::vector<Experiment1Progress> reports;
@@ -372,7 +372,7 @@ TEST(Experiment1, ExpectedDistancesMatchTheSolver) {
   const GuidanceModel model(gridGraph(), openGrid(), ModelParams{}, 2);
   const auto instances = randomInstances(model.graph(), 12, 3);
   Experiment1Options options;
-  options.max_robots = 2;
+  options.last_robot_count = 2;
   options.run_heuristic = false;
   const Experiment1Result result = runExperiment1(model, instances, options);
   std::vector<ExpectedDistanceQuery> queries;
@@ -388,9 +388,9 @@ TEST(Experiment1, ExpectedDistancesMatchTheSolver) {
 TEST(Experiment1, RejectsBadOptionsAndInstances) {
   const GuidanceModel model(gridGraph(), openGrid(), ModelParams{}, 2);
   Experiment1Options options;
-  options.max_robots = 3;  // more than the model's maxRobots
+  options.last_robot_count = 3;  // more than the model's maxRobots
   EXPECT_THROW(runExperiment1(model, randomInstances(model.graph(), 2, 1), options), std::invalid_argument);
-  options.max_robots = 2;
+  options.last_robot_count = 2;
   EXPECT_THROW(runExperiment1(model, {ProblemInstance{0, 0, 0, 42}}, options), std::invalid_argument);
   EXPECT_THROW(runExperiment1(model, {ProblemInstance{0, 4, 0, 4}}, options), std::invalid_argument);
 }

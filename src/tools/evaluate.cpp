@@ -355,8 +355,8 @@ int runSimulation(const ToolOptions& options, const mrg::ModelParams& model_para
             << ".." << options.last_robots << "\n";
 
   mrg::Experiment1Options run;
-  run.min_robots = options.min_robots;
-  run.max_robots = options.last_robots;
+  run.first_robot_count = options.min_robots;
+  run.last_robot_count = options.last_robots;
   run.seed = options.seed;
   run.threads = options.threads;
   run.run_vi = options.run_vi;

@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
                          [](VertexId, const ValueIterationSolution&) {});
     const double all_goals = secondsSince(t_all);
     Experiment1Options options;
-    options.max_robots = kMaxRobots;
+    options.last_robot_count = kMaxRobots;
     options.threads = kThreads;
     const auto instances = randomInstances(graph, kInstances, 0);
     const auto t_exp = Clock::now();

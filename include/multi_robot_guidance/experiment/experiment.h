@@ -98,8 +98,10 @@ uint64_t episodeSeed(uint64_t global_seed, int instance_id, int robots, const st
 // ---- Experiment 1 -----------------------------------------------------------------------------
 
 struct Experiment1Options {
-  int min_robots = 1;
-  int max_robots = 5;  // <= the model's maxRobots; one VI solve per goal serves every count
+  // The robot-count sweep: every instance runs with first_robot_count .. last_robot_count
+  // robots; last_robot_count <= the model's maxRobots (one VI solve per goal serves every count).
+  int first_robot_count = 1;
+  int last_robot_count = 5;
   uint64_t seed = 0;
   int threads = 0;     // 0 = std::thread::hardware_concurrency()
   bool run_vi = true;
@@ -108,7 +110,7 @@ struct Experiment1Options {
   ValueIterationParams vi;
 };
 
-// Results of one instance; the vectors are indexed by robots - min_robots.
+// Results of one instance; the vectors are indexed by robots - first_robot_count.
 struct InstanceRuns {
   ProblemInstance instance;
   double path_distance = 0.0;  // pathDist(start, goal), the normaliser
@@ -138,10 +140,10 @@ struct Experiment1Progress {
 using Experiment1ProgressCallback = std::function<void(const Experiment1Progress&)>;
 
 struct Experiment1Result {
-  int min_robots = 1;
-  int max_robots = 5;
+  int first_robot_count = 1;  // the sweep's robot counts, as in Experiment1Options
+  int last_robot_count = 5;
   std::vector<InstanceRuns> runs;  // in the order of the instances given
-  std::vector<RobotCountSummary> summary;  // per robot count, min_robots first
+  std::vector<RobotCountSummary> summary;  // per robot count, first_robot_count first
   size_t goals_solved = 0;
   double vi_seconds = 0.0;     // summed over threads
   double wall_seconds = 0.0;
@@ -156,9 +158,10 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
                                  const Experiment1Options& options,
                                  const Experiment1ProgressCallback& progress = {});
 
-// Fig. 4 statistics from the runs (robot counts min_robots..max_robots).
-std::vector<RobotCountSummary> summarizeExperiment1(const std::vector<InstanceRuns>& runs, int min_robots,
-                                                    int max_robots, bool have_vi = true,
+// Fig. 4 statistics from the runs (robot counts first_robot_count..last_robot_count).
+std::vector<RobotCountSummary> summarizeExperiment1(const std::vector<InstanceRuns>& runs,
+                                                    int first_robot_count, int last_robot_count,
+                                                    bool have_vi = true,
                                                     bool have_heuristic = true);
 
 // Output tables. Per-instance CSV (the reference instance files' naming): id,start_node,

@@ -45,7 +45,6 @@ struct OccupancyGrid {
   int8_t at(const Cell& c) const { return at(c.x, c.y); }
   bool isFree(int x, int y) const { return inBounds(x, y) && at(x, y) == kCellFree; }
   bool isFree(const Cell& c) const { return isFree(c.x, c.y); }
-  bool isUnknown(int x, int y) const { return inBounds(x, y) && at(x, y) == kCellUnknown; }
 
   // World point -> the cell containing it (may be out of bounds; check with inBounds).
   Cell worldToCell(double wx, double wy) const;
