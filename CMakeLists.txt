@@ -39,6 +39,9 @@ generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 # folder; regenerating the cache lets Python tests import the generated messages.
 safe_execute_process(COMMAND ${GENERATE_ENVIRONMENT_CACHE_COMMAND})
 
+# The core's public headers name OpenCV types (the stage pictures), so packages that use the
+# core get OpenCV's include path through catkin; src/CMakeLists.txt finds the rest.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
@@ -97,6 +100,19 @@ if(CATKIN_ENABLE_TESTING)
   file(GLOB MRG_ROSTESTS CONFIGURE_DEPENDS test/rostest/*.test)
   foreach(rostest_file ${MRG_ROSTESTS})
     add_rostest(${rostest_file})
+  endforeach()
+  # gtests of nodes/lib (message and marker conversions) that link the ROS library but need no
+  # master (test/ros/test_*.cpp), run by ctest like the core's.
+  file(GLOB MRG_ROS_GTEST_SOURCES CONFIGURE_DEPENDS test/ros/test_*.cpp)
+  foreach(test_source ${MRG_ROS_GTEST_SOURCES})
+    get_filename_component(test_name ${test_source} NAME_WE)
+    add_executable(${test_name} EXCLUDE_FROM_ALL ${test_source})
+    target_include_directories(${test_name} PRIVATE nodes ${catkin_INCLUDE_DIRS})
+    target_link_libraries(${test_name} ${MRG_ROS_LIBRARIES} ${PROJECT_NAME}_core
+      ${catkin_LIBRARIES} GTest::gtest_main)
+    add_dependencies(${test_name} ${PROJECT_NAME}_generate_messages_cpp)
+    add_dependencies(tests ${test_name})
+    add_test(NAME ${test_name} COMMAND ${test_name} WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   endforeach()
   # C++ test nodes used by the .test files (test/rostest/*.cpp); built by the `tests` target.
   file(GLOB MRG_ROSTEST_NODES CONFIGURE_DEPENDS test/rostest/*.cpp)

@@ -2,7 +2,7 @@
   <!-- Guidance on a map: map_publisher serves the map, policy_solver precomputes (or reuses)
        the value-iteration policies of the goals, guidance_controller runs episodes
        (~start_episode) from the person's locations (person_location / person_pose / tf).
-       Shared parameters: config/guidance.yaml. Example:
+       Solver parameters: config/guidance.yaml. Example:
          roslaunch multi_robot_guidance guidance.launch map:=$(rospack find multi_robot_guidance)/maps/fig1.yaml graph:=/tmp/fig1_graph.yaml -->
   <arg name="map" default="$(find multi_robot_guidance)/maps/fig1.yaml" doc="map YAML (map_server format)"/>
   <arg name="graph" doc="graph YAML of the map (build_graph --map MAP --out GRAPH)"/>
@@ -34,7 +34,8 @@
   </node>
 
   <node pkg="multi_robot_guidance" type="guidance_controller" name="guidance_controller" output="screen" required="true">
-    <rosparam command="load" file="$(find multi_robot_guidance)/config/guidance.yaml"/>
+    <!-- With policy:=vi the controller takes map, graph, model and max_robots from the
+         solver's policy index; those given here must agree with it (or it refuses to start). -->
     <param name="map_file" value="$(arg map)"/>
     <param name="graph_file" value="$(arg graph)"/>
     <param name="policy" value="$(arg policy)"/>

@@ -29,13 +29,15 @@ class GraphBuilderNode {
   bool start() {
     std::vector<mrg::ParamField> fields = parameterFields();
     try {
-      mrg_ros::readParams(private_nh_, fields);
-      map_file_ = mrg_ros::stringParam(private_nh_, "map_file", "");
-      graph_file_ = mrg_ros::stringParam(private_nh_, "graph_file", "");
-      images_dir_ = mrg_ros::stringParam(private_nh_, "images_dir", "");
-      marker_options_.frame_id = mrg_ros::stringParam(private_nh_, "frame_id", "map");
-      marker_options_.voronoi = mrg_ros::boolParam(private_nh_, "publish_voronoi", true);
-      marker_options_.critical_lines = mrg_ros::boolParam(private_nh_, "publish_critical_lines", true);
+      mrg_ros::NodeParams params(private_nh_);
+      params.fields(fields);
+      map_file_ = params.string("map_file", "");
+      graph_file_ = params.string("graph_file", "");
+      images_dir_ = params.string("images_dir", "");
+      marker_options_.frame_id = params.string("frame_id", "map");
+      marker_options_.voronoi = params.boolean("publish_voronoi", true);
+      marker_options_.critical_lines = params.boolean("publish_critical_lines", true);
+      params.warnUnknown();
     } catch (const std::exception& e) {
       ROS_FATAL("%s", e.what());
       return false;

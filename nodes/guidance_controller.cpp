@@ -3,7 +3,7 @@
 // actions until it says wait (GuidanceTracker), and publishes every robot change
 // (RobotPlacement), the state after each location (GuidanceState, latched) and rviz markers.
 // Value-iteration policies come from the policy_solver's files; parameters, topics and
-// services are documented in docs/readme/guidanceros.md.
+// services are documented in docs/nodes.md.
 #include <cmath>
 #include <map>
 #include <memory>
@@ -17,17 +17,18 @@
 #include <tf2_ros/transform_listener.h>
 
 #include "lib/guidance_conversions.h"
+#include "lib/guidance_markers.h"
 #include "lib/ros_params.h"
 #include "multi_robot_guidance/GetPolicy.h"
 #include "multi_robot_guidance/GuidanceState.h"
 #include "multi_robot_guidance/PersonLocation.h"
 #include "multi_robot_guidance/RobotPlacement.h"
 #include "multi_robot_guidance/StartEpisode.h"
-#include "multi_robot_guidance/graph/graph_io.h"
+#include "multi_robot_guidance/guidance/guidance_problem.h"
 #include "multi_robot_guidance/guidance/guidance_tracker.h"
 #include "multi_robot_guidance/guidance/heuristic_policy.h"
-#include "multi_robot_guidance/map/map_loader.h"
 #include "multi_robot_guidance/guidance/policy_file.h"
+#include "multi_robot_guidance/guidance/policy_solving.h"
 #include "multi_robot_guidance/guidance/value_iteration.h"
 
 namespace {
@@ -39,34 +40,23 @@ class GuidanceControllerNode {
 
   bool start() {
     try {
-      map_file_ = mrg_ros::stringParam(pnh_, "map_file", "");
-      graph_file_ = mrg_ros::stringParam(pnh_, "graph_file", "");
-      if (map_file_.empty()) throw mrg::ParameterError(pnh_.resolveName("map_file") + " is not set");
-      if (graph_file_.empty()) throw mrg::ParameterError(pnh_.resolveName("graph_file") + " is not set");
-      policy_kind_ = mrg_ros::stringParam(pnh_, "policy", "vi");
+      mrg_ros::NodeParams params(pnh_);
+      policy_kind_ = params.string("policy", "vi");
       if (policy_kind_ != "vi" && policy_kind_ != "heuristic") {
-        throw mrg::ParameterError(pnh_.resolveName("policy") + ": expected \"vi\" or \"heuristic\", got \"" +
-                                  policy_kind_ + "\"");
+        throw mrg_ros::paramError(pnh_, "policy", "expected \"vi\" or \"heuristic\", got \"" +
+                                                      policy_kind_ + "\"");
       }
-      solver_ns_ = mrg_ros::stringParam(pnh_, "policy_solver_ns", "/policy_solver");
-      const std::string model_name = mrg_ros::stringParam(pnh_, "model", "exp1");
-      mrg::ModelParams params = mrg::ModelParams::preset(model_name);
-      mrg_ros::readParams(pnh_, params.fields());
-      const int max_robots = mrg_ros::intParam(pnh_, "max_robots", 5, 1, 1000);
-      frame_id_ = mrg_ros::stringParam(pnh_, "frame_id", "map");
-      use_tf_ = mrg_ros::boolParam(pnh_, "use_tf", false);
-      person_frame_ = mrg_ros::stringParam(pnh_, "person_frame", "person");
-      const double tf_rate = mrg_ros::doubleParam(pnh_, "tf_rate", 10.0, 0.1, 1000.0);
-      policy_timeout_ = mrg_ros::doubleParam(pnh_, "policy_timeout", 120.0, 0.0, 1e6);
-
-      grid_ = mrg::loadMap(map_file_);
-      const mrg::Graph graph = mrg::loadGraphYaml(graph_file_);
-      if (graph.numVertices() == 0) throw mrg::ParameterError(graph_file_ + ": the graph has no vertices");
-      model_ = std::make_unique<mrg::GuidanceModel>(graph, grid_, params, max_robots);
-      tracker_ = std::make_unique<mrg::GuidanceTracker>(*model_);
-      ROS_INFO("guidance_controller: %s policy, graph %s (%zu vertices), model %s, max_robots %d",
-               policy_kind_.c_str(), graph_file_.c_str(), graph.numVertices(), model_name.c_str(),
-               max_robots);
+      solver_ns_ = params.string("policy_solver_ns", "/policy_solver");
+      frame_id_ = params.string("frame_id", "map");
+      use_tf_ = params.boolean("use_tf", false);
+      person_frame_ = params.string("person_frame", "person");
+      const double tf_rate = params.number("tf_rate", 10.0, 0.1, 1000.0);
+      policy_timeout_ = params.number("policy_timeout", 120.0, 0.0, 1e6);
+      problem_ = loadProblem(params);
+      params.warnUnknown();
+      tracker_ = std::make_unique<mrg::GuidanceTracker>(problem_->model());
+      ROS_INFO("guidance_controller: %s policy; %s", policy_kind_.c_str(),
+               problem_->summary().c_str());
 
       placements_pub_ = nh_.advertise<multi_robot_guidance::RobotPlacement>("robot_placements", 50);
       state_pub_ = pnh_.advertise<multi_robot_guidance::GuidanceState>("guidance_state", 1, /*latch=*/true);
@@ -93,27 +83,91 @@ class GuidanceControllerNode {
   }
 
  private:
+  // ---- the problem ---------------------------------------------------------------------------
+  // The problem this node guides on. With the heuristic it is the node's own (~map_file,
+  // ~graph_file, ~model and the model fields, ~max_robots). With value iteration it is the one
+  // the policy solver solved, read from the solver's policy index: the node needs none of those
+  // parameters then, and one that it is given must agree with the solver's, or the node refuses
+  // to start, naming both values (a mismatch would otherwise only show when the first episode
+  // loads a policy).
+  std::unique_ptr<mrg::GuidanceProblem> loadProblem(mrg_ros::NodeParams& params) {
+    const std::string own_map = params.string("map_file", "");
+    const std::string own_graph = params.string("graph_file", "");
+    mrg::GuidanceProblemParams own =
+        mrg::GuidanceProblemParams::fromPreset(params.string("model", "exp1"));
+    params.fields(own.fields());
+    if (policy_kind_ == "heuristic") {
+      if (own_map.empty()) throw mrg_ros::paramError(pnh_, "map_file", "is not set");
+      if (own_graph.empty()) throw mrg_ros::paramError(pnh_, "graph_file", "is not set");
+      return std::make_unique<mrg::GuidanceProblem>(own_map, own_graph, own);
+    }
+    index_file_ = waitForSolverIndex();
+    index_ = mrg::loadPolicyIndex(index_file_);
+    const mrg::GuidanceProblemParams solved = mrg::problemParamsFromIndex(index_, index_file_);
+    mrg::GuidanceProblemParams solved_copy = solved;
+    const std::vector<mrg::ParamField> solved_fields = solved_copy.fields();
+    const std::vector<mrg::ParamField> own_fields = own.fields();
+    for (size_t i = 0; i < own_fields.size(); ++i) {
+      if (params.has(own_fields[i].name) &&
+          own_fields[i].valueString() != solved_fields[i].valueString()) {
+        throw mrg_ros::paramError(
+            pnh_, own_fields[i].name,
+            "is " + own_fields[i].valueString() + " here, but the policy solver (" +
+                index_file_ + ") solved for " + own_fields[i].name + " " +
+                solved_fields[i].valueString() + "; leave it unset here or make the two agree");
+      }
+    }
+    auto problem = std::make_unique<mrg::GuidanceProblem>(
+        own_map.empty() ? index_.map_file : own_map,
+        own_graph.empty() ? index_.graph_file : own_graph, solved);
+    const std::string mismatch = mrg::problemMismatch(index_, *problem);
+    if (!mismatch.empty()) {
+      throw std::runtime_error("the policy solver's index " + index_file_ +
+                               " is for another problem than ~map_file / ~graph_file: " + mismatch);
+    }
+    return problem;
+  }
+
+  // The solver's ~index_file once it says ~ready (it solves its goals first), waiting up to
+  // ~policy_timeout.
+  std::string waitForSolverIndex() {
+    const std::string ready_param = ros::names::append(solver_ns_, "ready");
+    const std::string index_param = ros::names::append(solver_ns_, "index_file");
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(policy_timeout_);
+    bool logged = false;
+    while (ros::ok()) {
+      bool ready = false;
+      std::string index_file;
+      if (nh_.getParam(ready_param, ready) && ready && nh_.getParam(index_param, index_file) &&
+          !index_file.empty()) {
+        return index_file;
+      }
+      if (ros::WallTime::now() > deadline) break;
+      if (!logged) {
+        ROS_INFO("guidance_controller: waiting for the policy solver (%s) ...", ready_param.c_str());
+        logged = true;
+      }
+      ros::WallDuration(0.1).sleep();
+    }
+    throw std::runtime_error("the policy solver did not become ready within ~policy_timeout (" +
+                             std::to_string(policy_timeout_) + " s): no " + ready_param +
+                             " = true with " + index_param);
+  }
+
   // ---- policies ------------------------------------------------------------------------------
   std::shared_ptr<const mrg::Policy> policyFor(mrg::VertexId goal) {
     auto it = policies_.find(goal);
     if (it != policies_.end()) return it->second;
     std::shared_ptr<const mrg::Policy> policy;
     if (policy_kind_ == "heuristic") {
-      policy = std::make_shared<mrg::HeuristicPolicy>(*model_, goal);
+      policy = std::make_shared<mrg::HeuristicPolicy>(problem_->model(), goal);
     } else {
       const std::string file = policyFile(goal);
-      // Everything the controller's own model fixes must match (the solver parameters are the
-      // solver's business): a file for another graph, map or model is refused, not used.
-      mrg::PolicyFileExpectation expected;
-      expected.graph_hash = model_->graph().hash();
-      expected.visibility_hash = mrg::visibilityHash(model_->visibility());
-      expected.model_hash = model_->params().hash();
-      expected.goal = goal;
-      expected.max_robots = model_->maxRobots();
-      expected.num_states = model_->numStates();
+      // The file must be the one the solver's index describes: a file for another graph, map,
+      // model or solver setting is refused, not used.
       auto solution = std::make_shared<const mrg::ValueIterationSolution>(
-          mrg::loadPolicyFile(file, expected));
-      policy = std::make_shared<mrg::ValueIterationPolicy>(*model_, solution);
+          mrg::loadPolicyFile(file, mrg::expectationFromIndex(index_, goal)));
+      policy = std::make_shared<mrg::ValueIterationPolicy>(problem_->model(), solution);
       ROS_INFO("guidance_controller: loaded the policy of goal %d from %s", goal, file.c_str());
     }
     policies_[goal] = policy;
@@ -144,19 +198,19 @@ class GuidanceControllerNode {
   bool onStartEpisode(multi_robot_guidance::StartEpisode::Request& req,
                       multi_robot_guidance::StartEpisode::Response& res) {
     try {
-      if (!model_->graph().contains(req.goal)) {
+      if (!problem_->graph().contains(req.goal)) {
         throw std::invalid_argument("goal " + std::to_string(req.goal) + " is not a vertex of the graph");
       }
-      if (req.start_node != mrg::kNoVertex && !model_->graph().contains(req.start_node)) {
+      if (req.start_node != mrg::kNoVertex && !problem_->graph().contains(req.start_node)) {
         throw std::invalid_argument("start_node " + std::to_string(req.start_node) +
                                     " is not a vertex of the graph (-1: from the next location)");
       }
       if (req.start_dir < 0 || req.start_dir >= mrg::kNumDirections) {
         throw std::invalid_argument("start_dir " + std::to_string(req.start_dir) + " is not in 0..15");
       }
-      if (req.robots < 1 || req.robots > model_->maxRobots()) {
-        throw std::invalid_argument("robots must be in 1.." + std::to_string(model_->maxRobots()) +
-                                    " (~max_robots), got " + std::to_string(req.robots));
+      if (req.robots < 1 || req.robots > problem_->maxRobots()) {
+        throw std::invalid_argument("robots must be in 1.." + std::to_string(problem_->maxRobots()) +
+                                    " (max_robots of the problem), got " + std::to_string(req.robots));
       }
       // Everything that can fail comes before the running episode is stopped.
       auto policy = policyFor(req.goal);
@@ -255,7 +309,8 @@ class GuidanceControllerNode {
     const mrg::Point2 p = mrg_ros::toPoint(pose);
     person_position_ = p;
     const mrg::VertexId node =
-        mrg::locateVertex(model_->graph(), grid_, p, model_->params().visibilityOptions());
+        mrg::locateVertex(problem_->graph(), problem_->grid(), p,
+                          problem_->params().model.visibilityOptions());
     if (node == last_pose_node_) {
       publishMarkers();
       return;
@@ -318,11 +373,11 @@ class GuidanceControllerNode {
   }
 
   ros::NodeHandle nh_, pnh_;
-  std::string map_file_, graph_file_, policy_kind_, solver_ns_, frame_id_, person_frame_;
+  std::string policy_kind_, solver_ns_, frame_id_, person_frame_, index_file_;
   bool use_tf_ = false;
   double policy_timeout_ = 120.0;
-  mrg::OccupancyGrid grid_;
-  std::unique_ptr<mrg::GuidanceModel> model_;
+  std::unique_ptr<mrg::GuidanceProblem> problem_;
+  mrg::PolicyIndex index_;  // the solver's (value-iteration policy only)
   std::unique_ptr<mrg::GuidanceTracker> tracker_;
   std::map<mrg::VertexId, std::shared_ptr<const mrg::Policy>> policies_;
   uint32_t episode_ = 0;

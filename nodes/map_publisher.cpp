@@ -28,9 +28,11 @@ int main(int argc, char** argv) {
   ros::removeROSArgs(argc, argv, args);  // args[0] is the program
   std::string map_file;
   std::string frame_id;
+  mrg_ros::NodeParams params(pnh);
   try {
-    map_file = mrg_ros::stringParam(pnh, "map_file", "");
-    frame_id = mrg_ros::stringParam(pnh, "frame_id", "map");
+    map_file = params.string("map_file", "");
+    frame_id = params.string("frame_id", "map");
+    params.warnUnknown();
   } catch (const mrg::ParameterError& e) {
     ROS_FATAL("%s", e.what());
     return 1;

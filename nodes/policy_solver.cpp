@@ -1,7 +1,7 @@
 // policy_solver: precomputes (or reuses) the value-iteration policy of every goal of a map at
 // start-up, publishes where the files are as parameters, and solves missing goals on demand.
 // A thin layer over the core's solvePolicies (policy_solving.h); parameters, topics and
-// outputs are documented in docs/readme/guidanceros.md.
+// outputs are documented in docs/nodes.md.
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -11,9 +11,7 @@
 #include "lib/guidance_conversions.h"
 #include "lib/ros_params.h"
 #include "multi_robot_guidance/GetPolicy.h"
-#include "multi_robot_guidance/graph/graph_io.h"
-#include "multi_robot_guidance/guidance/guidance_model.h"
-#include "multi_robot_guidance/map/map_loader.h"
+#include "multi_robot_guidance/guidance/guidance_problem.h"
 #include "multi_robot_guidance/guidance/policy_solving.h"
 
 namespace fs = std::filesystem;
@@ -26,35 +24,32 @@ class PolicySolverNode {
 
   // Returns false (after logging why) when the node cannot run.
   bool start() {
+    // Status left by an earlier run on the same master must not tell a controller that this
+    // run is ready (or where its files are) before it is.
+    for (const char* status : {"ready", "index_file", "policy_files"}) pnh_.deleteParam(status);
     try {
-      options_.map_file = mrg_ros::stringParam(pnh_, "map_file", "");
-      options_.graph_file = mrg_ros::stringParam(pnh_, "graph_file", "");
-      const std::string policy_dir = mrg_ros::stringParam(pnh_, "policy_dir", "");
-      if (options_.map_file.empty()) throw mrg::ParameterError(pnh_.resolveName("map_file") + " is not set");
-      if (options_.graph_file.empty()) throw mrg::ParameterError(pnh_.resolveName("graph_file") + " is not set");
-      if (policy_dir.empty()) throw mrg::ParameterError(pnh_.resolveName("policy_dir") + " is not set");
-      options_.out_dir = fs::absolute(policy_dir).lexically_normal().string();
-      options_.model_name = mrg_ros::stringParam(pnh_, "model", "exp1");
-      mrg::ModelParams params = mrg::ModelParams::preset(options_.model_name);
-      mrg_ros::readParams(pnh_, params.fields());
-      mrg_ros::readParams(pnh_, options_.solver.fields());
-      const int max_robots = mrg_ros::intParam(pnh_, "max_robots", 5, 1, 1000);
-      options_.threads = mrg_ros::intParam(pnh_, "threads", 0, 0, 1024);
-      options_.reuse = mrg_ros::boolParam(pnh_, "reuse", true);
+      mrg_ros::NodeParams params(pnh_);
+      const std::string map_file = params.requiredString("map_file");
+      const std::string graph_file = params.requiredString("graph_file");
+      options_.out_dir = fs::absolute(params.requiredString("policy_dir")).lexically_normal().string();
+      mrg::GuidanceProblemParams problem_params =
+          mrg::GuidanceProblemParams::fromPreset(params.string("model", "exp1"));
+      params.fields(problem_params.fields());
+      params.fields(options_.solver.fields());
+      options_.threads = params.integer("threads", 0, 0, 1024);
+      options_.reuse = params.boolean("reuse", true);
+      // What this node sets itself: where the files are, and that it is ready.
+      for (const char* status : {"index_file", "ready", "policy_files/"}) params.known(status);
 
-      const mrg::OccupancyGrid grid = mrg::loadMap(options_.map_file);
-      const mrg::Graph graph = mrg::loadGraphYaml(options_.graph_file);
-      if (graph.numVertices() == 0) throw mrg::ParameterError(options_.graph_file + ": the graph has no vertices");
-      options_.goals = mrg_ros::goalsParam(pnh_, "goals", graph.numVertices());
-      ROS_INFO("policy_solver: map %s, graph %s (%zu vertices), model %s, max_robots %d, %zu goals",
-               options_.map_file.c_str(), options_.graph_file.c_str(), graph.numVertices(),
-               options_.model_name.c_str(), max_robots, options_.goals.size());
-      ROS_INFO_STREAM("policy_solver: model parameters:\n" << mrg_ros::describeParams(params.fields()));
-      model_ = std::make_unique<mrg::GuidanceModel>(graph, grid, params, max_robots);
-      ROS_INFO("policy_solver: %zu states per goal", model_->numStates());
+      problem_ = std::make_unique<mrg::GuidanceProblem>(map_file, graph_file, problem_params);
+      options_.goals = params.goals("goals", problem_->graph().numVertices());
+      params.warnUnknown();
+      ROS_INFO("policy_solver: %s; %zu goals", problem_->summary().c_str(), options_.goals.size());
+      ROS_INFO_STREAM("policy_solver: model parameters:\n"
+                      << mrg_ros::describeParams(problem_params.fields()));
 
       const mrg::PolicySolveResult result = mrg::solvePolicies(
-          *model_, options_, [](const mrg::GoalSolveReport& r) {
+          *problem_, options_, [](const mrg::GoalSolveReport& r) {
             if (r.reused) {
               ROS_INFO("policy_solver: goal %d (%zu/%zu): reused %s", r.goal, r.done, r.total,
                        r.path.c_str());
@@ -90,10 +85,11 @@ class PolicySolverNode {
   bool getPolicy(multi_robot_guidance::GetPolicy::Request& req,
                  multi_robot_guidance::GetPolicy::Response& res) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!model_->graph().contains(req.goal)) {
+    const mrg::GuidanceModel& model = problem_->model();
+    if (!model.graph().contains(req.goal)) {
       res.success = false;
       res.message = "goal " + std::to_string(req.goal) + " is not a vertex of the graph (0.." +
-                    std::to_string(static_cast<long long>(model_->graph().numVertices()) - 1) + ")";
+                    std::to_string(static_cast<long long>(model.graph().numVertices()) - 1) + ")";
       ROS_WARN("policy_solver: get_policy: %s", res.message.c_str());
       return true;
     }
@@ -110,7 +106,7 @@ class PolicySolverNode {
       // Not precomputed (or deleted since): solve it now and add it to the index.
       mrg::PolicyIndexEntry entry;
       const mrg::GoalSolveReport report = mrg::solveOrReusePolicy(
-          *model_, req.goal, options_.out_dir, options_.solver, options_.reuse, &entry);
+          model, req.goal, options_.out_dir, options_.solver, options_.reuse, &entry);
       mrg::addIndexEntry(index_, entry);
       if (!index_path_.empty()) mrg::savePolicyIndex(index_, index_path_);
       publishEntry(entry);
@@ -130,7 +126,7 @@ class PolicySolverNode {
 
   ros::NodeHandle pnh_;
   mrg::PolicySolveOptions options_;
-  std::unique_ptr<mrg::GuidanceModel> model_;
+  std::unique_ptr<mrg::GuidanceProblem> problem_;
   mrg::PolicyIndex index_;
   std::string index_path_;
   ros::ServiceServer service_;

@@ -1,7 +1,6 @@
 #include "lib/graph_markers.h"
 
-#include <geometry_msgs/Point.h>
-#include <std_msgs/ColorRGBA.h>
+#include "lib/markers.h"
 
 namespace mrg_ros {
 
@@ -9,35 +8,9 @@ namespace {
 
 using visualization_msgs::Marker;
 
-std_msgs::ColorRGBA colour(float r, float g, float b, float a = 1.0f) {
-  std_msgs::ColorRGBA c;
-  c.r = r;
-  c.g = g;
-  c.b = b;
-  c.a = a;
-  return c;
-}
-
-geometry_msgs::Point point(double x, double y, double z) {
-  geometry_msgs::Point p;
-  p.x = x;
-  p.y = y;
-  p.z = z;
-  return p;
-}
-
 Marker makeMarker(const std::string& ns, int id, int type, const ros::Time& stamp,
                   const GraphMarkerOptions& options) {
-  Marker m;
-  m.header.frame_id = options.frame_id;
-  m.header.stamp = stamp;
-  m.ns = ns;
-  m.id = id;
-  m.type = type;
-  m.action = Marker::ADD;
-  m.pose.orientation.w = 1.0;  // identity; rviz rejects an all-zero quaternion
-  m.frame_locked = false;
-  return m;
+  return mrg_ros::makeMarker(options.frame_id, ns, id, type, stamp);
 }
 
 // Heights above the map plane, so that markers draw in a fixed order over the map.
@@ -52,12 +25,7 @@ constexpr double kZLabels = 0.4;
 visualization_msgs::MarkerArray graphMarkers(const mrg::Graph& graph, const ros::Time& stamp,
                                              const GraphMarkerOptions& options) {
   visualization_msgs::MarkerArray array;
-  Marker clear;
-  clear.header.frame_id = options.frame_id;
-  clear.header.stamp = stamp;
-  clear.action = Marker::DELETEALL;
-  clear.pose.orientation.w = 1.0;
-  array.markers.push_back(clear);
+  array.markers.push_back(deleteAllMarker(options.frame_id, stamp));
 
   const auto n = static_cast<mrg::VertexId>(graph.numVertices());
   for (mrg::VertexId v = 0; v < n; ++v) {

@@ -116,6 +116,9 @@ std::string runDifference(const PolicyIndex& a, const PolicyIndex& b) {
   return {};
 }
 
+
+}  // namespace
+
 PolicyFileExpectation expectationFromIndex(const PolicyIndex& index, VertexId goal) {
   PolicyFileExpectation e;
   e.graph_hash = index.graph_hash;
@@ -127,8 +130,6 @@ PolicyFileExpectation expectationFromIndex(const PolicyIndex& index, VertexId go
   e.num_states = index.num_states;
   return e;
 }
-
-}  // namespace
 
 // ---- shards and goal lists -------------------------------------------------------------------
 
@@ -452,6 +453,75 @@ PolicyIndex makePolicyIndex(const GuidanceModel& model, const PolicySolveOptions
   index.goals = goals;
   index.shard = options.shard;
   return index;
+}
+
+PolicySolveResult solvePolicies(const GuidanceProblem& problem, PolicySolveOptions options,
+                                const PolicyProgressCallback& progress) {
+  options.map_file = problem.mapFile();
+  options.graph_file = problem.graphFile();
+  options.model_name = problem.params().preset;
+  return solvePolicies(problem.model(), options, progress);
+}
+
+GuidanceProblemParams problemParamsFromIndex(const PolicyIndex& index, const std::string& source) {
+  GuidanceProblemParams params;
+  try {
+    params = GuidanceProblemParams::fromPreset(index.model_name);
+  } catch (const ParameterError&) {
+    // A custom model: every field is in model_params, so any starting point will do.
+    params.preset = index.model_name;
+  }
+  std::vector<ParamField> fields = params.model.fields();
+  for (const auto& [name, text] : index.model_params) {
+    auto it = std::find_if(fields.begin(), fields.end(),
+                           [&](const ParamField& f) { return f.name == name; });
+    if (it == fields.end()) {
+      throw PolicyIndexError(source + ": model_params: '" + name + "' is not a model parameter");
+    }
+    try {
+      // The index writes numbers as YAML does (.inf), the fields read them as flags do (inf).
+      it->set(text == ".inf" ? "inf" : text == "-.inf" ? "-inf" : text);
+    } catch (const ParameterError& e) {
+      throw PolicyIndexError(source + ": model_params: " + e.what());
+    }
+  }
+  if (index.max_robots < 1 || index.max_robots > kMaxRobotsLimit) {
+    throw PolicyIndexError(source + ": max_robots " + std::to_string(index.max_robots) +
+                           " is outside 1.." + std::to_string(kMaxRobotsLimit));
+  }
+  params.max_robots = index.max_robots;
+  return params;
+}
+
+std::string problemMismatch(const PolicyIndex& index, const GuidanceProblem& problem) {
+  const GuidanceModel& model = problem.model();
+  auto differs = [](const std::string& what, const std::string& in_index, const std::string& here) {
+    return what + ": the index has " + in_index + ", this problem " + here;
+  };
+  if (index.max_robots != problem.maxRobots()) {
+    return differs("max_robots", std::to_string(index.max_robots),
+                   std::to_string(problem.maxRobots()));
+  }
+  if (index.graph_hash != model.graph().hash()) {
+    return differs("graph hash", hashToHex(index.graph_hash), hashToHex(model.graph().hash()) +
+                   " (graph " + problem.graphFile() + ")");
+  }
+  if (index.visibility_hash != visibilityHash(model.visibility())) {
+    return differs("visibility hash", hashToHex(index.visibility_hash),
+                   hashToHex(visibilityHash(model.visibility())) + " (map " + problem.mapFile() +
+                       ")");
+  }
+  ModelParams params = problem.params().model;
+  const auto here = fieldTexts(params.fields());
+  for (const auto& [name, text] : here) {
+    for (const auto& [index_name, index_text] : index.model_params) {
+      if (index_name == name && index_text != text) return differs(name, index_text, text);
+    }
+  }
+  if (index.model_hash != model.params().hash()) {
+    return differs("model hash", hashToHex(index.model_hash), hashToHex(model.params().hash()));
+  }
+  return {};
 }
 
 PolicyIndexEntry indexEntryFromHeader(const PolicyFileHeader& header, VertexId goal) {

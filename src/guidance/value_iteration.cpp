@@ -368,4 +368,9 @@ double ValueIterationPolicy::expectedDistance(const State& s) const {
   return v == 0.0f ? 0.0 : -static_cast<double>(v);
 }
 
+std::optional<double> ValueIterationPolicy::expectedRemainingDistance(const State& s) const {
+  if (!model_.isValid(s)) return std::nullopt;
+  return expectedDistance(s);
+}
+
 }  // namespace mrg

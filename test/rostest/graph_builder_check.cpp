@@ -1,7 +1,8 @@
 // Test node for test/rostest/graph_builder.test: map_publisher -> /map -> graph_builder (topic
 // mode). Checks the latched markers against the graph file the node wrote, the file against the
 // build_graph CLI's output for the same map and parameters, the ~write_graph service, and the
-// generic ROS parameter and marker conversions in nodes/lib.
+// ROS parameter reader of nodes/lib (which needs a parameter server; the marker and message
+// conversions are tested without one in test/ros/test_ros_conversions).
 //
 // Private parameters: ~map_file (the map map_publisher serves), ~graph_file (the builder's
 // ~graph_file), ~builder_ns (default /graph_builder), ~build_graph (the CLI; default: beside this
@@ -177,7 +178,7 @@ TEST(GraphBuilder, WrittenGraphEqualsTheCliOutputForTheSameMapAndParameters) {
   for (const auto& f : fields) {
     EXPECT_TRUE(builder_nh.hasParam(f.name)) << "the node did not publish ~" << f.name;
   }
-  mrg_ros::readParams(builder_nh, fields);
+  mrg_ros::NodeParams(builder_nh).fields(fields);
   // The .test file sets a non-default value; it must have reached the node and come back.
   EXPECT_DOUBLE_EQ(builder.vertex_merge_distance, 1.9);
 
@@ -258,7 +259,7 @@ struct ExampleParams {
 std::string expectParameterError(const ros::NodeHandle& nh, const std::string& what) {
   ExampleParams p;
   try {
-    mrg_ros::readParams(nh, p.fields());
+    mrg_ros::NodeParams(nh).fields(p.fields());
   } catch (const mrg::ParameterError& e) {
     return e.what();
   }
@@ -273,7 +274,7 @@ TEST(RosParams, ReadsValuesLeavesAbsentOnesAndWritesBack) {
   nh.setParam("enabled", true);
   nh.setParam("range", std::string("inf"));
   ExampleParams p;
-  mrg_ros::readParams(nh, p.fields());
+  mrg_ros::NodeParams(nh).fields(p.fields());
   EXPECT_DOUBLE_EQ(p.length, 4.0);
   EXPECT_EQ(p.count, 3);  // absent: default kept
   EXPECT_TRUE(p.enabled);
@@ -283,7 +284,7 @@ TEST(RosParams, ReadsValuesLeavesAbsentOnesAndWritesBack) {
   p.count = 7;
   mrg_ros::writeParams(out, p.fields());
   ExampleParams q;
-  mrg_ros::readParams(out, q.fields());
+  mrg_ros::NodeParams(out).fields(q.fields());
   EXPECT_DOUBLE_EQ(q.length, 4.0);
   EXPECT_EQ(q.count, 7);
   EXPECT_TRUE(q.enabled);
@@ -330,78 +331,36 @@ TEST(RosParams, BadValuesNameTheResolvedParameter) {
   }
 }
 
+TEST(RosParams, UnknownPrivateParametersAreNamed) {
+  ros::NodeHandle nh("~params_unknown");
+  nh.setParam("length", 2.0);
+  nh.setParam("lenght", 3.0);  // misspelt
+  nh.setParam("status/done", true);
+  nh.setParam("extra/deep", 1);
+  mrg_ros::NodeParams params(nh);
+  ExampleParams p;
+  params.fields(p.fields());
+  params.known("status/");
+  EXPECT_EQ(params.warnUnknown(), (std::vector<std::string>{"extra/deep", "lenght"}));
+  EXPECT_DOUBLE_EQ(p.length, 2.0);
+  EXPECT_EQ(params.integer("count", 9, 0, 100), 9);
+  nh.setParam("count", 200);
+  EXPECT_THROW(params.integer("count", 9, 0, 100), mrg::ParameterError);
+  EXPECT_THROW(params.requiredString("absent_file"), mrg::ParameterError);
+}
+
 TEST(RosParams, StringAndBoolHelpers) {
   ros::NodeHandle nh("~params_helpers");
-  EXPECT_EQ(mrg_ros::stringParam(nh, "absent", "fallback"), "fallback");
+  EXPECT_EQ(mrg_ros::NodeParams(nh).string("absent", "fallback"), "fallback");
   nh.setParam("name", std::string("value"));
-  EXPECT_EQ(mrg_ros::stringParam(nh, "name", ""), "value");
+  EXPECT_EQ(mrg_ros::NodeParams(nh).string("name", ""), "value");
   nh.setParam("number", 3);
-  EXPECT_THROW(mrg_ros::stringParam(nh, "number", ""), mrg::ParameterError);
-  EXPECT_TRUE(mrg_ros::boolParam(nh, "absent", true));
+  EXPECT_THROW(mrg_ros::NodeParams(nh).string("number", ""), mrg::ParameterError);
+  EXPECT_TRUE(mrg_ros::NodeParams(nh).boolean("absent", true));
   nh.setParam("switch", false);
-  EXPECT_FALSE(mrg_ros::boolParam(nh, "switch", true));
+  EXPECT_FALSE(mrg_ros::NodeParams(nh).boolean("switch", true));
   nh.setParam("word", std::string("maybe"));
-  EXPECT_THROW(mrg_ros::boolParam(nh, "word", true), mrg::ParameterError);
-}
-
-TEST(GraphMarkers, OneMarkerPerVertexEdgeAndLabelAfterADeleteAll) {
-  mrg::Graph g;
-  g.addVertex(0.0, 0.0);
-  g.addVertex(2.0, 0.0);
-  g.addVertex(2.0, 3.0);
-  g.addEdge(0, 1);
-  g.addEdge(1, 2);
-  g.addEdge(0, 2);
-  mrg_ros::GraphMarkerOptions options;
-  options.frame_id = "world";
-  const MarkerArray a = mrg_ros::graphMarkers(g, ros::Time(5.0), options);
-  ASSERT_EQ(a.markers.size(), 1u + 3u + 3u + 3u);
-  EXPECT_EQ(a.markers[0].action, Marker::DELETEALL);
-  const auto edges = markersIn(a, "edges");
-  ASSERT_EQ(edges.size(), 3u);
-  // Edges in (u, v) order: 0-1, 0-2, 1-2.
-  EXPECT_DOUBLE_EQ(edges[1]->points[1].x, 2.0);
-  EXPECT_DOUBLE_EQ(edges[1]->points[1].y, 3.0);
-  EXPECT_EQ(edges[2]->points[0].x, 2.0);
-  EXPECT_EQ(edges[2]->points[0].y, 0.0);
-  for (const Marker& m : a.markers) EXPECT_EQ(m.header.frame_id, "world");
-  EXPECT_EQ(markersIn(a, "vertices")[2]->pose.position.y, 3.0);
-  EXPECT_EQ(markersIn(a, "labels")[2]->text, "2");
-}
-
-TEST(GraphMarkers, VoronoiAndCriticalLinesFollowTheOptions) {
-  mrg::OccupancyGrid grid;
-  grid.width = 4;
-  grid.height = 4;
-  grid.resolution = 0.5;
-  grid.origin_x = -1.0;
-  grid.origin_y = 2.0;
-  grid.data.assign(16, mrg::kCellFree);
-  mrg::GraphBuildResult result;
-  result.graph.addVertex(0.0, 3.0);
-  mrg::VoronoiPoint vp;
-  vp.cell = mrg::Cell{1, 2};
-  result.voronoi.push_back(vp);
-  mrg::CriticalPoint cp;
-  cp.cell = mrg::Cell{2, 2};
-  cp.basis = {mrg::Cell{2, 0}, mrg::Cell{2, 3}};
-  result.critical_points.push_back(cp);
-  mrg_ros::GraphMarkerOptions options;
-  MarkerArray a = mrg_ros::buildResultMarkers(grid, result, ros::Time(1.0), options);
-  const auto voronoi = markersIn(a, "voronoi");
-  ASSERT_EQ(voronoi.size(), 1u);
-  ASSERT_EQ(voronoi[0]->points.size(), 1u);
-  EXPECT_DOUBLE_EQ(voronoi[0]->points[0].x, -1.0 + 1.5 * 0.5);  // cell centre
-  EXPECT_DOUBLE_EQ(voronoi[0]->points[0].y, 2.0 + 2.5 * 0.5);
-  const auto lines = markersIn(a, "critical_lines");
-  ASSERT_EQ(lines.size(), 1u);
-  EXPECT_EQ(lines[0]->points.size(), 4u);  // two segments
-  options.voronoi = false;
-  options.critical_lines = false;
-  a = mrg_ros::buildResultMarkers(grid, result, ros::Time(1.0), options);
-  EXPECT_TRUE(markersIn(a, "voronoi").empty());
-  EXPECT_TRUE(markersIn(a, "critical_lines").empty());
-  EXPECT_EQ(markersIn(a, "vertices").size(), 1u);
+  EXPECT_THROW(mrg_ros::NodeParams(nh).boolean("word", true), mrg::ParameterError);
 }
 
 int main(int argc, char** argv) {

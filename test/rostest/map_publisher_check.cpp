@@ -1,7 +1,7 @@
 // Test node for test/rostest/map_publisher.test: the latched map and map_metadata topics and the
-// static_map service of map_publisher carry the map file exactly as the core loader reads it;
-// the map <-> message conversions of nodes/lib round-trip and reject inconsistent messages; a
-// bad map makes map_publisher exit with status 1 and a message naming the file.
+// static_map service of map_publisher carry the map file exactly as the core loader reads it; a
+// bad map makes map_publisher exit with status 1 and a message naming the file. (The map <->
+// message conversions themselves are tested without a master in test/ros/test_ros_conversions.)
 //
 // Private parameters: ~map_file (the map map_publisher serves), ~frame_id (expected frame,
 // default "map"), ~timeout (s, default 20).
@@ -43,17 +43,6 @@ typename Msg::ConstPtr waitLatched(const std::string& topic) {
   return ros::topic::waitForMessage<Msg>(topic, ros::Duration(timeoutSeconds()));
 }
 
-mrg::OccupancyGrid smallGrid() {
-  mrg::OccupancyGrid g;
-  g.width = 4;
-  g.height = 3;
-  g.resolution = 0.05;
-  g.origin_x = -1.65;
-  g.origin_y = 2.5;
-  g.origin_yaw = 0.75;
-  g.data = {0, 100, -1, 0, 0, 0, 50, 100, -1, -1, 0, 0};
-  return g;
-}
 
 }  // namespace
 
@@ -90,71 +79,6 @@ TEST(MapPublisher, LatchedMapMatchesTheLoader) {
   EXPECT_EQ(back.height, expected.height);
   EXPECT_DOUBLE_EQ(back.resolution, expected.resolution);
   EXPECT_EQ(back.data, expected.data);
-}
-
-TEST(MapConversions, RoundTripKeepsEverything) {
-  const mrg::OccupancyGrid g = smallGrid();
-  const ros::Time stamp(12.5);
-  const nav_msgs::OccupancyGrid msg = mrg_ros::toOccupancyGridMsg(g, "world", stamp);
-  EXPECT_EQ(msg.header.frame_id, "world");
-  EXPECT_EQ(msg.header.stamp, stamp);
-  EXPECT_EQ(msg.info.map_load_time, stamp);
-  EXPECT_EQ(msg.info.width, 4u);
-  EXPECT_EQ(msg.info.height, 3u);
-  EXPECT_NEAR(msg.info.origin.orientation.z, std::sin(0.375), 1e-12);
-  EXPECT_NEAR(msg.info.origin.orientation.w, std::cos(0.375), 1e-12);
-  // Row-major from the lower-left cell on both sides.
-  EXPECT_EQ(msg.data[static_cast<size_t>(g.index(2, 1))], 50);
-  const mrg::OccupancyGrid back = mrg_ros::fromOccupancyGridMsg(msg);
-  EXPECT_EQ(back.width, g.width);
-  EXPECT_EQ(back.height, g.height);
-  EXPECT_DOUBLE_EQ(back.resolution, 0.05);  // not the float 0.0500000007
-  EXPECT_DOUBLE_EQ(back.origin_x, g.origin_x);
-  EXPECT_DOUBLE_EQ(back.origin_y, g.origin_y);
-  EXPECT_NEAR(back.origin_yaw, g.origin_yaw, 1e-12);
-  EXPECT_EQ(back.data, g.data);
-  const nav_msgs::MapMetaData info = mrg_ros::toMapMetaDataMsg(g);
-  EXPECT_EQ(info.width, 4u);
-  EXPECT_FLOAT_EQ(info.resolution, 0.05f);
-}
-
-TEST(MapConversions, InconsistentMessagesAreRejectedWithTheReason) {
-  const nav_msgs::OccupancyGrid good = mrg_ros::toOccupancyGridMsg(smallGrid(), "map");
-  const auto expectError = [](const nav_msgs::OccupancyGrid& m, const std::string& part) {
-    try {
-      mrg_ros::fromOccupancyGridMsg(m, "/test_map");
-      ADD_FAILURE() << "accepted a message that should fail with '" << part << "'";
-    } catch (const mrg_ros::MapMessageError& e) {
-      const std::string what = e.what();
-      EXPECT_NE(what.find("/test_map"), std::string::npos) << what;
-      EXPECT_NE(what.find(part), std::string::npos) << what;
-    }
-  };
-  nav_msgs::OccupancyGrid m = good;
-  m.data.pop_back();
-  expectError(m, "data has 11 values");
-  m = good;
-  m.info.resolution = 0.0f;
-  expectError(m, "resolution");
-  m = good;
-  m.info.resolution = std::nanf("");
-  expectError(m, "resolution");
-  m = good;
-  m.info.width = 0;
-  m.data.clear();
-  expectError(m, "empty map");
-  m = good;
-  m.info.origin.position.x = std::nan("");
-  expectError(m, "not finite");
-  m = good;
-  m.info.origin.orientation.x = 0.7;
-  m.info.origin.orientation.w = 0.7;
-  m.info.origin.orientation.z = 0.0;
-  expectError(m, "out of the x-y plane");
-  // An all-zero quaternion (a default message) is read as no rotation.
-  m = good;
-  m.info.origin.orientation = geometry_msgs::Quaternion();
-  EXPECT_DOUBLE_EQ(mrg_ros::fromOccupancyGridMsg(m).origin_yaw, 0.0);
 }
 
 TEST(MapPublisher, BadMapExitsNonZeroNamingTheFile) {

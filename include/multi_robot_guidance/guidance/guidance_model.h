@@ -149,8 +149,6 @@ class GuidanceModel {
   // robotsLeft level) in waitNext(), one per adjacent node by id. UNASSIGNED combos have none.
   const std::vector<uint32_t>& waitBegin() const { return wait_begin_; }
   const std::vector<uint32_t>& waitNext() const { return wait_next_; }
-  // The wait probabilities without goal attraction (goal_attracts false, or no goal visible).
-  const WaitDistribution& waitDistribution() const { return *wait_distribution_; }
   // The wait probabilities for `goal`: the shared table unless goal_attracts, then a copy with
   // the combos of the nodes that see the goal recomputed.
   std::shared_ptr<const WaitDistribution> waitDistributionFor(VertexId goal) const;

@@ -1,6 +1,7 @@
 #pragma once
 // One interface for every way of choosing actions (value iteration, the heuristic), so the
 // controller node, the evaluator and the tests treat them alike.
+#include <optional>
 #include <string>
 
 #include "multi_robot_guidance/guidance/guidance_model.h"
@@ -14,6 +15,13 @@ class Policy {
   virtual Action act(const State& s) const = 0;
   virtual std::string name() const = 0;  // "vi" or "heuristic"
   virtual VertexId goal() const = 0;
+  // The expected distance still to walk from s under this policy, where the policy knows it
+  // (value iteration: minus V(s)); nullopt where it does not (the heuristic) or for a state it
+  // has no value for.
+  virtual std::optional<double> expectedRemainingDistance(const State& s) const {
+    (void)s;
+    return std::nullopt;
+  }
 };
 
 }  // namespace mrg

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "multi_robot_guidance/guidance/guidance_model.h"
+#include "multi_robot_guidance/guidance/guidance_problem.h"
 #include "multi_robot_guidance/guidance/policy_file.h"
 #include "multi_robot_guidance/guidance/value_iteration.h"
 
@@ -100,7 +101,7 @@ struct PolicySolveOptions {
   Shard shard;
   bool reuse = true;            // keep files whose header and checksum still match
   bool write_index = true;
-  // Recorded in the index only.
+  // Recorded in the index only; solvePolicies(problem, ...) fills them from the problem.
   std::string map_file;
   std::string graph_file;
   std::string model_name = "exp1";
@@ -148,6 +149,20 @@ GoalSolveReport solveOrReusePolicy(const GuidanceModel& model, VertexId goal,
 // written, and every policy file already written is complete.
 PolicySolveResult solvePolicies(const GuidanceModel& model, const PolicySolveOptions& options,
                                 const PolicyProgressCallback& progress = {});
+
+// solvePolicies for the model of `problem`, recording its map, graph and preset in the index
+// (the tools and nodes call this one).
+PolicySolveResult solvePolicies(const GuidanceProblem& problem, PolicySolveOptions options,
+                                const PolicyProgressCallback& progress = {});
+
+// The problem parameters an index was solved with: its preset, model fields and maxRobots.
+// Throws PolicyIndexError naming `source` when a field is unknown or its value is bad.
+GuidanceProblemParams problemParamsFromIndex(const PolicyIndex& index, const std::string& source);
+// What the policy file of `goal` listed in `index` must match (hashes, maxRobots, states).
+PolicyFileExpectation expectationFromIndex(const PolicyIndex& index, VertexId goal);
+// Empty when `problem` is the one the index was solved for; else the first difference, naming
+// the index's value and the problem's (graph, map visibility, model fields, maxRobots).
+std::string problemMismatch(const PolicyIndex& index, const GuidanceProblem& problem);
 
 // Adds (or replaces) an entry, keeping the entries sorted by goal and the goal list in step.
 void addIndexEntry(PolicyIndex& index, const PolicyIndexEntry& entry);

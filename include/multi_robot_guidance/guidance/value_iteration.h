@@ -78,6 +78,7 @@ class ValueIterationPolicy : public Policy {
   VertexId goal() const override { return solution_->goal; }
   // Minus V(s): the expected distance still to walk under the policy.
   double expectedDistance(const State& s) const;
+  std::optional<double> expectedRemainingDistance(const State& s) const override;
   const ValueIterationSolution& solution() const { return *solution_; }
 
  private:

@@ -1,0 +1,70 @@
+#pragma once
+// The guidance problem: everything that defines the MDP a policy is solved for and an episode
+// runs on, gathered once for every tool and node. The map and graph files, the human model (a
+// preset plus field overrides) and maxRobots; loading them builds the visibility table and the
+// model. Its hash covers all of it, maxRobots included, so that a solver and a controller that
+// were given different problems find out at start-up, not when the first episode loads a policy.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "multi_robot_guidance/graph/graph.h"
+#include "multi_robot_guidance/guidance/guidance_model.h"
+#include "multi_robot_guidance/map/occupancy_grid.h"
+#include "multi_robot_guidance/util/parameters.h"
+
+namespace mrg {
+
+// The parameter fields of a problem: the model preset they start from, the model's fields and
+// maxRobots. Tools take them as flags (--model NAME first, then --FIELD), nodes as private ROS
+// parameters (~model, ~FIELD).
+struct GuidanceProblemParams {
+  std::string preset = "exp1";  // ModelParams::preset() the model fields start from
+  ModelParams model;            // the preset's values with any overrides
+  int max_robots = 5;           // maxRobots: episodes may use 1 .. max_robots robots
+
+  // The preset's model values (throws ParameterError for an unknown preset name).
+  static GuidanceProblemParams fromPreset(const std::string& preset);
+  // model.fields() followed by max_robots (1 .. kMaxRobotsLimit).
+  std::vector<ParamField> fields();
+  // The model's hash mixed with max_robots.
+  uint64_t hash() const;
+  // "exp1" / "exp2" when the model fields equal that preset's, else "custom".
+  std::string modelName() const;
+};
+
+// maxRobots above this is refused: the state count grows with m and the tables with it
+// (docs/scaling.md), and no building needs more guides at once.
+constexpr int kMaxRobotsLimit = 100;
+
+class GuidanceProblem {
+ public:
+  // Loads the map and the graph (their readers' errors name the file) and builds the model.
+  GuidanceProblem(const std::string& map_file, const std::string& graph_file,
+                  const GuidanceProblemParams& params);
+  // A problem from a graph and grid in memory (tests, benchmarks); files are recorded as given.
+  GuidanceProblem(Graph graph, OccupancyGrid grid, const GuidanceProblemParams& params,
+                  std::string map_file = "", std::string graph_file = "");
+
+  const std::string& mapFile() const { return map_file_; }
+  const std::string& graphFile() const { return graph_file_; }
+  const GuidanceProblemParams& params() const { return params_; }
+  const OccupancyGrid& grid() const { return grid_; }
+  const Graph& graph() const { return model_->graph(); }
+  const GuidanceModel& model() const { return *model_; }
+  int maxRobots() const { return params_.max_robots; }
+
+  // Graph, visibility, model fields and maxRobots (the map enters through visibility).
+  uint64_t hash() const;
+  // One line for logs: files, vertex count, model name, maxRobots, state count.
+  std::string summary() const;
+
+ private:
+  std::string map_file_, graph_file_;
+  GuidanceProblemParams params_;
+  OccupancyGrid grid_;
+  std::unique_ptr<GuidanceModel> model_;
+};
+
+}  // namespace mrg
