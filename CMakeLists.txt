@@ -25,6 +25,11 @@ find_package(catkin REQUIRED COMPONENTS
   roscpp std_msgs std_srvs geometry_msgs nav_msgs visualization_msgs
   tf2 tf2_ros tf2_geometry_msgs message_generation)
 
+# ---- Python package multi_robot_guidance (src/multi_robot_guidance/, setup.py): on the devel
+# space's PYTHONPATH, merged with the generated messages (multi_robot_guidance.msg, .srv).
+# Before generate_messages(), as catkin requires.
+catkin_python_setup()
+
 # ---- ROS interfaces -------------------------------------------------------------------------
 file(GLOB MRG_MSG_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/msg CONFIGURE_DEPENDS msg/*.msg)
 file(GLOB MRG_SRV_FILES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/srv CONFIGURE_DEPENDS srv/*.srv)
@@ -84,8 +89,8 @@ install(TARGETS ${PROJECT_NAME}_core ${MRG_ROS_LIBRARIES} ${MRG_EXECUTABLES}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch config rviz maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-# Python nodes have no extension (rosrun NAME); the modules they import sit in scripts/ and are
-# installed beside them.
+# Python programs: the entry points of scripts/ and the Python nodes of nodes/ (no extension:
+# rosrun NAME). The modules they import are the package, installed by catkin_python_setup().
 file(GLOB MRG_PYTHON_PROGRAMS CONFIGURE_DEPENDS scripts/*.py)
 list(APPEND MRG_PYTHON_PROGRAMS nodes/simulated_human)
 catkin_install_python(PROGRAMS ${MRG_PYTHON_PROGRAMS}

@@ -120,6 +120,14 @@ grep -E "^(PASS|FAIL)" "$out/check.txt" | tee -a "$log"
 
 step "3. policies: every goal, maxRobots $robots, model $model"
 if [ "$dask_workers" -gt 0 ]; then
+  # The runner imports the Python package multi_robot_guidance: when it is not on PYTHONPATH yet
+  # (no sourced setup.bash), take the environment of the tools' devel or install space.
+  if ! /usr/bin/python3 -c 'import multi_robot_guidance' 2>/dev/null && [ -f "$bin/../../setup.bash" ]; then
+    set +u
+    # shellcheck disable=SC1091
+    source "$bin/../../setup.bash"
+    set -u
+  fi
   /usr/bin/python3 "$repo/scripts/dask_solve_policies.py" --map "$out/map_checked.yaml" --graph "$out/graph.yaml" \
     --out "$out/policies" --local-workers "$dask_workers" --max-robots "$robots" --model "$model" \
     --solve-policies "$bin/solve_policies" | tee -a "$log"

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The Python human model (scripts/mrg_human_model.py) on a small hand-made graph.
+"""The Python human model (multi_robot_guidance.human_model) on a small hand-made graph.
 
 Graph (metres):      3 (0,2)   2 (2,2)
                          |    /
@@ -17,17 +17,15 @@ distributions are also compared with the C++ ones for every state of that graph.
 import math
 import os
 import subprocess
-import sys
 import tempfile
 import unittest
 
 import numpy as np
 
+from multi_robot_guidance import human_model as hm
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.normpath(os.path.join(HERE, "..", ".."))
-sys.path.insert(0, os.path.join(REPO, "scripts"))
-
-import mrg_human_model as hm  # noqa: E402
 
 E, NE, N, W = 1, 2, 3, 4
 

@@ -5,7 +5,6 @@ import math
 import os
 import shutil
 import subprocess
-import sys
 import tempfile
 import unittest
 
@@ -13,12 +12,12 @@ import numpy as np
 import scipy.ndimage as ndimage
 import yaml
 
+from multi_robot_guidance.pgm import read_pgm
+
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 MAPS = os.path.join(REPO, "maps")
 SCRIPTS = os.path.join(REPO, "scripts")
 PYTHON = "/usr/bin/python3"
-sys.path.insert(0, SCRIPTS)
-import map_preview  # noqa: E402  (PGM reader)
 
 CELL_AREA = 0.05 * 0.05
 
@@ -63,7 +62,7 @@ EXPECTED = {
 def load_pixels(yaml_path):
     with open(yaml_path, "r", encoding="utf-8") as handle:
         meta = yaml.safe_load(handle)
-    return meta, map_preview.read_pgm(os.path.join(os.path.dirname(yaml_path), meta["image"]))
+    return meta, read_pgm(os.path.join(os.path.dirname(yaml_path), meta["image"]))
 
 
 def read_bytes(path):

@@ -13,7 +13,6 @@ import math
 import os
 import random
 import subprocess
-import sys
 import tempfile
 import unittest
 
@@ -21,8 +20,7 @@ import roslib.packages
 import rospy
 import rostest
 
-sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
-from guidance_test_util import GuidanceRecorder, load_model  # noqa: E402
+from multi_robot_guidance.guidance_recorder import GuidanceRecorder, load_model
 
 
 def mean_se(values):

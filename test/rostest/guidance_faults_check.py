@@ -13,7 +13,6 @@ Parameters: ~graph_file, ~map_file, ~precomputed_goal, ~on_demand_goal, ~instanc
 goal, robots] for the restart), ~distance_cap (300).
 """
 import os
-import sys
 import unittest
 
 import rosnode
@@ -24,8 +23,7 @@ from rosgraph_msgs.msg import Log
 from multi_robot_guidance.msg import PersonLocation
 from multi_robot_guidance.srv import StartEpisode
 
-sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
-from guidance_test_util import GuidanceRecorder, load_model  # noqa: E402
+from multi_robot_guidance.guidance_recorder import GuidanceRecorder, load_model
 
 LOGS = []
 

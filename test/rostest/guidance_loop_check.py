@@ -10,15 +10,12 @@ over a fixed list of instances. For every episode:
 Parameters: ~graph_file, ~map_file, ~instances (list of [start, dir, goal, robots]), ~policy
 ("vi" or "heuristic"), ~distance_cap (300), ~episode_timeout (60 s).
 """
-import os
-import sys
 import unittest
 
 import rospy
 import rostest
 
-sys.path.insert(0, os.path.dirname(os.path.realpath(__file__)))
-from guidance_test_util import GuidanceRecorder, load_model, placement_origins  # noqa: E402
+from multi_robot_guidance.guidance_recorder import GuidanceRecorder, load_model, placement_origins
 
 
 class GuidanceLoop(unittest.TestCase):

@@ -1,18 +1,14 @@
-"""Shared by the guidance rostest nodes: records what the guidance loop says (person locations,
-robot placements, controller states, episode results) and runs simulated episodes through the
-simulated_human's ~start_episode service. Not a node itself."""
-import os
-import sys
+"""What the guidance rostest check nodes (test/rostest/*_check.py) share: records what the
+guidance loop says (person locations, robot placements, controller states, episode results) and
+runs simulated episodes through the simulated_human's ~start_episode service. Not a node itself;
+needs rospy and an initialised node."""
 import threading
 
 import rospy
 
+from multi_robot_guidance import human_model as hm
 from multi_robot_guidance.msg import EpisodeResult, GuidanceState, PersonLocation, RobotPlacement
 from multi_robot_guidance.srv import StartSimulatedEpisode, StartSimulatedEpisodeRequest
-
-HERE = os.path.dirname(os.path.realpath(__file__))
-sys.path.insert(0, os.path.normpath(os.path.join(HERE, "..", "..", "scripts")))
-import mrg_human_model as hm  # noqa: E402
 
 
 class GuidanceRecorder:

@@ -1,4 +1,3 @@
-#!/usr/bin/python3
 """The paper's hand-coded human motion model, written again in Python.
 
 This is an independent implementation (it never calls the C++ core) of:
@@ -11,7 +10,8 @@ This is an independent implementation (it never calls the C++ core) of:
 so that the simulated person of the ROS loop and the Python tests check the C++ model rather
 than repeat it. Conventions follow /work/shared/reference/README.md (authors' code).
 
-Used by nodes/simulated_human and test/python/test_human_model.py. Needs numpy and yaml.
+Used by the simulated_human node (multi_robot_guidance.simulated_human), the rostest check
+nodes and test/python/test_human_model.py. Needs numpy and yaml.
 """
 import math
 import os
@@ -176,7 +176,11 @@ class GridMap:
 
 
 def _read_pgm(path):
-    """P5 (8 or 16 bit) or P2 PGM -> (2-D numpy array with row 0 at the top, maxval)."""
+    """P5 (8 or 16 bit) or P2 PGM -> (2-D numpy array with row 0 at the top, maxval).
+
+    Not multi_robot_guidance.pgm.read_pgm on purpose: this module re-implements the map loading
+    (16-bit images, maxval, the thresholds) independently of the rest of the project, so that it
+    checks the C++ map loader rather than sharing code with the map tools."""
     with open(path, "rb") as f:
         data = f.read()
     tokens = []
