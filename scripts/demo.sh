@@ -7,8 +7,8 @@
 #   4. Experiment 1 of the paper on the three evaluation maps (grid, barricades, open_spaces):
 #      1000 random instances each (--quick: 100), both policies, 1..5 robots; summary tables
 #      and Fig. 4-style plots
-#   5. when ../shared/reference is present: the same on the paper's maps and instances, compared
-#      with the paper's table
+#   5. when the reference data is present ($MRG_REFERENCE_DIR, default ../shared/reference beside
+#      the checkout): the same on the paper's maps and instances, compared with the paper's table
 # Everything goes to results/ (or --results DIR). Needs a built tree (make build).
 set -euo pipefail
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
@@ -114,7 +114,8 @@ done
 cat "$RESULTS/exp1/summary.md"
 
 # ---- 5. the paper's maps -----------------------------------------------------------------------
-REF=$ROOT/../shared/reference
+# The reference data (the authors' maps, graphs, instances), read where it is.
+REF=${MRG_REFERENCE_DIR:-$ROOT/../shared/reference}
 if [ -f "$REF/README.md" ] && [ -d "$REF/exp1" ]; then
   step "5. Experiment 1 on the paper's maps, graphs and first 200 instances (reference data)"
   REF_RUNS=()
@@ -139,7 +140,7 @@ if [ -f "$REF/README.md" ] && [ -d "$REF/exp1" ]; then
     --out "$RESULTS/reference/exp1_reference.png"
   tail -n 1 "$RESULTS/reference/comparison.md"
 else
-  step "5. skipped: no reference data at $REF"
+  step "5. skipped: no reference data at $REF (set MRG_REFERENCE_DIR)"
 fi
 
 step "done"

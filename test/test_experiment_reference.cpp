@@ -16,12 +16,13 @@
 #include "multi_robot_guidance/experiment/experiment.h"
 #include "multi_robot_guidance/graph/graph_io.h"
 #include "multi_robot_guidance/map/map_loader.h"
+#include "reference_data.h"
 
 using namespace mrg;
 
 namespace {
 
-const std::string kReference = MRG_SOURCE_DIR "/../shared/reference";
+const std::string kReference = mrg_test::referenceDir();
 
 bool exists(const std::string& path) { return std::ifstream(path).good(); }
 
@@ -94,7 +95,7 @@ TEST_P(Experiment1Reference, AgreesWithThePaperAndTheAuthorsSamples) {
   const std::string graph_file = kReference + "/graphs/" + name + ".yaml";
   const std::string instances_file = kReference + "/exp1/" + name + "_instances_000-199.csv";
   if (!exists(readme) || !exists(map) || !exists(graph_file) || !exists(instances_file)) {
-    GTEST_SKIP() << "reference data not found under " << kReference;
+    GTEST_SKIP() << mrg_test::referenceMissing(kReference);
   }
   const std::map<int, ReferenceRow> paper = readmeRows(readFile(readme), name);
   ASSERT_EQ(paper.size(), 5u) << "cannot read the " << name << " rows of the Experiment-1 table in " << readme;

@@ -17,6 +17,7 @@
 #include "multi_robot_guidance/map/map_loader.h"
 #include "multi_robot_guidance/map/map_preprocessing.h"
 #include "multi_robot_guidance/topology/topological_map.h"
+#include "reference_data.h"
 
 using namespace mrg;
 
@@ -375,14 +376,14 @@ TEST(GraphSanityMaps, NoisyProjectMaps) {
 }
 
 TEST(GraphSanityMaps, IntelResearchLab) {
-  const std::string map = kSourceDir + "/../shared/reference/real/intel.yaml";
-  if (!std::filesystem::exists(map)) GTEST_SKIP() << "reference map " << map << " absent (no ../shared)";
+  const std::string map = mrg_test::referenceDir() + "/real/intel.yaml";
+  if (!std::filesystem::exists(map)) GTEST_SKIP() << mrg_test::referenceMissing(map);
   checkBuiltGraph(map, "intel");
 }
 
 TEST(GraphSanityMaps, WillowGarage) {
-  const std::string map = kSourceDir + "/../shared/reference/real/willow.yaml";
-  if (!std::filesystem::exists(map)) GTEST_SKIP() << "reference map " << map << " absent (no ../shared)";
+  const std::string map = mrg_test::referenceDir() + "/real/willow.yaml";
+  if (!std::filesystem::exists(map)) GTEST_SKIP() << mrg_test::referenceMissing(map);
   checkBuiltGraph(map, "willow");
 }
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "multi_robot_guidance/map/map_loader.h"
+#include "reference_data.h"
 
 using namespace mrg;
 namespace fs = std::filesystem;
@@ -448,9 +449,9 @@ TEST_F(MapLoaderTest, SaveAndLoadRoundTrip) {
 // ---- The paper's maps and two real SLAM maps, when the reference folder is present ---------
 
 TEST(MapLoaderReference, LoadsReferenceMapsWithTheirSizes) {
-  const std::string ref = MRG_SOURCE_DIR "/../shared/reference";
+  const std::string ref = mrg_test::referenceDir();
   if (!fs::is_directory(ref)) {
-    GTEST_SKIP() << "reference data not found at " << ref << " (only on the development machine)";
+    GTEST_SKIP() << mrg_test::referenceMissing(ref);
   }
   struct Expected {
     std::string file;

@@ -17,12 +17,13 @@
 #include "multi_robot_guidance/graph/graph_io.h"
 #include "multi_robot_guidance/map/map_loader.h"
 #include "multi_robot_guidance/guidance/value_iteration.h"
+#include "reference_data.h"
 
 using namespace mrg;
 
 namespace {
 
-const std::string kReference = MRG_SOURCE_DIR "/../shared/reference";
+const std::string kReference = mrg_test::referenceDir();
 
 bool haveReference() { return std::filesystem::is_directory(kReference + "/graphs"); }
 
@@ -68,7 +69,7 @@ std::map<int, std::vector<double>> referenceExpected(const std::string& path) {
 }  // namespace
 
 TEST(ReferenceExpected, StateCountsOfTheAuthorsCode) {
-  if (!haveReference()) GTEST_SKIP() << "no reference data at " << kReference;
+  if (!haveReference()) GTEST_SKIP() << mrg_test::referenceMissing(kReference + "/graphs");
   const std::map<std::string, size_t> counts{{"map1", 277424}, {"map2", 97536}, {"map3", 333424}, {"fig1", 44544}};
   for (const auto& [map, count] : counts) {
     EXPECT_EQ(referenceModel(map, ModelParams{}, 5).numStates(), count) << map;
@@ -79,7 +80,7 @@ TEST(ReferenceExpected, StateCountsOfTheAuthorsCode) {
 }
 
 TEST(ReferenceExpected, ViExpectedDistancesMatchTheAuthors) {
-  if (!haveReference()) GTEST_SKIP() << "no reference data at " << kReference;
+  if (!haveReference()) GTEST_SKIP() << mrg_test::referenceMissing(kReference + "/graphs");
   for (const std::string map : {"map1", "map2", "map3"}) {
     SCOPED_TRACE(map);
     const std::string csv = kReference + "/exp1/" + map + "_instances_000-199.csv";

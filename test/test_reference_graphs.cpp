@@ -12,11 +12,12 @@
 #include "multi_robot_guidance/graph/graph_io.h"
 #include "multi_robot_guidance/map/map_loader.h"
 #include "multi_robot_guidance/topology/topological_map.h"
+#include "reference_data.h"
 
 namespace mrg {
 namespace {
 
-const std::string kReference = MRG_SOURCE_DIR "/../shared/reference";
+const std::string kReference = mrg_test::referenceDir();
 constexpr double kRadius = 2.5;      // m
 constexpr double kMinShare = 0.85;
 
@@ -67,7 +68,7 @@ TEST_P(ReferenceGraph, GeneratedGraphAgreesWithTheAuthors) {
   const std::string map_yaml = kReference + "/maps/" + GetParam() + ".yaml";
   const std::string graph_yaml = kReference + "/graphs/" + GetParam() + ".yaml";
   if (!std::filesystem::exists(map_yaml) || !std::filesystem::exists(graph_yaml)) {
-    GTEST_SKIP() << "reference data not found (" << map_yaml << "): needs ../shared/reference beside the repository";
+    GTEST_SKIP() << mrg_test::referenceMissing(map_yaml);
   }
   const OccupancyGrid grid = loadMap(map_yaml);
   const Graph reference = loadGraphYaml(graph_yaml);

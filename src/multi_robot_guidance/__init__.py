@@ -4,6 +4,7 @@ and rostest check nodes share.
 
   files               atomic file output (write_atomically, write_with)
   pgm                 the PGM reader (and writer) of the map tools
+  reference           where the reference data is (MRG_REFERENCE_DIR)
   human_model         the paper's human motion model, written again independently of the C++ core
   draw_map, make_building, make_noisy_map, map_preview
                       drawing the project's maps from descriptions, noisy copies, previews

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "../reference_data.h"
 #include "bench_util.h"
 #include "multi_robot_guidance/map/map_loader.h"
 #include "multi_robot_guidance/topology/topological_map.h"
@@ -88,10 +89,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> maps(argv + 1, argv + argc);
   if (maps.empty()) {
     for (const char* name : {"map1", "map2", "map3", "fig1"}) {
-      const std::string p = std::string("../shared/reference/maps/") + name + ".yaml";
+      const std::string p = mrg_test::referenceDir() + "/maps/" + name + ".yaml";
       if (std::filesystem::exists(p)) maps.push_back(p);
     }
-    if (maps.empty()) std::printf("(paper maps not found in ../shared/reference/maps: skipped)\n\n");
+    if (maps.empty()) std::printf("(paper maps not found in %s/maps (MRG_REFERENCE_DIR): skipped)\n\n", mrg_test::referenceDir().c_str());
     for (const char* name : {"grid", "barricades", "open_spaces", "fig1"}) {
       const std::string p = std::string("maps/") + name + ".yaml";
       if (std::filesystem::exists(p)) maps.push_back(p);

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "../reference_data.h"
 #include "bench_util.h"
 #include "multi_robot_guidance/graph/graph_io.h"
 #include "multi_robot_guidance/map/map_loader.h"
@@ -36,14 +37,14 @@ std::vector<Case> findCases(int argc, char** argv) {
     cases.push_back({fs::path(argv[i]).stem().string(), argv[i], argv[i + 1]});
   }
   if (!cases.empty()) return cases;
-  const std::string reference = "../shared/reference";
+  const std::string reference = mrg_test::referenceDir();
   if (fs::is_directory(reference + "/graphs")) {
     for (const std::string name : {"map3", "map1"}) {
       cases.push_back({name + " (paper)", reference + "/maps/" + name + ".yaml", reference + "/graphs/" + name + ".yaml"});
     }
     return cases;
   }
-  std::printf("(paper maps not found in ../shared/reference: using project maps with a graph)\n\n");
+  std::printf("(paper maps not found in %s (MRG_REFERENCE_DIR): using project maps with a graph)\n\n", reference.c_str());
   std::error_code ec;
   for (const auto& entry : fs::directory_iterator("maps", ec)) {
     if (entry.path().extension() != ".yaml" || entry.path().stem().string().find("_graph") != std::string::npos) continue;

@@ -23,6 +23,7 @@ import unittest
 import numpy as np
 
 from multi_robot_guidance import human_model as hm
+from multi_robot_guidance import reference
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.normpath(os.path.join(HERE, "..", ".."))
@@ -266,11 +267,11 @@ class AgreesWithCpp(unittest.TestCase):
                 self.assertGreater(compared, 100)
 
 
-REFERENCE = os.path.normpath(os.path.join(REPO, "..", "shared", "reference"))
+REFERENCE = reference.reference_dir()
 
 
 class AgreesWithCppOnReferenceMap(unittest.TestCase):
-    """The paper's map 3 and the authors' graph (read from ../shared, never copied)."""
+    """The paper's map 3 and the authors' graph (read from the reference folder, never copied)."""
 
     def test_map3_every_wait_state(self):
         tool = find_print_motion()
@@ -279,7 +280,7 @@ class AgreesWithCppOnReferenceMap(unittest.TestCase):
         map_path = os.path.join(REFERENCE, "maps", "map3.yaml")
         graph_path = os.path.join(REFERENCE, "graphs", "map3.yaml")
         if not (os.path.exists(map_path) and os.path.exists(graph_path)):
-            self.skipTest("reference data not found at %s" % REFERENCE)
+            self.skipTest(reference.missing(map_path if not os.path.exists(map_path) else graph_path))
         graph = hm.load_graph_yaml(graph_path)
         grid = hm.load_map_yaml(map_path)
         for preset, goal in (("exp1", 14), ("exp2", 43)):
