@@ -8,7 +8,8 @@ This is an independent implementation (it never calls the C++ core) of:
   - Alg. 1 (state after a move, the new direction is the one walked: cur -> next),
   - the motion model (Case 1: a robot visible inside the cone; Case 2: Gaussian weights),
 so that the simulated person of the ROS loop and the Python tests check the C++ model rather
-than repeat it. Conventions follow /work/shared/reference/README.md (authors' code).
+than repeat it. Conventions follow the README.md of the reference data (the authors' code;
+multi_robot_guidance.reference, MRG_REFERENCE_DIR).
 
 Used by the simulated_human node (multi_robot_guidance.simulated_human), the rostest check
 nodes and test/python/test_human_model.py. Needs numpy and yaml.
