@@ -1,17 +1,20 @@
 #!/usr/bin/env bash
 # make bench: runs every benchmark program built from test/benchmarks/ and collects their
-# tables into docs/benchmarks.md with the machine they ran on.
+# tables into docs/benchmarks.md with the machine they ran on. Only the generated section
+# between the lines BEGIN_MARK and END_MARK (below) is replaced; the hand-written rest of the
+# page is kept (the section is appended when the markers are missing).
 set -euo pipefail
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
 cd "$(dirname "$0")/.."
 BUILD_DIR=${BUILD_DIR:-build}
 bin_dir="$BUILD_DIR/devel/lib/multi_robot_guidance"
 out=docs/benchmarks.md
+BEGIN_MARK='<!-- BEGIN GENERATED: make bench -->'
+END_MARK='<!-- END GENERATED -->'
 tmp=$(mktemp)
-trap 'rm -f "$tmp"' EXIT
+page=$(mktemp "$out.XXXXXX")
+trap 'rm -f "$tmp" "$page"' EXIT
 {
-  echo "# Benchmarks"
-  echo
   echo "Written by \`make bench\` on $(date -u +%Y-%m-%d): $(nproc) cores, $(awk '/MemTotal/ {printf "%.0f GiB", $2/1048576}' /proc/meminfo) memory, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //')."
   echo "Each section says what it times (medians of repeated runs inside the program); peak memory is the maximum resident set of the benchmark process."
   echo
@@ -32,6 +35,17 @@ if [ "$found" -eq 0 ]; then
   echo "bench: no benchmark programs in $bin_dir (run make build first)" >&2
   exit 1
 fi
-mv "$tmp" "$out"
-trap - EXIT
+# The page with the generated section replaced: the lines before BEGIN_MARK, the marker, the new
+# section, END_MARK and the lines after it.
+if [ -f "$out" ] && grep -qxF "$BEGIN_MARK" "$out" && grep -qxF "$END_MARK" "$out"; then
+  awk -v begin="$BEGIN_MARK" -v end="$END_MARK" -v section="$tmp" '
+    $0 == begin { print; while ((getline line < section) > 0) print line; skipping = 1; next }
+    $0 == end { skipping = 0 }
+    !skipping { print }' "$out" > "$page"
+else
+  { [ -f "$out" ] && cat "$out" && echo; echo "$BEGIN_MARK"; cat "$tmp"; echo "$END_MARK"; } > "$page"
+fi
+chmod 644 "$page"
+mv "$page" "$out"
+trap 'rm -f "$tmp"' EXIT
 echo "bench: table written to $out"
