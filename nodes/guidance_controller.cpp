@@ -3,7 +3,7 @@
 // actions until it says wait (GuidanceTracker), and publishes every robot change
 // (RobotPlacement), the state after each location (GuidanceState, latched) and rviz markers.
 // Value-iteration policies come from the policy_solver's files; parameters, topics and
-// services are documented in docs/readme/guidanceros.md.
+// services are documented in docs/nodes.md.
 #include <cmath>
 #include <map>
 #include <memory>

@@ -1,7 +1,7 @@
 // policy_solver: precomputes (or reuses) the value-iteration policy of every goal of a map at
 // start-up, publishes where the files are as parameters, and solves missing goals on demand.
 // A thin layer over the core's solvePolicies (policy_solving.h); parameters, topics and
-// outputs are documented in docs/readme/guidanceros.md.
+// outputs are documented in docs/nodes.md.
 #include <filesystem>
 #include <memory>
 #include <mutex>
