@@ -1,4 +1,4 @@
-# Entry points: `make demo`, `make test`, `make build`, `make bench`.
+# Entry points: `make demo`, `make test`, `make build`, `make bench`, `make docs`.
 # Every target installs what is missing first (Debian 12 packages, as root).
 SHELL := /bin/bash
 BUILD_DIR ?= build
@@ -8,7 +8,7 @@ export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 export ROS_HOSTNAME ?= localhost
 JOBS ?= $(shell nproc)
 
-.PHONY: deps build test demo bench clean
+.PHONY: deps build test demo bench docs clean
 
 deps:
 	@scripts/install_deps.sh
@@ -43,6 +43,13 @@ demo: build
 
 bench: build
 	BUILD_DIR=$(BUILD_DIR) scripts/bench.sh
+
+# The parameter tables of docs/nodes.md and docs/tools.md and config/graph_builder.yaml,
+# config/guidance.yaml from the parameter field lists (print_parameters); test_parameter_docs
+# fails when they are out of date.
+docs: build
+	/usr/bin/python3 scripts/generate_parameter_docs.py \
+	  --print-parameters $(BUILD_DIR)/devel/lib/$(PACKAGE)/print_parameters
 
 clean:
 	rm -rf $(BUILD_DIR)
