@@ -2,11 +2,10 @@
 # lists (print_parameters) and the node parameter tables of docs/nodes.md: edit those,
 # not this file.
 #
-# Parameters shared by policy_solver and guidance_controller (launch/guidance.launch loads
-# this file into both). The two must agree on everything that defines the MDP (map, graph,
-# model, max_robots): the controller refuses a policy file solved for another one.
-# ~map_file, ~graph_file, ~policy_dir, ~goals, ~policy and ~policy_solver_ns are set by the
-# launch file.
+# policy_solver parameters at their defaults (launch/guidance.launch loads this file into
+# the solver). They define the problem the policies are solved for (model, max_robots) and
+# how it is solved; the guidance controller takes the problem from the solver's policy
+# index. ~map_file, ~graph_file, ~policy_dir and ~goals are set by the launch file.
 
 # policy_solver
 # maxRobots of the model: episodes may use 1..max_robots robots
@@ -34,7 +33,7 @@ model: exp1
 # unknown map cells block visibility
 # unknown_blocks_sight: true
 
-# Value iteration (policy_solver only; ValueIterationParams)
+# Value iteration (ValueIterationParams)
 # discount factor
 gamma: 1
 # stop when max |V_new - V_old| <= this [m]
@@ -56,15 +55,3 @@ by_component: true
 threads: 0
 # keep policy files whose header still matches
 reuse: true
-
-# guidance_controller
-# frame of poses, markers and messages
-frame_id: map
-# also follow the tf frame ~person_frame in ~frame_id
-use_tf: false
-# the person's tf frame (with ~use_tf)
-person_frame: person
-# Hz: tf polling rate (with ~use_tf)
-tf_rate: 10.0
-# s to wait for the solver's get_policy
-policy_timeout: 120.0

@@ -34,6 +34,7 @@
   </node>
 
   <node pkg="multi_robot_guidance" type="guidance_controller" name="guidance_controller" output="screen" required="true">
+    <rosparam command="load" file="$(find multi_robot_guidance)/config/guidance_controller.yaml"/>
     <!-- With policy:=vi the controller takes map, graph, model and max_robots from the
          solver's policy index; those given here must agree with it (or it refuses to start). -->
     <param name="map_file" value="$(arg map)"/>

@@ -57,18 +57,24 @@ CONFIGS = [
         ("struct", "PreprocessParams", "Map preprocessing (PreprocessParams; 0 / false: off)"),
     ]),
     ("config/guidance.yaml", [
-        "Parameters shared by policy_solver and guidance_controller (launch/guidance.launch loads",
-        "this file into both). The two must agree on everything that defines the MDP (map, graph,",
-        "model, max_robots): the controller refuses a policy file solved for another one.",
-        "~map_file, ~graph_file, ~policy_dir, ~goals, ~policy and ~policy_solver_ns are set by the",
-        "launch file.",
+        "policy_solver parameters at their defaults (launch/guidance.launch loads this file into",
+        "the solver). They define the problem the policies are solved for (model, max_robots) and",
+        "how it is solved; the guidance controller takes the problem from the solver's policy",
+        "index. ~map_file, ~graph_file, ~policy_dir and ~goals are set by the launch file.",
     ], [
         ("node", "policy_solver", ["max_robots", "model"]),
         ("commented", "ModelParams",
          "Model (ModelParams; the same names as solve_policies' flags). Left out here so that\n"
          "~model decides them; set one to override the preset. The values are exp1's."),
-        ("struct", "ValueIterationParams", "Value iteration (policy_solver only; ValueIterationParams)"),
+        ("struct", "ValueIterationParams", "Value iteration (ValueIterationParams)"),
         ("node", "policy_solver", ["threads", "reuse"]),
+    ]),
+    ("config/guidance_controller.yaml", [
+        "guidance_controller parameters at their defaults (launch/guidance.launch loads this file",
+        "into the controller). With ~policy vi the controller needs no map, graph or model",
+        "parameters: it takes them from the policy solver's index, and refuses to start when one",
+        "given to it disagrees. ~policy and ~policy_solver_ns are set by the launch file.",
+    ], [
         ("node", "guidance_controller", ["frame_id", "use_tf", "person_frame", "tf_rate", "policy_timeout"]),
     ]),
 ]

@@ -1,6 +1,6 @@
 // print_motion: the C++ human motion model's distribution for every wait state of a graph, as
 // CSV (cur_node,cur_dir,vis_robot,point_to,next,probability), so that an independent
-// implementation (scripts/mrg_human_model.py, test/python/test_human_model.py) can be compared
+// implementation (src/multi_robot_guidance/human_model.py, test/python/test_human_model.py) can be compared
 // with it. vis_robot -1 = NONE, point_to -2 = NONE; UNASSIGNED states (never waited in) are left
 // out.
 //

@@ -174,7 +174,8 @@ class ParameterDocsTest(unittest.TestCase):
                 continue
             problems += node_config_problems(rel, values, loads[rel], self.structs, self.own, self.linked)
         self.assertEqual(problems, [], "\n".join(problems))
-        self.assertEqual(loads.get("config/guidance.yaml"), {"policy_solver", "guidance_controller"})
+        self.assertEqual(loads.get("config/guidance.yaml"), {"policy_solver"})
+        self.assertEqual(loads.get("config/guidance_controller.yaml"), {"guidance_controller"})
         self.assertIn("graph_builder", loads.get("config/graph_builder.yaml", set()))
 
     def test_real_maps_config(self):
