@@ -8,14 +8,16 @@ export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 export ROS_HOSTNAME ?= localhost
 JOBS ?= $(shell nproc)
 
-.PHONY: deps build test demo bench docs clean
+CORE_BUILD_DIR ?= build-core
+
+.PHONY: deps build test demo bench docs clean core-test
 
 deps:
 	@scripts/install_deps.sh
 
 # rosrun skips executables below <package source>/build/, and ROS's resource search follows
 # links, so the package is shown to CMake and ROS as $(BUILD_DIR)/src/$(PACKAGE): a folder of
-# links to the checkout's top-level entries (all but build/ and results/). ROS then finds the
+# links to the checkout's top-level entries (all but build/, build-core/ and results/). ROS then finds the
 # executables in $(BUILD_DIR)/devel, and no link leads back into the build folder.
 PACKAGE := multi_robot_guidance
 PACKAGE_VIEW := $(BUILD_DIR)/src/$(PACKAGE)
@@ -24,7 +26,7 @@ build: deps
 	@mkdir -p $(PACKAGE_VIEW)
 	@find $(PACKAGE_VIEW) -mindepth 1 -maxdepth 1 -type l -delete
 	@for entry in $(CURDIR)/*; do \
-	  case "$${entry##*/}" in build|results) ;; *) ln -s "$$entry" $(PACKAGE_VIEW)/ ;; esac; \
+	  case "$${entry##*/}" in build|build-core|results) ;; *) ln -s "$$entry" $(PACKAGE_VIEW)/ ;; esac; \
 	done
 	@if [ -f $(BUILD_DIR)/CMakeCache.txt ]; then \
 	  cmake $(BUILD_DIR); \
@@ -34,7 +36,16 @@ build: deps
 	fi
 	cmake --build $(BUILD_DIR) -j$(JOBS)
 
-test: build
+# The ROS-free core, its tools and gtests built with plain CMake (no catkin, MRG_WITH_ROS=OFF),
+# the way a ROS 2 port or a Python binding would use it; then the whole catkin package.
+core-test: deps
+	@if [ ! -f $(CORE_BUILD_DIR)/CMakeCache.txt ]; then \
+	  cmake -S . -B $(CORE_BUILD_DIR) -DMRG_WITH_ROS=OFF -DCMAKE_BUILD_TYPE=Release; \
+	fi
+	cmake --build $(CORE_BUILD_DIR) --target tests -j$(JOBS)
+	cd $(CORE_BUILD_DIR) && ctest --output-on-failure -j$(JOBS)
+
+test: core-test build
 	cmake --build $(BUILD_DIR) --target tests -j$(JOBS)
 	cd $(BUILD_DIR) && ctest --output-on-failure -j$(JOBS)
 
@@ -52,4 +63,4 @@ docs: build
 	  --print-parameters $(BUILD_DIR)/devel/lib/$(PACKAGE)/print_parameters
 
 clean:
-	rm -rf $(BUILD_DIR)
+	rm -rf $(BUILD_DIR) $(CORE_BUILD_DIR)
