@@ -2,6 +2,7 @@
 // positionals, required options, errors naming what is wrong).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -141,6 +142,105 @@ TEST(CommandLine, IntegersMustBeWhole) {
   EXPECT_EQ(usageMessage([] { parseInteger("--goal", ""); }), "--goal: '' is not an integer");
   EXPECT_EQ(usageMessage([] { parseInteger("--goal", "99999999999"); }),
             "--goal: '99999999999' is not an integer");
+}
+
+TEST(CommandLine, ParameterFlagsOfEveryKind) {
+  // The spellings applyFlags reads (test_parameters), read by CommandLine.
+  double range = 30.0, share = 0.9;
+  int robots = 5;
+  bool attracts = false;
+  const std::vector<ParamField> fields = {
+      ParamField::realField("visibility_range", "m", "range", &range, 0.0),
+      ParamField::realField("gaussian_share", "", "share", &share, 0.0, 1.0),
+      ParamField::integerField("max_robots", "robots", &robots, 1, 100),
+      ParamField::flagField("goal_attracts", "flag", &attracts)};
+  std::string map;
+  std::vector<std::string> paths;
+  CommandLine command_line;
+  command_line.params(fields).option("--map", &map).positionals(&paths);
+  command_line.parse({"--map", "m.yaml", "--visibility-range=12.5", "--max-robots", "3", "--goal-attracts",
+                      "--gaussian-share", "0.5"});
+  EXPECT_EQ(map, "m.yaml");
+  EXPECT_EQ(range, 12.5);
+  EXPECT_EQ(robots, 3);
+  EXPECT_TRUE(attracts);
+  EXPECT_EQ(share, 0.5);
+  command_line.parse({"--no-goal-attracts"});
+  EXPECT_FALSE(attracts);
+  command_line.parse({"--goal-attracts", "true"});
+  EXPECT_TRUE(attracts);
+  command_line.parse({"--goal-attracts", "false"});
+  EXPECT_FALSE(attracts);
+  command_line.parse({"--goal-attracts=yes"});
+  EXPECT_TRUE(attracts);
+  command_line.parse({"--goal-attracts=0"});
+  EXPECT_FALSE(attracts);
+  // A flag takes only true / false as its next word; anything else is the next argument.
+  command_line.parse({"--goal-attracts", "in.yaml"});
+  EXPECT_TRUE(attracts);
+  EXPECT_EQ(paths, (Args{"in.yaml"}));
+  command_line.parse({"--goal-attracts", "--no-goal-attracts", "true"});  // --no-... takes no value
+  EXPECT_FALSE(attracts);
+  EXPECT_EQ(paths, (Args{"in.yaml", "true"}));
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--no-goal-attracts=true"}); }),
+            "unknown option '--no-goal-attracts' (see --help)");
+  command_line.parse({"--visibility-range", "inf"});
+  EXPECT_TRUE(std::isinf(range));
+}
+
+TEST(CommandLine, BadParameterValuesNameTheParameter) {
+  double range = 30.0, share = 0.9;
+  int robots = 5;
+  bool attracts = false;
+  const std::vector<ParamField> fields = {
+      ParamField::realField("visibility_range", "m", "range", &range, 0.0),
+      ParamField::realField("gaussian_share", "", "share", &share, 0.0, 1.0),
+      ParamField::integerField("max_robots", "robots", &robots, 1, 100),
+      ParamField::flagField("goal_attracts", "flag", &attracts)};
+  CommandLine command_line;
+  command_line.params(fields);
+  // UsageErrors (exit status 2 in runTool) that are ParameterErrors with ParamField::set's message.
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--gaussian-share", "1.5"}); }),
+            "parameter 'gaussian_share': 1.5 is outside [0, 1]");
+  EXPECT_THROW(command_line.parse({"--gaussian-share", "inf"}), ParameterError);
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--max-robots", "2.5"}); }),
+            "parameter 'max_robots': expected an integer");
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--max-robots=two"}); }),
+            "parameter 'max_robots': 'two' is not a number");
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--visibility-range", "-1"}); }),
+            "parameter 'visibility_range': -1 is outside [0, 1e+300]");
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--visibility-range"}); }), "--visibility-range: missing value");
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--goal-attracts=maybe"}); }),
+            "parameter 'goal_attracts': expected true or false, got 'maybe'");
+  EXPECT_EQ(robots, 5);  // nothing changed by the failed parses
+  EXPECT_EQ(share, 0.9);
+  EXPECT_EQ(range, 30.0);
+  EXPECT_FALSE(attracts);
+}
+
+TEST(CommandLine, NoAbbreviationsShortSwitchesAndNoEndOfOptions) {
+  std::string map, goal;
+  bool help = false;
+  CommandLine command_line;
+  command_line.option("--map", &map).option("--goal", &goal).flag("-h", &help);
+  command_line.parse({"-h", "--goal", "-3"});
+  EXPECT_TRUE(help);
+  EXPECT_EQ(goal, "-3");
+  EXPECT_TRUE(command_line.given("-h"));
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--ma", "x"}); }), "unknown option '--ma' (see --help)");
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"-hx"}); }), "unknown option '-hx' (see --help)");
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"-m"}); }), "unknown option '-m' (see --help)");
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--", "--map", "x"}); }), "unknown option '--' (see --help)");
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"-"}); }), "unknown option '-' (see --help)");
+  // Boost's syntax errors (a missing value) are found before any leftover is named.
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--map", "x", "--bogus", "--map"}); }),
+            "--map: missing value");
+}
+
+TEST(CommandLine, BadToolOptionValuesAreUsageErrors) {
+  CommandLine command_line;
+  command_line.option("--shard", [](const std::string& text) { throw ParameterError("--shard: bad " + text); });
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--shard", "9"}); }), "--shard: bad 9");
 }
 
 }  // namespace

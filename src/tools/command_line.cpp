@@ -1,11 +1,21 @@
 #include "command_line.h"
 
+#include <cstddef>
+
+#include <boost/program_options.hpp>
+
 namespace mrg {
+
+namespace po = boost::program_options;
 
 namespace {
 
 bool startsWith(const std::string& text, const std::string& prefix) {
   return text.rfind(prefix, 0) == 0;
+}
+
+UsageError unknownOption(const std::string& token) {
+  return UsageError("unknown option '" + token.substr(0, token.find('=')) + "' (see --help)");
 }
 
 }  // namespace
@@ -74,45 +84,164 @@ CommandLine& CommandLine::positionals(std::vector<std::string>* values) {
   return *this;
 }
 
-const CommandLine::Spec* CommandLine::find(const std::string& name) const {
-  for (const Spec& spec : specs_) {
-    if (spec.name == name) return &spec;
-  }
-  return nullptr;
-}
-
 void CommandLine::parse(const std::vector<std::string>& args) {
   given_.clear();
-  // The parameter flags first: applyFlags takes them from any position and leaves the rest,
-  // in order, for the tool's own options.
-  const std::vector<std::string> rest = applyFlags(fields_, args);
-  for (size_t i = 0; i < rest.size(); ++i) {
-    std::string arg = rest[i];
-    std::string value;
-    bool has_value = false;
-    const auto eq = arg.find('=');
-    if (startsWith(arg, "--") && eq != std::string::npos) {
-      value = arg.substr(eq + 1);
-      arg = arg.substr(0, eq);
-      has_value = true;
-    }
-    const Spec* spec = find(arg);
-    if (spec && spec->takes_value) {
-      if (!has_value) {
-        if (i + 1 >= rest.size()) throw UsageError(arg + ": missing value");
-        value = rest[++i];
-      }
-      given_[arg] = value;
-      spec->read(value);
-    } else if (spec && !has_value) {
-      *spec->flag = spec->flag_value;
-      given_[arg] = "";
-    } else if (startsWith(arg, "-")) {
-      throw UsageError("unknown option '" + arg + "' (see --help)");
-    } else if (positionals_) {
-      positionals_->push_back(arg);
+
+  // What each Boost option key stands for: the long name without "--" ("map", "robot-radius",
+  // "no-nudge") or a one-letter "-x".
+  struct Target {
+    const Spec* spec = nullptr;             // a tool option or switch, else
+    std::vector<const ParamField*> fields;  // the parameter fields of this flag
+    bool is_switch = false;                 // takes no value (a switch, a Flag field's spelling)
+    bool flag_value = true;                 // Flag fields: true for --name, false for --no-name
+  };
+  std::map<std::string, Target> targets;
+  po::options_description description;
+  const auto declare = [&](const std::string& key, bool is_switch) {
+    const std::string boost_name = key.size() == 2 && key[0] == '-' ? "," + key.substr(1) : key;
+    if (is_switch) {
+      description.add_options()(boost_name.c_str(), "");
     } else {
-      throw UsageError("unexpected argument '" + arg + "' (see --help)");
+      description.add_options()(boost_name.c_str(), po::value<std::string>());
+    }
+  };
+  const auto addField = [&](const std::string& key, const ParamField& field, bool is_switch, bool flag_value) {
+    Target& target = targets[key];
+    if (!target.fields.empty() && target.is_switch != is_switch) {
+      throw std::logic_error("CommandLine: parameter flag --" + key + " is both a flag and a number");
+    }
+    if (target.fields.empty()) declare(key, is_switch);
+    target.fields.push_back(&field);
+    target.is_switch = is_switch;
+    target.flag_value = flag_value;
+  };
+  // The parameter flags first: a tool option of the same name is shadowed by them.
+  for (const ParamField& field : fields_) {
+    const std::string key = flagName(field.name).substr(2);
+    if (field.kind == ParamField::Kind::Flag) {
+      addField(key, field, true, true);
+      addField("no-" + key, field, true, false);
+    } else {
+      addField(key, field, false, true);
+    }
+  }
+  for (const Spec& spec : specs_) {
+    std::string key;
+    if (startsWith(spec.name, "--") && spec.name.size() > 2) {
+      key = spec.name.substr(2);
+    } else if (spec.name.size() == 2 && spec.name[0] == '-' && spec.name[1] != '-') {
+      key = spec.name;
+    } else {
+      throw std::logic_error("CommandLine: option name '" + spec.name + "' is neither --name nor -x");
+    }
+    if (targets.count(key)) continue;  // a parameter flag or an earlier option of that name
+    Target& target = targets[key];
+    target.spec = &spec;
+    target.is_switch = !spec.takes_value;
+    declare(key, target.is_switch);
+  }
+
+  // Boost reads "--name value", "--name=value", "--switch" and positionals. The spellings it
+  // has none for are read here, before Boost sees the token: a Flag field's "--name",
+  // "--name=VALUE" and "--name true|false" (each becomes the switch --name or --no-name),
+  // "--name=" (an empty value), a one-letter switch "-x" (without Boost's short-option
+  // grouping) and "--" (an unknown option, as any other leftover).
+  const auto readSpecial = [&](std::vector<std::string>& rest) -> std::vector<po::option> {
+    const std::string token = rest.front();
+    const bool is_long = startsWith(token, "--");
+    const size_t eq = token.find('=');
+    const std::string key = is_long ? token.substr(2, eq == std::string::npos ? eq : eq - 2) : token;
+    const auto it = targets.find(key);
+    po::option found;
+    found.original_tokens.push_back(token);
+    size_t used = 1;
+    if (token == "--") {
+      found.string_key = token;
+    } else if (it == targets.end()) {
+      return {};
+    } else if (!is_long) {
+      if (!it->second.spec) return {};
+      found.string_key = key;  // "-x"
+    } else if (!it->second.spec && it->second.is_switch && it->second.flag_value) {
+      std::string text = "true";
+      if (eq != std::string::npos) {
+        text = token.substr(eq + 1);
+      } else if (rest.size() > 1 && (rest[1] == "true" || rest[1] == "false")) {
+        text = rest[1];
+        found.original_tokens.push_back(text);
+        used = 2;
+      }
+      bool value = true;
+      for (const ParamField* field : it->second.fields) {
+        ParamField probe = *field;  // ParamField::set's parsing and messages, without setting
+        probe.flag = &value;
+        try {
+          probe.set(text);
+        } catch (const ParameterError& e) {
+          throw UsageError(e.what());
+        }
+      }
+      found.string_key = value ? key : "no-" + key;
+    } else if (!it->second.is_switch && eq != std::string::npos && eq + 1 == token.size()) {
+      found.string_key = key;
+      found.value.push_back("");
+    } else {
+      return {};
+    }
+    rest.erase(rest.begin(), rest.begin() + static_cast<std::ptrdiff_t>(used));
+    return {found};
+  };
+
+  po::parsed_options parsed(&description);
+  try {
+    parsed = po::command_line_parser(args)
+                 .options(description)
+                 .style(po::command_line_style::allow_long | po::command_line_style::long_allow_adjacent |
+                        po::command_line_style::long_allow_next)
+                 .extra_style_parser(readSpecial)
+                 .allow_unregistered()
+                 .run();
+  } catch (const po::invalid_command_line_syntax& e) {
+    if (e.kind() == po::invalid_command_line_syntax::missing_parameter) {
+      throw UsageError(e.get_option_name() + ": missing value");
+    }
+    throw unknownOption(e.get_option_name());  // a switch given "=value"
+  } catch (const po::error& e) {
+    throw UsageError(e.what());
+  }
+
+  // The options in command-line order: readers run in that order and the last value wins.
+  for (const po::option& o : parsed.options) {
+    if (o.string_key.empty()) {  // a positional argument
+      const std::string& arg = o.value.front();
+      if (startsWith(arg, "-")) throw unknownOption(arg);
+      if (!positionals_) throw UsageError("unexpected argument '" + arg + "' (see --help)");
+      positionals_->push_back(arg);
+      continue;
+    }
+    const auto it = targets.find(o.string_key);
+    if (o.unregistered || it == targets.end()) throw unknownOption(o.original_tokens.front());
+    const Target& target = it->second;
+    try {
+      if (target.spec && target.spec->takes_value) {
+        given_[target.spec->name] = o.value.front();
+        target.spec->read(o.value.front());
+      } else if (target.spec) {
+        *target.spec->flag = target.spec->flag_value;
+        given_[target.spec->name] = "";
+      } else {
+        for (const ParamField* field : target.fields) {
+          if (target.is_switch) {
+            *field->flag = target.flag_value;
+          } else {
+            field->set(o.value.front());
+          }
+        }
+      }
+    } catch (const UsageError&) {
+      throw;
+    } catch (const ParameterError& e) {
+      throw UsageError(e.what());
     }
   }
 }

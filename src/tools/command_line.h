@@ -1,9 +1,9 @@
 #pragma once
-// One command-line reader for the tools in src/tools: the ParamField flags of the parameter
-// structs (applyFlags), the tool's own "--name value" / "--name=value" options and "--name"
-// switches, positional arguments, required options, and an error naming anything left over.
-// Each tool used to repeat this loop; reading it in one place keeps the spellings and the
-// messages the same in every tool.
+// One command-line reader for the tools in src/tools, on Boost.Program_options: the ParamField
+// flags of the parameter structs, the tool's own "--name value" / "--name=value" options and
+// "--name" switches, positional arguments, required options, and an error naming anything left
+// over. Reading the command line in one place keeps the spellings and the messages the same in
+// every tool.
 #include <functional>
 #include <map>
 #include <stdexcept>
@@ -20,9 +20,11 @@ constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
 
 // A bad command line (unknown option, missing value, missing required option, bad value of a
-// tool option). The tools print "TOOL: what()" and exit with their usage status.
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+// tool option or of a parameter flag). The tools print "TOOL: what()" and exit with kExitUsage.
+// It is a ParameterError (a bad value given to the tool), so a bad parameter-flag value is still
+// the ParameterError that ParamField::set reports, with the same message.
+struct UsageError : ParameterError {
+  using ParameterError::ParameterError;
 };
 
 // True when "--help" or "-h" is among the arguments: the tools that print their usage before
@@ -46,19 +48,22 @@ class CommandLine {
 
   // "--name value" or "--name=value"; the last one given wins.
   CommandLine& option(const std::string& name, std::string* value);
-  // The same, with the value handed to `read` (which may throw UsageError for a bad value), in
-  // the order the options appear on the command line.
+  // The same, with the value handed to `read` (which may throw UsageError or ParameterError for
+  // a bad value), in the order the options appear on the command line.
   CommandLine& option(const std::string& name, Reader read);
-  // "--name" alone sets *value = value_when_given; "--name=..." is an unknown option.
+  // "--name" (or a one-letter "-x") alone sets *value = value_when_given; "--name=..." is an
+  // unknown option.
   CommandLine& flag(const std::string& name, bool* value, bool value_when_given = true);
-  // ParamField flags (applyFlags spellings: --field-name value / =value / --no-flag), read
-  // before the options above and in any position. May be called for several structs.
+  // ParamField flags, in any position: "--field-name value" / "--field-name=value", for a Flag
+  // field "--field-name" (true), "--field-name true|false", "--field-name=VALUE" and
+  // "--no-field-name". May be called for several structs; a tool option of the same name as a
+  // field is shadowed by the field (and a name shared by fields sets all of them).
   CommandLine& params(const std::vector<ParamField>& fields);
   // Arguments not starting with '-' are collected here; without this they are an error.
   CommandLine& positionals(std::vector<std::string>* values);
 
-  // Reads `args` (argv without the program name). Throws ParameterError (unchanged, from
-  // ParamField::set) for a bad parameter value, UsageError for "--name: missing value",
+  // Reads `args` (argv without the program name) in order. Throws UsageError for a bad parameter
+  // value (the ParameterError message of ParamField::set), for "--name: missing value",
   // "unknown option '--name' (see --help)" and "unexpected argument 'X' (see --help)".
   void parse(const std::vector<std::string>& args);
 
@@ -76,7 +81,6 @@ class CommandLine {
     bool* flag = nullptr;       // !takes_value
     bool flag_value = true;
   };
-  const Spec* find(const std::string& name) const;
 
   std::vector<Spec> specs_;
   std::vector<ParamField> fields_;

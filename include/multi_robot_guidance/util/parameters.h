@@ -42,8 +42,10 @@ struct ParamField {
 std::string flagName(const std::string& param_name);
 
 // Applies "--flag value" / "--flag=value" / "--flag" (for Flag kind: true) / "--no-flag" pairs
-// from argv to `fields`; arguments that match no field are returned in order (for the tool's
-// own options). Throws ParameterError for a bad value.
+// from argv to `fields`; arguments that match no field are returned in order. Throws
+// ParameterError for a bad value. The tools read the same spellings with their command-line
+// reader (src/tools/command_line.h, on Boost.Program_options); this applies a list of flags to
+// fields directly (the tests of the parameter structs).
 std::vector<std::string> applyFlags(const std::vector<ParamField>& fields,
                                     const std::vector<std::string>& args);
 
