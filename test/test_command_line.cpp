@@ -1,12 +1,17 @@
 // CommandLine: the one reader of the tools' command lines (parameter flags, options, switches,
-// positionals, required options, errors naming what is wrong).
+// positionals, required options, errors naming what is wrong), and runTool, the one mapping of
+// a tool's errors to its exit status.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <new>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "command_line.h"
+#include "multi_robot_guidance/util/atomic_file.h"
 #include "multi_robot_guidance/util/parameters.h"
 
 namespace mrg {
@@ -241,6 +246,36 @@ TEST(CommandLine, BadToolOptionValuesAreUsageErrors) {
   CommandLine command_line;
   command_line.option("--shard", [](const std::string& text) { throw ParameterError("--shard: bad " + text); });
   EXPECT_EQ(usageMessage([&] { command_line.parse({"--shard", "9"}); }), "--shard: bad 9");
+  EXPECT_EQ(usageMessage([] { readOptionValue("--model", []() -> int { throw ParameterError("preset 'x' is unknown"); }); }),
+            "--model: preset 'x' is unknown");
+  EXPECT_EQ(readOptionValue("--model", [] { return 3; }), 3);
+}
+
+// runTool's exit status and stderr for `body`, run on the arguments {"--x"}.
+template <typename Body>
+std::pair<int, std::string> runToolWith(Body body) {
+  char name[] = "tool", arg[] = "--x";
+  char* argv[] = {name, arg, nullptr};
+  testing::internal::CaptureStderr();
+  const int status = runTool(2, argv, "tool", body);
+  return {status, testing::internal::GetCapturedStderr()};
+}
+
+TEST(RunTool, MapsErrorsToExitStatuses) {
+  using Result = std::pair<int, std::string>;
+  EXPECT_EQ(runToolWith([](const Args& args) { return args == Args{"--x"} ? 7 : 0; }), (Result{7, ""}));
+  EXPECT_EQ(runToolWith([](const Args&) -> int { throw UsageError("--map is required (see --help)"); }),
+            (Result{kExitUsage, "tool: --map is required (see --help)\n"}));
+  EXPECT_EQ(runToolWith([](const Args&) -> int { throw ParameterError("g.yaml: the graph has no vertices"); }),
+            (Result{kExitFailure, "tool: g.yaml: the graph has no vertices\n"}));
+  EXPECT_EQ(runToolWith([](const Args&) -> int { throw FileError("out/g.yaml: directory out does not exist"); }),
+            (Result{kExitFailure, "tool: out/g.yaml: directory out does not exist\n"}));
+  EXPECT_EQ(runToolWith([](const Args&) -> int { throw std::runtime_error("m.yaml: does not exist"); }),
+            (Result{kExitFailure, "tool: m.yaml: does not exist\n"}));
+  const Result out_of_memory = runToolWith([](const Args&) -> int { throw std::bad_alloc(); });
+  EXPECT_EQ(out_of_memory.first, kExitFailure);
+  EXPECT_EQ(out_of_memory.second.rfind("tool: out of memory", 0), 0u) << out_of_memory.second;
+  EXPECT_EQ(runToolWith([](const Args&) -> int { throw 3; }), (Result{kExitFailure, "tool: unknown error\n"}));
 }
 
 }  // namespace

@@ -26,9 +26,6 @@
 
 namespace {
 
-using mrg::kExitFailure;
-using mrg::kExitUsage;
-
 void printUsage(std::ostream& out, mrg::GraphBuilderParams builder, mrg::PreprocessParams pre) {
   out << "Usage: build_graph --map MAP.yaml --out GRAPH.yaml [--images DIR] [parameters]\n"
          "\n"
@@ -126,67 +123,57 @@ std::string stamp(const Stopwatch& watch) {
   return s.str();
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const std::vector<std::string> args(argv + 1, argv + argc);
+int run(const std::vector<std::string>& args) {
   mrg::GraphPipelineParams params;
   if (mrg::wantsHelp(args)) {
     printUsage(std::cout, params.builder, params.preprocess);
     return 0;
   }
 
-  ToolOptions options;
   const std::vector<mrg::ParamField> fields = params.fields();
-  try {
-    options = parseToolOptions(fields, args);
-  } catch (const std::exception& e) {
-    std::cerr << "build_graph: " << e.what() << "\n";
-    return kExitUsage;
-  }
+  const ToolOptions options = parseToolOptions(fields, args);
   if (options.print_params) {
     printParamsYaml(std::cout, fields);
     return 0;
   }
 
   const Stopwatch watch;
-  try {
-    checkOutputs(options);
-    const mrg::OccupancyGrid map = mrg::loadMap(options.map_path);
-    std::cout << stamp(watch) << "map " << options.map_path << ": " << map.width << " x "
-              << map.height << " cells at " << map.resolution << " m, " << map.countFree()
-              << " free\n";
-    std::cout << stamp(watch) << "parameters:";
-    for (const auto& f : params.builder.fields()) std::cout << " " << f.name << "=" << f.valueString();
-    std::cout << "\n";
-    std::vector<std::string> builder_lines;
-    const mrg::GraphPipelineResult pipeline =
-        mrg::buildGraphFromMap(map, params, [&](const std::string& line) {
-          std::cout << stamp(watch) << line << "\n" << std::flush;
-          if (line.rfind("preprocess: ", 0) != 0) builder_lines.push_back(line);
-        });
-    const mrg::GraphBuildResult& result = pipeline.build;
-    // The stage log (counts after each stage and what was dropped), unless the progress lines
-    // already said it all.
-    if (result.log != builder_lines) {
-      std::cout << "stages:\n";
-      for (const std::string& line : result.log) std::cout << "  " << line << "\n";
-    }
+  checkOutputs(options);
+  const mrg::OccupancyGrid map = mrg::loadMap(options.map_path);
+  std::cout << stamp(watch) << "map " << options.map_path << ": " << map.width << " x "
+            << map.height << " cells at " << map.resolution << " m, " << map.countFree()
+            << " free\n";
+  std::cout << stamp(watch) << "parameters:";
+  for (const auto& f : params.builder.fields()) std::cout << " " << f.name << "=" << f.valueString();
+  std::cout << "\n";
+  std::vector<std::string> builder_lines;
+  const mrg::GraphPipelineResult pipeline =
+      mrg::buildGraphFromMap(map, params, [&](const std::string& line) {
+        std::cout << stamp(watch) << line << "\n" << std::flush;
+        if (line.rfind("preprocess: ", 0) != 0) builder_lines.push_back(line);
+      });
+  const mrg::GraphBuildResult& result = pipeline.build;
+  // The stage log (counts after each stage and what was dropped), unless the progress lines
+  // already said it all.
+  if (result.log != builder_lines) {
+    std::cout << "stages:\n";
+    for (const std::string& line : result.log) std::cout << "  " << line << "\n";
+  }
 
-    mrg::saveGraphYaml(result.graph, options.out_path);
-    std::cout << stamp(watch) << "graph: " << result.graph.numVertices() << " vertices, "
-              << result.graph.numEdges() << " edges -> " << options.out_path << "\n";
-    if (!options.images_dir.empty()) {
-      mrg::StageImageOptions image_options;
-      image_options.scale = options.image_scale;
-      const auto paths = mrg::writePipelineImages(pipeline, params, options.images_dir, image_options);
-      std::cout << stamp(watch) << "stage images: " << paths.size() << " PNGs ("
-                << mrg::stageImageScale(pipeline.grid, image_options) << " px per cell) -> "
-                << options.images_dir << "\n";
-    }
-  } catch (const std::exception& e) {
-    std::cerr << "build_graph: " << e.what() << "\n";
-    return kExitFailure;
+  mrg::saveGraphYaml(result.graph, options.out_path);
+  std::cout << stamp(watch) << "graph: " << result.graph.numVertices() << " vertices, "
+            << result.graph.numEdges() << " edges -> " << options.out_path << "\n";
+  if (!options.images_dir.empty()) {
+    mrg::StageImageOptions image_options;
+    image_options.scale = options.image_scale;
+    const auto paths = mrg::writePipelineImages(pipeline, params, options.images_dir, image_options);
+    std::cout << stamp(watch) << "stage images: " << paths.size() << " PNGs ("
+              << mrg::stageImageScale(pipeline.grid, image_options) << " px per cell) -> "
+              << options.images_dir << "\n";
   }
   return 0;
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return mrg::runTool(argc, argv, "build_graph", run); }

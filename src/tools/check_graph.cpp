@@ -25,7 +25,6 @@
 namespace {
 
 using mrg::kExitFailure;
-using mrg::kExitUsage;
 
 void printUsage(std::ostream& out, mrg::GraphSanityParams sanity, mrg::PreprocessParams pre) {
   out << "Usage: check_graph --map MAP.yaml --graph GRAPH.yaml [--image OUT.png] [--write-map OUT.yaml]\n"
@@ -102,57 +101,47 @@ cv::Mat renderFailures(const mrg::OccupancyGrid& grid, const mrg::Graph& graph,
   return canvas.image;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const std::vector<std::string> args(argv + 1, argv + argc);
+int run(const std::vector<std::string>& args) {
   mrg::GraphSanityParams sanity_params;
   mrg::PreprocessParams preprocess_params;
   if (mrg::wantsHelp(args)) {
     printUsage(std::cout, sanity_params, preprocess_params);
     return 0;
   }
-  ToolOptions options;
   std::vector<mrg::ParamField> fields = sanity_params.fields();
   for (const auto& f : preprocess_params.fields()) fields.push_back(f);
-  try {
-    options = parseToolOptions(fields, args);
-  } catch (const std::exception& e) {
-    std::cerr << "check_graph: " << e.what() << "\n";
-    return kExitUsage;
-  }
+  const ToolOptions options = parseToolOptions(fields, args);
 
-  try {
-    mrg::OccupancyGrid grid = mrg::loadMap(options.map_path);
-    std::cout << "map " << options.map_path << ": " << grid.width << " x " << grid.height << " cells at "
-              << grid.resolution << " m\n";
-    if (preprocess_params.enabled()) {
-      mrg::PreprocessReport pre;
-      grid = mrg::preprocessMap(grid, preprocess_params, &pre);
-      std::cout << "preprocess: " << pre.obstacle_specks_removed << " obstacle specks removed, "
-                << pre.free_islands_removed << " free islands removed, " << pre.gap_cells_closed
-                << " gap cells closed\n";
-    }
-    if (!options.write_map_path.empty()) {
-      mrg::saveMap(grid, options.write_map_path);
-      std::cout << "map as checked -> " << options.write_map_path << "\n";
-    }
-    const mrg::Graph graph = mrg::loadGraphYaml(options.graph_path);
-    if (graph.numVertices() == 0) {
-      std::cerr << "check_graph: " << options.graph_path << ": the graph has no vertices\n";
-      return kExitFailure;
-    }
-    std::cout << "graph " << options.graph_path << "\n";
-    const mrg::GraphSanityReport report = mrg::checkGraphSanity(grid, graph, sanity_params);
-    std::cout << report.text(sanity_params);
-    if (!options.image_path.empty()) {
-      mrg::writePng(options.image_path, renderFailures(grid, graph, report));
-      std::cout << "image -> " << options.image_path << "\n";
-    }
-    std::cout << (report.passed() ? "all rules pass\n" : "some rules FAIL\n");
-    return report.passed() ? 0 : kExitFailure;
-  } catch (const std::exception& e) {
-    std::cerr << "check_graph: " << e.what() << "\n";
+  mrg::OccupancyGrid grid = mrg::loadMap(options.map_path);
+  std::cout << "map " << options.map_path << ": " << grid.width << " x " << grid.height << " cells at "
+            << grid.resolution << " m\n";
+  if (preprocess_params.enabled()) {
+    mrg::PreprocessReport pre;
+    grid = mrg::preprocessMap(grid, preprocess_params, &pre);
+    std::cout << "preprocess: " << pre.obstacle_specks_removed << " obstacle specks removed, "
+              << pre.free_islands_removed << " free islands removed, " << pre.gap_cells_closed
+              << " gap cells closed\n";
+  }
+  if (!options.write_map_path.empty()) {
+    mrg::saveMap(grid, options.write_map_path);
+    std::cout << "map as checked -> " << options.write_map_path << "\n";
+  }
+  const mrg::Graph graph = mrg::loadGraphYaml(options.graph_path);
+  if (graph.numVertices() == 0) {
+    std::cerr << "check_graph: " << options.graph_path << ": the graph has no vertices\n";
     return kExitFailure;
   }
+  std::cout << "graph " << options.graph_path << "\n";
+  const mrg::GraphSanityReport report = mrg::checkGraphSanity(grid, graph, sanity_params);
+  std::cout << report.text(sanity_params);
+  if (!options.image_path.empty()) {
+    mrg::writePng(options.image_path, renderFailures(grid, graph, report));
+    std::cout << "image -> " << options.image_path << "\n";
+  }
+  std::cout << (report.passed() ? "all rules pass\n" : "some rules FAIL\n");
+  return report.passed() ? 0 : kExitFailure;
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return mrg::runTool(argc, argv, "check_graph", run); }

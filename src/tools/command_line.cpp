@@ -1,6 +1,8 @@
 #include "command_line.h"
 
 #include <cstddef>
+#include <iostream>
+#include <new>
 
 #include <boost/program_options.hpp>
 
@@ -19,6 +21,25 @@ UsageError unknownOption(const std::string& token) {
 }
 
 }  // namespace
+
+int runTool(int argc, char** argv, const std::string& name,
+            const std::function<int(const std::vector<std::string>& args)>& body) {
+  try {
+    return body(std::vector<std::string>(argv + (argc > 0 ? 1 : 0), argv + argc));
+  } catch (const UsageError& e) {
+    std::cerr << name << ": " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const std::bad_alloc& e) {
+    std::cerr << name << ": out of memory (" << e.what() << ")\n";
+    return kExitFailure;
+  } catch (const std::exception& e) {
+    std::cerr << name << ": " << e.what() << "\n";
+    return kExitFailure;
+  } catch (...) {
+    std::cerr << name << ": unknown error\n";
+    return kExitFailure;
+  }
+}
 
 bool wantsHelp(const std::vector<std::string>& args) {
   for (const std::string& a : args) {

@@ -2,7 +2,8 @@
 // One command-line reader for the tools in src/tools, on Boost.Program_options: the ParamField
 // flags of the parameter structs, the tool's own "--name value" / "--name=value" options and
 // "--name" switches, positional arguments, required options, and an error naming anything left
-// over. Reading the command line in one place keeps the spellings and the messages the same in
+// over; and runTool, the one mapping of what a tool throws to its exit status. Reading the
+// command line in one place keeps the spellings, the messages and the exit statuses the same in
 // every tool.
 #include <functional>
 #include <map>
@@ -20,12 +21,19 @@ constexpr int kExitFailure = 1;
 constexpr int kExitUsage = 2;
 
 // A bad command line (unknown option, missing value, missing required option, bad value of a
-// tool option or of a parameter flag). The tools print "TOOL: what()" and exit with kExitUsage.
+// tool option or of a parameter flag). runTool prints "TOOL: what()" and exits with kExitUsage.
 // It is a ParameterError (a bad value given to the tool), so a bad parameter-flag value is still
 // the ParameterError that ParamField::set reports, with the same message.
 struct UsageError : ParameterError {
   using ParameterError::ParameterError;
 };
+
+// Runs `body` on argv without the program name and returns its status; what it throws becomes
+// "NAME: message" on stderr and the status of every tool: UsageError -> kExitUsage; any other
+// exception (bad input: ParameterError, FileError, MapLoadError, ...) -> kExitFailure;
+// std::bad_alloc -> "NAME: out of memory (...)" and kExitFailure.
+int runTool(int argc, char** argv, const std::string& name,
+            const std::function<int(const std::vector<std::string>& args)>& body);
 
 // True when "--help" or "-h" is among the arguments: the tools that print their usage before
 // reading anything else (so --help works even with an otherwise bad command line) ask this.
@@ -37,6 +45,20 @@ bool wantsHelp(const std::vector<std::string>& args);
 // the last argument.
 std::string peekOption(const std::vector<std::string>& args, const std::string& name,
                        const std::string& fallback);
+
+// `read()` (e.g. ModelParams::preset of an option's value), with a ParameterError it throws
+// turned into the UsageError "OPTION: message": a bad value of a tool option is a bad command
+// line.
+template <typename Read>
+auto readOptionValue(const std::string& option, Read read) -> decltype(read()) {
+  try {
+    return read();
+  } catch (const UsageError&) {
+    throw;
+  } catch (const ParameterError& e) {
+    throw UsageError(option + ": " + e.what());
+  }
+}
 
 // `text` as a whole int (std::stoi, nothing left over), else UsageError
 // "NAME: 'TEXT' is not an integer". Range checks, with the tool's own message, are the caller's.

@@ -40,9 +40,6 @@
 
 namespace {
 
-using mrg::kExitFailure;
-using mrg::kExitUsage;
-
 using mrg::UsageError;
 
 void printUsage(std::ostream& out, mrg::ModelParams model, mrg::ValueIterationParams vi,
@@ -140,11 +137,7 @@ uint64_t parseSeed(const std::string& text) {
 mrg::ModelParams presetFromArgs(const std::vector<std::string>& args, std::string* preset_name = nullptr) {
   const std::string name = mrg::peekOption(args, "--model", "exp1");
   if (preset_name) *preset_name = name;
-  try {
-    return mrg::ModelParams::preset(name);
-  } catch (const mrg::ParameterError& e) {
-    throw UsageError(std::string("--model: ") + e.what());
-  }
+  return mrg::readOptionValue("--model", [&] { return mrg::ModelParams::preset(name); });
 }
 
 // The parameter flags into `fields`' structs, the tool's own options into the result.
@@ -405,37 +398,25 @@ int runSimulation(const ToolOptions& options, const mrg::ModelParams& model_para
   return 0;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const std::vector<std::string> args(argv + 1, argv + argc);
+int run(const std::vector<std::string>& args) {
   mrg::ModelParams model_params;
   mrg::ValueIterationParams vi_params;
   mrg::EpisodeOptions episode;
   ToolOptions options;
   std::string preset = "exp1";
-  try {
-    model_params = presetFromArgs(args, &preset);
-    std::vector<mrg::ParamField> fields = model_params.fields();
-    for (const auto& f : vi_params.fields()) fields.push_back(f);
-    for (const auto& f : episode.fields()) fields.push_back(f);
-    options = parseToolOptions(fields, args);
-  } catch (const UsageError& e) {
-    std::cerr << "evaluate: " << e.what() << "\n";
-    return kExitUsage;
-  } catch (const mrg::ParameterError& e) {
-    std::cerr << "evaluate: " << e.what() << "\n";
-    return kExitUsage;
-  }
+  model_params = presetFromArgs(args, &preset);
+  std::vector<mrg::ParamField> fields = model_params.fields();
+  for (const auto& f : vi_params.fields()) fields.push_back(f);
+  for (const auto& f : episode.fields()) fields.push_back(f);
+  options = parseToolOptions(fields, args);
   if (options.help) {
     printUsage(std::cout, mrg::ModelParams{}, mrg::ValueIterationParams{}, mrg::EpisodeOptions{});
     return 0;
   }
-  try {
-    if (!options.expected_only) return runSimulation(options, model_params, vi_params, episode, preset);
-    return runExpectedOnly(options, model_params, vi_params);
-  } catch (const std::exception& e) {
-    std::cerr << "evaluate: " << e.what() << "\n";
-    return kExitFailure;
-  }
+  if (!options.expected_only) return runSimulation(options, model_params, vi_params, episode, preset);
+  return runExpectedOnly(options, model_params, vi_params);
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return mrg::runTool(argc, argv, "evaluate", run); }

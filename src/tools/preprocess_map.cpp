@@ -16,9 +16,6 @@
 
 namespace {
 
-using mrg::kExitFailure;
-using mrg::kExitUsage;
-
 void printUsage(std::ostream& out, mrg::PreprocessParams params) {
   out << "Usage: preprocess_map IN.yaml OUT.yaml [parameters]\n"
          "\n"
@@ -31,40 +28,30 @@ void printUsage(std::ostream& out, mrg::PreprocessParams params) {
       << mrg::describeFields(params.fields());
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const std::vector<std::string> args(argv + 1, argv + argc);
+int run(const std::vector<std::string>& args) {
   mrg::PreprocessParams params;
   if (mrg::wantsHelp(args)) {
     printUsage(std::cout, params);
     return 0;
   }
   std::vector<std::string> paths;
-  try {
-    mrg::CommandLine command_line;
-    command_line.params(params.fields()).positionals(&paths);
-    command_line.parse(args);
-  } catch (const std::exception& e) {
-    std::cerr << "preprocess_map: " << e.what() << "\n";
-    return kExitUsage;
-  }
+  mrg::CommandLine command_line;
+  command_line.params(params.fields()).positionals(&paths);
+  command_line.parse(args);
   if (paths.size() != 2) {
-    std::cerr << "preprocess_map: expected IN.yaml OUT.yaml, got " << paths.size()
-              << " paths (see --help)\n";
-    return kExitUsage;
+    throw mrg::UsageError("expected IN.yaml OUT.yaml, got " + std::to_string(paths.size()) +
+                          " paths (see --help)");
   }
-  try {
-    const mrg::OccupancyGrid grid = mrg::loadMap(paths[0]);
-    mrg::PreprocessReport report;
-    const mrg::OccupancyGrid out = mrg::preprocessMap(grid, params, &report);
-    for (const std::string& line : report.log) std::cout << line << "\n";
-    std::cout << "free cells: " << grid.countFree() << " -> " << out.countFree() << "\n";
-    mrg::saveMap(out, paths[1]);
-    std::cout << "wrote " << paths[1] << "\n";
-  } catch (const std::exception& e) {
-    std::cerr << "preprocess_map: " << e.what() << "\n";
-    return kExitFailure;
-  }
+  const mrg::OccupancyGrid grid = mrg::loadMap(paths[0]);
+  mrg::PreprocessReport report;
+  const mrg::OccupancyGrid out = mrg::preprocessMap(grid, params, &report);
+  for (const std::string& line : report.log) std::cout << line << "\n";
+  std::cout << "free cells: " << grid.countFree() << " -> " << out.countFree() << "\n";
+  mrg::saveMap(out, paths[1]);
+  std::cout << "wrote " << paths[1] << "\n";
   return 0;
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return mrg::runTool(argc, argv, "preprocess_map", run); }

@@ -5,6 +5,8 @@
 // out.
 //
 //   print_motion --map MAP.yaml --graph GRAPH.yaml [--goal G] [--model exp1|exp2] [model flags]
+//
+// Exit codes: 0 done, 1 the map or graph could not be read, 2 bad command line.
 #include <cstdio>
 #include <iostream>
 #include <string>
@@ -18,85 +20,69 @@
 using namespace mrg;
 
 namespace {
-int usage(const std::string& error) {
-  if (!error.empty()) std::cerr << "print_motion: " << error << "\n";
-  std::cerr << "usage: print_motion --map MAP.yaml --graph GRAPH.yaml [--goal G] [--model exp1|exp2]"
-               " [model flags]\n";
+void usage(std::ostream& out) {
+  out << "usage: print_motion --map MAP.yaml --graph GRAPH.yaml [--goal G] [--model exp1|exp2]"
+         " [model flags]\n";
   ModelParams params;
-  std::cerr << "model flags:\n" << describeFields(params.fields());
-  return 2;
+  out << "model flags:\n" << describeFields(params.fields());
 }
-}  // namespace
 
-int main(int argc, char** argv) {
-  const std::vector<std::string> args(argv + 1, argv + argc);
-  if (wantsHelp(args)) return usage("");
+int run(const std::vector<std::string>& args) {
+  if (wantsHelp(args)) {
+    usage(std::cout);
+    return 0;
+  }
   std::string map_path, graph_path, preset = "exp1";
   VertexId goal = kNoVertex;
   ModelParams params;
   CommandLine command_line;
-  try {
-    // The preset first: the model flags then change fields of it.
-    preset = peekOption(args, "--model", preset);
-    params = ModelParams::preset(preset);
-  } catch (const UsageError& e) {
-    return usage(e.what());
-  } catch (const std::exception& e) {
-    std::cerr << "print_motion: " << e.what() << "\n";
-    return 1;
+  // The preset first: the model flags then change fields of it.
+  preset = peekOption(args, "--model", preset);
+  params = readOptionValue("--model", [&] { return ModelParams::preset(preset); });
+  command_line.params(params.fields())
+      .option("--map", &map_path)
+      .option("--graph", &graph_path)
+      .option("--model", &preset)
+      .option("--goal", [&](const std::string& text) { goal = parseInteger("--goal", text); });
+  command_line.parse(args);
+  if (map_path.empty() || graph_path.empty()) throw UsageError("--map and --graph are required (see --help)");
+  const Graph graph = loadGraphYaml(graph_path);
+  if (goal != kNoVertex && !graph.contains(goal)) {
+    throw UsageError("--goal " + std::to_string(goal) + " is not a vertex of " + graph_path);
   }
-  try {
-    command_line.params(params.fields())
-        .option("--map", &map_path)
-        .option("--graph", &graph_path)
-        .option("--model", &preset)
-        .option("--goal", [&](const std::string& text) { goal = parseInteger("--goal", text); });
-    command_line.parse(args);
-  } catch (const UsageError& e) {
-    return usage(e.what());
-  } catch (const std::exception& e) {  // a bad model flag value (ParameterError)
-    std::cerr << "print_motion: " << e.what() << "\n";
-    return 1;
-  }
-  if (map_path.empty() || graph_path.empty()) return usage("--map and --graph are required");
-  try {
-    const Graph graph = loadGraphYaml(graph_path);
-    if (goal != kNoVertex && !graph.contains(goal)) {
-      return usage("--goal " + std::to_string(goal) + " is not a vertex of " + graph_path);
+  const OccupancyGrid grid = loadMap(map_path);
+  // One robot: level robotsLeft = 0 holds every (visRobotLoc, pointToDir) combination.
+  const GuidanceModel model(graph, grid, params, 1);
+  std::printf("# model %s, goal %d\ncur_node,cur_dir,vis_robot,point_to,next,probability\n",
+              preset.c_str(), goal);
+  for (VertexId v = 0; v < static_cast<VertexId>(graph.numVertices()); ++v) {
+    if (v == goal) continue;
+    std::vector<VertexId> vis{kNoVertex};
+    for (VertexId u : model.visibility().visibleNodes(v)) {
+      if (u != v) vis.push_back(u);
     }
-    const OccupancyGrid grid = loadMap(map_path);
-    // One robot: level robotsLeft = 0 holds every (visRobotLoc, pointToDir) combination.
-    const GuidanceModel model(graph, grid, params, 1);
-    std::printf("# model %s, goal %d\ncur_node,cur_dir,vis_robot,point_to,next,probability\n",
-                preset.c_str(), goal);
-    for (VertexId v = 0; v < static_cast<VertexId>(graph.numVertices()); ++v) {
-      if (v == goal) continue;
-      std::vector<VertexId> vis{kNoVertex};
-      for (VertexId u : model.visibility().visibleNodes(v)) {
-        if (u != v) vis.push_back(u);
-      }
-      std::vector<int> points{kPointNone};
-      for (VertexId a : graph.adjacentNodes(v)) points.push_back(a);
-      for (DirectionBin d = 0; d < kNumDirections; ++d) {
-        for (VertexId r : vis) {
-          for (int p : points) {
-            State s;
-            s.cur_node = v;
-            s.cur_dir = d;
-            s.vis_robot = r;
-            s.point_to = p;
-            s.robots_left = 0;
-            if (!model.isValid(s)) continue;
-            for (const MotionOutcome& o : model.humanMotion(s, goal)) {
-              std::printf("%d,%d,%d,%d,%d,%.12g\n", v, d, r, p, o.next, o.probability);
-            }
+    std::vector<int> points{kPointNone};
+    for (VertexId a : graph.adjacentNodes(v)) points.push_back(a);
+    for (DirectionBin d = 0; d < kNumDirections; ++d) {
+      for (VertexId r : vis) {
+        for (int p : points) {
+          State s;
+          s.cur_node = v;
+          s.cur_dir = d;
+          s.vis_robot = r;
+          s.point_to = p;
+          s.robots_left = 0;
+          if (!model.isValid(s)) continue;
+          for (const MotionOutcome& o : model.humanMotion(s, goal)) {
+            std::printf("%d,%d,%d,%d,%d,%.12g\n", v, d, r, p, o.next, o.probability);
           }
         }
       }
     }
-  } catch (const std::exception& e) {
-    std::cerr << "print_motion: " << e.what() << "\n";
-    return 1;
   }
   return 0;
 }
+
+}  // namespace
+
+int main(int argc, char** argv) { return runTool(argc, argv, "print_motion", run); }

@@ -3,6 +3,9 @@
 // (docs/policy_files.md). Files whose header still matches are reused. With --shard I/N only the
 // goals at sorted positions p with p % N == I are solved and an index part is written;
 // --merge-shards then merges the parts into the index a single run writes.
+//
+// Exit codes: 0 done, 1 an input or an output failed (a goal not in the graph, a file, solving),
+// 2 bad command line.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -50,11 +53,10 @@ int parseIntAtLeast(const std::string& flag, const std::string& text, int min) {
   return v;
 }
 
-int run(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
+int run(const std::vector<std::string>& args) {
   // The preset comes first: the model flags then change fields of it.
   const std::string model_name = peekOption(args, "--model", "exp1");
-  ModelParams model_params = ModelParams::preset(model_name);
+  ModelParams model_params = readOptionValue("--model", [&] { return ModelParams::preset(model_name); });
   ValueIterationParams solver;
   std::vector<ParamField> fields = model_params.fields();
   for (auto& f : solver.fields()) fields.push_back(f);
@@ -139,11 +141,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::cerr << "solve_policies: " << e.what() << "\n";
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return runTool(argc, argv, "solve_policies", run); }
