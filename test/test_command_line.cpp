@@ -1,11 +1,17 @@
 // CommandLine: the one reader of the tools' command lines (parameter flags, options, switches,
-// positionals, required options, errors naming what is wrong).
+// positionals, required options, errors naming what is wrong), and runTool, the one mapping of
+// a tool's errors to its exit status.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <new>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "command_line.h"
+#include "multi_robot_guidance/util/atomic_file.h"
 #include "multi_robot_guidance/util/parameters.h"
 
 namespace mrg {
@@ -141,6 +147,135 @@ TEST(CommandLine, IntegersMustBeWhole) {
   EXPECT_EQ(usageMessage([] { parseInteger("--goal", ""); }), "--goal: '' is not an integer");
   EXPECT_EQ(usageMessage([] { parseInteger("--goal", "99999999999"); }),
             "--goal: '99999999999' is not an integer");
+}
+
+TEST(CommandLine, ParameterFlagsOfEveryKind) {
+  // The spellings applyFlags reads (test_parameters), read by CommandLine.
+  double range = 30.0, share = 0.9;
+  int robots = 5;
+  bool attracts = false;
+  const std::vector<ParamField> fields = {
+      ParamField::realField("visibility_range", "m", "range", &range, 0.0),
+      ParamField::realField("gaussian_share", "", "share", &share, 0.0, 1.0),
+      ParamField::integerField("max_robots", "robots", &robots, 1, 100),
+      ParamField::flagField("goal_attracts", "flag", &attracts)};
+  std::string map;
+  std::vector<std::string> paths;
+  CommandLine command_line;
+  command_line.params(fields).option("--map", &map).positionals(&paths);
+  command_line.parse({"--map", "m.yaml", "--visibility-range=12.5", "--max-robots", "3", "--goal-attracts",
+                      "--gaussian-share", "0.5"});
+  EXPECT_EQ(map, "m.yaml");
+  EXPECT_EQ(range, 12.5);
+  EXPECT_EQ(robots, 3);
+  EXPECT_TRUE(attracts);
+  EXPECT_EQ(share, 0.5);
+  command_line.parse({"--no-goal-attracts"});
+  EXPECT_FALSE(attracts);
+  command_line.parse({"--goal-attracts", "true"});
+  EXPECT_TRUE(attracts);
+  command_line.parse({"--goal-attracts", "false"});
+  EXPECT_FALSE(attracts);
+  command_line.parse({"--goal-attracts=yes"});
+  EXPECT_TRUE(attracts);
+  command_line.parse({"--goal-attracts=0"});
+  EXPECT_FALSE(attracts);
+  // A flag takes only true / false as its next word; anything else is the next argument.
+  command_line.parse({"--goal-attracts", "in.yaml"});
+  EXPECT_TRUE(attracts);
+  EXPECT_EQ(paths, (Args{"in.yaml"}));
+  command_line.parse({"--goal-attracts", "--no-goal-attracts", "true"});  // --no-... takes no value
+  EXPECT_FALSE(attracts);
+  EXPECT_EQ(paths, (Args{"in.yaml", "true"}));
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--no-goal-attracts=true"}); }),
+            "unknown option '--no-goal-attracts' (see --help)");
+  command_line.parse({"--visibility-range", "inf"});
+  EXPECT_TRUE(std::isinf(range));
+}
+
+TEST(CommandLine, BadParameterValuesNameTheParameter) {
+  double range = 30.0, share = 0.9;
+  int robots = 5;
+  bool attracts = false;
+  const std::vector<ParamField> fields = {
+      ParamField::realField("visibility_range", "m", "range", &range, 0.0),
+      ParamField::realField("gaussian_share", "", "share", &share, 0.0, 1.0),
+      ParamField::integerField("max_robots", "robots", &robots, 1, 100),
+      ParamField::flagField("goal_attracts", "flag", &attracts)};
+  CommandLine command_line;
+  command_line.params(fields);
+  // UsageErrors (exit status 2 in runTool) that are ParameterErrors with ParamField::set's message.
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--gaussian-share", "1.5"}); }),
+            "parameter 'gaussian_share': 1.5 is outside [0, 1]");
+  EXPECT_THROW(command_line.parse({"--gaussian-share", "inf"}), ParameterError);
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--max-robots", "2.5"}); }),
+            "parameter 'max_robots': expected an integer");
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--max-robots=two"}); }),
+            "parameter 'max_robots': 'two' is not a number");
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--visibility-range", "-1"}); }),
+            "parameter 'visibility_range': -1 is outside [0, 1e+300]");
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--visibility-range"}); }), "--visibility-range: missing value");
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--goal-attracts=maybe"}); }),
+            "parameter 'goal_attracts': expected true or false, got 'maybe'");
+  EXPECT_EQ(robots, 5);  // nothing changed by the failed parses
+  EXPECT_EQ(share, 0.9);
+  EXPECT_EQ(range, 30.0);
+  EXPECT_FALSE(attracts);
+}
+
+TEST(CommandLine, NoAbbreviationsShortSwitchesAndNoEndOfOptions) {
+  std::string map, goal;
+  bool help = false;
+  CommandLine command_line;
+  command_line.option("--map", &map).option("--goal", &goal).flag("-h", &help);
+  command_line.parse({"-h", "--goal", "-3"});
+  EXPECT_TRUE(help);
+  EXPECT_EQ(goal, "-3");
+  EXPECT_TRUE(command_line.given("-h"));
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--ma", "x"}); }), "unknown option '--ma' (see --help)");
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"-hx"}); }), "unknown option '-hx' (see --help)");
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"-m"}); }), "unknown option '-m' (see --help)");
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--", "--map", "x"}); }), "unknown option '--' (see --help)");
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"-"}); }), "unknown option '-' (see --help)");
+  // Boost's syntax errors (a missing value) are found before any leftover is named.
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--map", "x", "--bogus", "--map"}); }),
+            "--map: missing value");
+}
+
+TEST(CommandLine, BadToolOptionValuesAreUsageErrors) {
+  CommandLine command_line;
+  command_line.option("--shard", [](const std::string& text) { throw ParameterError("--shard: bad " + text); });
+  EXPECT_EQ(usageMessage([&] { command_line.parse({"--shard", "9"}); }), "--shard: bad 9");
+  EXPECT_EQ(usageMessage([] { readOptionValue("--model", []() -> int { throw ParameterError("preset 'x' is unknown"); }); }),
+            "--model: preset 'x' is unknown");
+  EXPECT_EQ(readOptionValue("--model", [] { return 3; }), 3);
+}
+
+// runTool's exit status and stderr for `body`, run on the arguments {"--x"}.
+template <typename Body>
+std::pair<int, std::string> runToolWith(Body body) {
+  char name[] = "tool", arg[] = "--x";
+  char* argv[] = {name, arg, nullptr};
+  testing::internal::CaptureStderr();
+  const int status = runTool(2, argv, "tool", body);
+  return {status, testing::internal::GetCapturedStderr()};
+}
+
+TEST(RunTool, MapsErrorsToExitStatuses) {
+  using Result = std::pair<int, std::string>;
+  EXPECT_EQ(runToolWith([](const Args& args) { return args == Args{"--x"} ? 7 : 0; }), (Result{7, ""}));
+  EXPECT_EQ(runToolWith([](const Args&) -> int { throw UsageError("--map is required (see --help)"); }),
+            (Result{kExitUsage, "tool: --map is required (see --help)\n"}));
+  EXPECT_EQ(runToolWith([](const Args&) -> int { throw ParameterError("g.yaml: the graph has no vertices"); }),
+            (Result{kExitFailure, "tool: g.yaml: the graph has no vertices\n"}));
+  EXPECT_EQ(runToolWith([](const Args&) -> int { throw FileError("out/g.yaml: directory out does not exist"); }),
+            (Result{kExitFailure, "tool: out/g.yaml: directory out does not exist\n"}));
+  EXPECT_EQ(runToolWith([](const Args&) -> int { throw std::runtime_error("m.yaml: does not exist"); }),
+            (Result{kExitFailure, "tool: m.yaml: does not exist\n"}));
+  const Result out_of_memory = runToolWith([](const Args&) -> int { throw std::bad_alloc(); });
+  EXPECT_EQ(out_of_memory.first, kExitFailure);
+  EXPECT_EQ(out_of_memory.second.rfind("tool: out of memory", 0), 0u) << out_of_memory.second;
+  EXPECT_EQ(runToolWith([](const Args&) -> int { throw 3; }), (Result{kExitFailure, "tool: unknown error\n"}));
 }
 
 }  // namespace
