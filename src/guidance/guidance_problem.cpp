@@ -38,8 +38,12 @@ std::string GuidanceProblemParams::modelName() const {
 
 GuidanceProblem::GuidanceProblem(const std::string& map_file, const std::string& graph_file,
                                  const GuidanceProblemParams& params)
-    : GuidanceProblem(loadGraphYaml(graph_file), loadMap(map_file), params, map_file,
-                      graph_file) {}
+    : map_file_(map_file), graph_file_(graph_file), params_(params) {
+  // The graph first: of two bad files, the graph's error is the one reported.
+  const Graph graph = loadGraphYaml(graph_file);
+  grid_ = loadMap(map_file);
+  buildModel(graph);
+}
 
 GuidanceProblem::GuidanceProblem(Graph graph, OccupancyGrid grid,
                                  const GuidanceProblemParams& params, std::string map_file,
@@ -48,6 +52,10 @@ GuidanceProblem::GuidanceProblem(Graph graph, OccupancyGrid grid,
       graph_file_(std::move(graph_file)),
       params_(params),
       grid_(std::move(grid)) {
+  buildModel(graph);
+}
+
+void GuidanceProblem::buildModel(const Graph& graph) {
   // Bounds are checked where fields are set from text; a struct filled in code is checked here.
   if (params_.max_robots < 1 || params_.max_robots > kMaxRobotsLimit) {
     throw ParameterError("max_robots: must be 1.." + std::to_string(kMaxRobotsLimit) + ", got " +

@@ -276,4 +276,9 @@ void CommandLine::require(const std::string& name, const std::string& context) c
   }
 }
 
+GuidanceProblemParams problemParamsFromPreset(const std::vector<std::string>& args) {
+  const std::string preset = peekOption(args, "--model", "exp1");
+  return readOptionValue("--model", [&] { return GuidanceProblemParams::fromPreset(preset); });
+}
+
 }  // namespace mrg

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "multi_robot_guidance/guidance/guidance_problem.h"
 #include "multi_robot_guidance/util/parameters.h"
 
 namespace mrg {
@@ -59,6 +60,11 @@ auto readOptionValue(const std::string& option, Read read) -> decltype(read()) {
     throw UsageError(option + ": " + e.what());
   }
 }
+
+// The guidance problem's parameters as the tools read them: the preset named by --model (default
+// exp1; a bad name is a UsageError) comes first, so that the field flags given to
+// CommandLine::params(result.fields()) (--max-robots, --gaussian-variance ...) change it.
+GuidanceProblemParams problemParamsFromPreset(const std::vector<std::string>& args);
 
 // `text` as a whole int (std::stoi, nothing left over), else UsageError
 // "NAME: 'TEXT' is not an integer". Range checks, with the tool's own message, are the caller's.

@@ -31,9 +31,7 @@
 #include "multi_robot_guidance/util/atomic_file.h"
 #include "command_line.h"
 #include "multi_robot_guidance/experiment/experiment.h"
-#include "multi_robot_guidance/graph/graph_io.h"
-#include "multi_robot_guidance/guidance/guidance_model.h"
-#include "multi_robot_guidance/map/map_loader.h"
+#include "multi_robot_guidance/guidance/guidance_problem.h"
 #include "multi_robot_guidance/util/parallel.h"
 #include "multi_robot_guidance/util/parameters.h"
 #include "multi_robot_guidance/guidance/value_iteration.h"
@@ -109,14 +107,13 @@ void printUsage(std::ostream& out, mrg::ModelParams model, mrg::ValueIterationPa
 struct ToolOptions {
   std::string map_path, graph_path, instances_path, out_path;
   bool expected_only = false;
-  int max_robots = 5;
   int threads = 0;
   bool help = false;
   // simulation
   std::string out_dir, title, plot_script;
   int num_instances = -1;  // -1: not given (default 1000 without --instances)
   uint64_t seed = 0;
-  int min_robots = 1, last_robots = -1;  // --robots A..B; -1: up to max_robots
+  int min_robots = 1, last_robots = -1;  // --robots A..B; -1: up to the problem's max_robots
   bool run_vi = true, run_heuristic = true;
   bool plot = true;
 };
@@ -133,15 +130,9 @@ uint64_t parseSeed(const std::string& text) {
   }
 }
 
-// The preset named by --model (applied before the single-field flags, so those override it).
-mrg::ModelParams presetFromArgs(const std::vector<std::string>& args, std::string* preset_name = nullptr) {
-  const std::string name = mrg::peekOption(args, "--model", "exp1");
-  if (preset_name) *preset_name = name;
-  return mrg::readOptionValue("--model", [&] { return mrg::ModelParams::preset(name); });
-}
-
-// The parameter flags into `fields`' structs, the tool's own options into the result.
-ToolOptions parseToolOptions(const std::vector<mrg::ParamField>& fields,
+// The parameter flags into `fields`' structs (among them the problem's max_robots, which the
+// robot range is checked against), the tool's own options into the result.
+ToolOptions parseToolOptions(const std::vector<mrg::ParamField>& fields, const int& max_robots,
                              const std::vector<std::string>& args) {
   using mrg::parseInteger;
   ToolOptions options;
@@ -156,10 +147,6 @@ ToolOptions parseToolOptions(const std::vector<mrg::ParamField>& fields,
       .option("--instances", &options.instances_path)
       .option("--out", &options.out_path)
       .option("--model", &model_preset)
-      .option("--max-robots", [&](const std::string& text) {
-        options.max_robots = parseInteger("--max-robots", text);
-        if (options.max_robots < 1) throw UsageError("--max-robots: must be at least 1, got " + std::to_string(options.max_robots));
-      })
       .option("--out-dir", &options.out_dir)
       .option("--num-instances", [&](const std::string& text) {
         options.num_instances = parseInteger("--num-instances", text);
@@ -211,10 +198,10 @@ ToolOptions parseToolOptions(const std::vector<mrg::ParamField>& fields,
     throw UsageError("give either --instances or --num-instances, not both");
   }
   if (options.instances_path.empty() && options.num_instances < 0) options.num_instances = 1000;
-  if (options.last_robots < 0) options.last_robots = options.max_robots;
-  if (options.last_robots > options.max_robots) {
+  if (options.last_robots < 0) options.last_robots = max_robots;
+  if (options.last_robots > max_robots) {
     throw UsageError("--robots: " + std::to_string(options.last_robots) + " robots needs --max-robots " +
-                     std::to_string(options.last_robots) + " or more (it is " + std::to_string(options.max_robots) + ")");
+                     std::to_string(options.last_robots) + " or more (it is " + std::to_string(max_robots) + ")");
   }
   return options;
 }
@@ -233,18 +220,17 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-int runExpectedOnly(const ToolOptions& options, const mrg::ModelParams& model_params,
+int runExpectedOnly(const ToolOptions& options, const mrg::GuidanceProblemParams& problem_params,
                     const mrg::ValueIterationParams& vi_params) {
   const auto t0 = std::chrono::steady_clock::now();
   checkOutput(options.out_path);
-  const mrg::OccupancyGrid grid = mrg::loadMap(options.map_path);
-  const mrg::Graph graph = mrg::loadGraphYaml(options.graph_path);
-  const std::vector<mrg::ProblemInstance> instances = mrg::loadInstancesCsv(options.instances_path, &graph);
-
   const auto t_model = std::chrono::steady_clock::now();
-  const mrg::GuidanceModel model(graph, grid, model_params, options.max_robots);
+  const mrg::GuidanceProblem problem(options.map_path, options.graph_path, problem_params);
+  const mrg::Graph& graph = problem.graph();
+  const mrg::GuidanceModel& model = problem.model();
+  const std::vector<mrg::ProblemInstance> instances = mrg::loadInstancesCsv(options.instances_path, &graph);
   std::cerr << "evaluate: " << graph.numVertices() << " vertices, " << model.numStates() << " states with "
-            << options.max_robots << " robots, model tables " << std::fixed << std::setprecision(1)
+            << problem.maxRobots() << " robots, model tables " << std::fixed << std::setprecision(1)
             << model.memoryBytes() / 1e6 << " MB, built in " << std::setprecision(3) << secondsSince(t_model) << " s\n";
 
   std::vector<mrg::ExpectedDistanceQuery> queries;
@@ -260,7 +246,7 @@ int runExpectedOnly(const ToolOptions& options, const mrg::ModelParams& model_pa
 
   mrg::writeFileAtomically(options.out_path, [&](std::ostream& out) {
     out << "id,start_node,start_dir,goal_node,path_distance";
-    for (int k = 1; k <= options.max_robots; ++k) out << ",vi_expected_k" << k;
+    for (int k = 1; k <= problem.maxRobots(); ++k) out << ",vi_expected_k" << k;
     out << "\n" << std::fixed << std::setprecision(4);
     std::map<mrg::VertexId, std::vector<double>> distances;  // per goal, Dijkstra once
     for (size_t i = 0; i < instances.size(); ++i) {
@@ -304,10 +290,9 @@ std::string shellQuote(const std::string& text) {
   return quoted + "'";
 }
 
-std::string settingsText(const ToolOptions& options, const mrg::ModelParams& model_params,
-                         const mrg::ValueIterationParams& vi_params, const mrg::EpisodeOptions& episode,
-                         const std::string& preset) {
-  mrg::ModelParams m = model_params;
+std::string settingsText(const ToolOptions& options, const mrg::GuidanceProblemParams& problem_params,
+                         const mrg::ValueIterationParams& vi_params, const mrg::EpisodeOptions& episode) {
+  mrg::ModelParams m = problem_params.model;
   mrg::ValueIterationParams v = vi_params;
   mrg::EpisodeOptions e = episode;
   std::ostringstream out;
@@ -318,19 +303,21 @@ std::string settingsText(const ToolOptions& options, const mrg::ModelParams& mod
     out << "- instances: " << options.num_instances << " random (seed " << options.seed << ")\n";
   }
   out << "- episode seed: " << options.seed << "; robots " << options.min_robots << ".." << options.last_robots
-      << "; one VI solve per goal with maxRobots = " << options.max_robots << "; model preset " << preset << "\n";
+      << "; one VI solve per goal with maxRobots = " << problem_params.max_robots << "; model preset "
+      << problem_params.preset << "\n";
   out << "- parameters:\n```\n" << mrg::describeFields(m.fields()) << mrg::describeFields(v.fields())
       << mrg::describeFields(e.fields()) << "```\n";
   return out.str();
 }
 
-int runSimulation(const ToolOptions& options, const mrg::ModelParams& model_params,
-                  const mrg::ValueIterationParams& vi_params, const mrg::EpisodeOptions& episode,
-                  const std::string& preset) {
+int runSimulation(const ToolOptions& options, const mrg::GuidanceProblemParams& problem_params,
+                  const mrg::ValueIterationParams& vi_params, const mrg::EpisodeOptions& episode) {
   namespace fs = std::filesystem;
   const auto t0 = std::chrono::steady_clock::now();
-  const mrg::OccupancyGrid grid = mrg::loadMap(options.map_path);
-  const mrg::Graph graph = mrg::loadGraphYaml(options.graph_path);
+  const auto t_model = std::chrono::steady_clock::now();
+  const mrg::GuidanceProblem problem(options.map_path, options.graph_path, problem_params);
+  const mrg::Graph& graph = problem.graph();
+  const mrg::GuidanceModel& model = problem.model();
   std::vector<mrg::ProblemInstance> instances;
   if (!options.instances_path.empty()) {
     instances = mrg::loadInstancesCsv(options.instances_path, &graph);
@@ -340,10 +327,8 @@ int runSimulation(const ToolOptions& options, const mrg::ModelParams& model_para
   }
   mrg::makeDirectories(options.out_dir);
 
-  const auto t_model = std::chrono::steady_clock::now();
-  const mrg::GuidanceModel model(graph, grid, model_params, options.max_robots);
   std::cerr << "evaluate: " << graph.numVertices() << " vertices, " << model.numStates() << " states with "
-            << options.max_robots << " robots, model built in " << std::fixed << std::setprecision(2)
+            << problem.maxRobots() << " robots, model built in " << std::fixed << std::setprecision(2)
             << secondsSince(t_model) << " s; " << instances.size() << " instances, robots " << options.min_robots
             << ".." << options.last_robots << "\n";
 
@@ -373,7 +358,7 @@ int runSimulation(const ToolOptions& options, const mrg::ModelParams& model_para
   mrg::writeFileAtomically((dir / "summary.csv").string(), mrg::experiment1SummaryCsv(result));
   std::ostringstream md;
   md << mrg::experiment1SummaryMarkdown(result, title) << "\n"
-     << settingsText(options, model_params, vi_params, episode, preset)
+     << settingsText(options, problem_params, vi_params, episode)
      << "- time: " << std::setprecision(1) << result.wall_seconds << " s wall on " << mrg::workerThreads(options.threads, std::numeric_limits<size_t>::max())
      << " threads, " << result.goals_solved << " VI solves taking " << result.vi_seconds << " s in all ("
      << (result.goals_solved ? result.vi_seconds / result.goals_solved : 0.0) << " s each)\n";
@@ -399,22 +384,19 @@ int runSimulation(const ToolOptions& options, const mrg::ModelParams& model_para
 }
 
 int run(const std::vector<std::string>& args) {
-  mrg::ModelParams model_params;
+  mrg::GuidanceProblemParams problem_params = mrg::problemParamsFromPreset(args);
   mrg::ValueIterationParams vi_params;
   mrg::EpisodeOptions episode;
-  ToolOptions options;
-  std::string preset = "exp1";
-  model_params = presetFromArgs(args, &preset);
-  std::vector<mrg::ParamField> fields = model_params.fields();
+  std::vector<mrg::ParamField> fields = problem_params.fields();  // the model's and --max-robots
   for (const auto& f : vi_params.fields()) fields.push_back(f);
   for (const auto& f : episode.fields()) fields.push_back(f);
-  options = parseToolOptions(fields, args);
+  const ToolOptions options = parseToolOptions(fields, problem_params.max_robots, args);
   if (options.help) {
     printUsage(std::cout, mrg::ModelParams{}, mrg::ValueIterationParams{}, mrg::EpisodeOptions{});
     return 0;
   }
-  if (!options.expected_only) return runSimulation(options, model_params, vi_params, episode, preset);
-  return runExpectedOnly(options, model_params, vi_params);
+  if (!options.expected_only) return runSimulation(options, problem_params, vi_params, episode);
+  return runExpectedOnly(options, problem_params, vi_params);
 }
 
 }  // namespace

@@ -13,9 +13,7 @@
 #include <vector>
 
 #include "command_line.h"
-#include "multi_robot_guidance/graph/graph_io.h"
-#include "multi_robot_guidance/guidance/guidance_model.h"
-#include "multi_robot_guidance/map/map_loader.h"
+#include "multi_robot_guidance/guidance/guidance_problem.h"
 
 using namespace mrg;
 
@@ -32,29 +30,28 @@ int run(const std::vector<std::string>& args) {
     usage(std::cout);
     return 0;
   }
-  std::string map_path, graph_path, preset = "exp1";
+  std::string map_path, graph_path, preset;
   VertexId goal = kNoVertex;
-  ModelParams params;
+  GuidanceProblemParams params = problemParamsFromPreset(args);
+  // One robot: level robotsLeft = 0 holds every (visRobotLoc, pointToDir) combination, so only
+  // the model's fields are flags here.
+  params.max_robots = 1;
   CommandLine command_line;
-  // The preset first: the model flags then change fields of it.
-  preset = peekOption(args, "--model", preset);
-  params = readOptionValue("--model", [&] { return ModelParams::preset(preset); });
-  command_line.params(params.fields())
+  command_line.params(params.model.fields())
       .option("--map", &map_path)
       .option("--graph", &graph_path)
       .option("--model", &preset)
       .option("--goal", [&](const std::string& text) { goal = parseInteger("--goal", text); });
   command_line.parse(args);
   if (map_path.empty() || graph_path.empty()) throw UsageError("--map and --graph are required (see --help)");
-  const Graph graph = loadGraphYaml(graph_path);
+  const GuidanceProblem problem(map_path, graph_path, params);
+  const Graph& graph = problem.graph();
+  const GuidanceModel& model = problem.model();
   if (goal != kNoVertex && !graph.contains(goal)) {
     throw UsageError("--goal " + std::to_string(goal) + " is not a vertex of " + graph_path);
   }
-  const OccupancyGrid grid = loadMap(map_path);
-  // One robot: level robotsLeft = 0 holds every (visRobotLoc, pointToDir) combination.
-  const GuidanceModel model(graph, grid, params, 1);
   std::printf("# model %s, goal %d\ncur_node,cur_dir,vis_robot,point_to,next,probability\n",
-              preset.c_str(), goal);
+              params.preset.c_str(), goal);
   for (VertexId v = 0; v < static_cast<VertexId>(graph.numVertices()); ++v) {
     if (v == goal) continue;
     std::vector<VertexId> vis{kNoVertex};

@@ -15,9 +15,7 @@
 
 #include "multi_robot_guidance/util/atomic_file.h"
 #include "command_line.h"
-#include "multi_robot_guidance/graph/graph_io.h"
-#include "multi_robot_guidance/guidance/guidance_model.h"
-#include "multi_robot_guidance/map/map_loader.h"
+#include "multi_robot_guidance/guidance/guidance_problem.h"
 #include "multi_robot_guidance/util/parameters.h"
 #include "multi_robot_guidance/guidance/policy_solving.h"
 
@@ -54,15 +52,12 @@ int parseIntAtLeast(const std::string& flag, const std::string& text, int min) {
 }
 
 int run(const std::vector<std::string>& args) {
-  // The preset comes first: the model flags then change fields of it.
-  const std::string model_name = peekOption(args, "--model", "exp1");
-  ModelParams model_params = readOptionValue("--model", [&] { return ModelParams::preset(model_name); });
+  GuidanceProblemParams problem_params = problemParamsFromPreset(args);
   ValueIterationParams solver;
-  std::vector<ParamField> fields = model_params.fields();
+  std::vector<ParamField> fields = problem_params.fields();  // the model's and --max-robots
   for (auto& f : solver.fields()) fields.push_back(f);
 
   std::string map_file, graph_file, out_dir, goals_text = "all", model_preset;
-  int max_robots = 5;
   PolicySolveOptions options;
   bool help = false, merge = false, quiet = false, no_reuse = false;
   CommandLine command_line;
@@ -73,7 +68,6 @@ int run(const std::vector<std::string>& args) {
       .option("--graph", &graph_file)
       .option("--out", &out_dir)
       .option("--goals", &goals_text)
-      .option("--max-robots", [&](const std::string& text) { max_robots = parseIntAtLeast("--max-robots", text, 1); })
       .option("--model", &model_preset)  // applied above
       .option("--threads", [&](const std::string& text) { options.threads = parseIntAtLeast("--threads", text, 0); })
       .option("--shard", [&](const std::string& text) { options.shard = parseShard(text, "--shard"); })
@@ -82,7 +76,7 @@ int run(const std::vector<std::string>& args) {
       .flag("--quiet", &quiet);
   command_line.parse(args);
   if (help) {
-    usage(std::cout, model_params, solver);
+    usage(std::cout, problem_params.model, solver);
     return 0;
   }
   if (no_reuse) options.reuse = false;
@@ -98,29 +92,23 @@ int run(const std::vector<std::string>& args) {
   if (map_file.empty()) throw UsageError("--map MAP.yaml is required (see --help)");
   if (graph_file.empty()) throw UsageError("--graph GRAPH.yaml is required (see --help)");
 
-  const OccupancyGrid grid = loadMap(map_file);
-  const Graph graph = loadGraphYaml(graph_file);
-  if (graph.numVertices() == 0) throw ParameterError(graph_file + ": the graph has no vertices");
-  options.goals = parseGoalList(goals_text, graph.numVertices(), "--goals");
-  options.out_dir = out_dir;
-  options.solver = solver;
-  options.map_file = map_file;
-  options.graph_file = graph_file;
-  options.model_name = model_name;
-  // The output directory is created before the model is built, so that a path that cannot be
-  // created fails at once, before minutes of solving.
-  makeDirectories(out_dir);
-
   const auto t0 = std::chrono::steady_clock::now();
-  const GuidanceModel model(graph, grid, model_params, max_robots);
+  const GuidanceProblem problem(map_file, graph_file, problem_params);
   const double model_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  options.goals = parseGoalList(goals_text, problem.graph().numVertices(), "--goals");
+  options.out_dir = out_dir;
+  options.solver = solver;
+  // The output directory is created before any solve, so that a path that cannot be created
+  // fails at once, before minutes of solving.
+  makeDirectories(out_dir);
   if (!quiet) {
     std::printf("model: %zu vertices, max robots %d, %zu states per goal, built in %.2f s\n",
-                graph.numVertices(), max_robots, model.numStates(), model_seconds);
+                problem.graph().numVertices(), problem.maxRobots(), problem.model().numStates(),
+                model_seconds);
     std::fflush(stdout);
   }
-  const PolicySolveResult result = solvePolicies(model, options, [&](const GoalSolveReport& r) {
+  const PolicySolveResult result = solvePolicies(problem, options, [&](const GoalSolveReport& r) {
     if (quiet) return;
     if (r.reused) {
       std::printf("goal %d (%zu/%zu): reused %s (%d sweeps, %.3f s when solved)\n", r.goal, r.done,

@@ -61,6 +61,8 @@ class GuidanceProblem {
   std::string summary() const;
 
  private:
+  void buildModel(const Graph& graph);
+
   std::string map_file_, graph_file_;
   GuidanceProblemParams params_;
   OccupancyGrid grid_;
