@@ -2,23 +2,28 @@
 // Topological map generation (the paper's section of that name): occupancy grid -> Voronoi
 // diagram -> critical points and lines -> regions -> G0 -> five refinement passes -> G5, then
 // the largest connected component. Every stage is kept so tools can draw and count them.
+//
+// The stages are in their own headers, each including only those before it: voronoi.h,
+// critical_points.h, regions.h (regions and G0), refinement.h (passes 1-5), slam_repair.h
+// (the optional fixes for SLAM-made maps), the types they share in topology_types.h. This header
+// has the parameters users set, the options of each stage made from them, and the whole build.
 #include <array>
-#include <cstdint>
 #include <functional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "multi_robot_guidance/graph/graph.h"
 #include "multi_robot_guidance/graph/visibility.h"
 #include "multi_robot_guidance/map/occupancy_grid.h"
+#include "multi_robot_guidance/topology/critical_points.h"
+#include "multi_robot_guidance/topology/refinement.h"
+#include "multi_robot_guidance/topology/regions.h"
+#include "multi_robot_guidance/topology/slam_repair.h"
+#include "multi_robot_guidance/topology/topology_types.h"
+#include "multi_robot_guidance/topology/voronoi.h"
 #include "multi_robot_guidance/util/parameters.h"
 
 namespace mrg {
-
-struct GraphBuildError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 // The paper's values are the defaults; docs/graph_generation.md says why any differ. The
 // fields after `unknown_blocks_sight` are choices the paper leaves out and the authors' code made.
@@ -65,17 +70,12 @@ struct GraphBuilderParams {
   std::vector<ParamField> fields();
 };
 
-struct VoronoiPoint {
-  Cell cell;
-  double clearance = 0.0;    // m, distance to the nearest obstacle
-  std::vector<Cell> basis;   // the nearest obstacle cells (two or more)
-};
-
-struct CriticalPoint {
-  Cell cell;
-  double clearance = 0.0;
-  std::vector<Cell> basis;   // the critical line runs from each basis cell through `cell`
-};
+// Each stage's options as buildTopologicalGraph sets them from the parameters.
+VoronoiOptions voronoiOptions(const GraphBuilderParams& params);
+CriticalPointOptions criticalPointOptions(const GraphBuilderParams& params);
+RegionOptions regionOptions(const GraphBuilderParams& params);
+RefinementOptions refinementOptions(const GraphBuilderParams& params);
+SlamRepairOptions slamRepairOptions(const GraphBuilderParams& params);
 
 struct GraphBuildResult {
   std::vector<VoronoiPoint> voronoi;
@@ -101,57 +101,8 @@ using BuildProgress = std::function<void(const std::string&)>;
 GraphBuildResult buildTopologicalGraph(const OccupancyGrid& grid, const GraphBuilderParams& params,
                                        const BuildProgress& progress = {});
 
-// The refinement passes on their own (buildTopologicalGraph runs them in this order after
-// pass 1, which needs the regions). Each returns a new graph; vertex order is kept where
-// vertices survive.
-
-// Pass 2: removes every vertex with exactly two neighbours that see each other (isVisible),
-// joining the two; repeated until no vertex qualifies, so straight chains shrink to their ends.
-Graph removeDegreeTwoVertices(const Graph& g, const OccupancyGrid& grid,
-                              const VisibilityOptions& visibility);
-// Where passes 3 and 4 may put a vertex, per grid index (non-zero: allowed). Empty: any free
-// cell. buildTopologicalGraph allows the cells more than min_clearance from every obstacle, so
-// no vertex ends up hugging a wall.
-using PlacementMask = std::vector<uint8_t>;
-
-// Pass 3: merges vertices closer than `distance` (strictly) into one at their mean position
-// (or at the member nearest that mean when the mean is not an allowed cell); groups are the
-// connected components of the edges shorter than `distance` (along_edges_only) or of all close
-// pairs. Sizes add up; edges between groups are kept.
-Graph mergeCloseVertices(const Graph& g, const OccupancyGrid& grid, double distance,
-                         bool along_edges_only, const PlacementMask& allowed = {});
-// Pass 4: moves each vertex in id order to the allowed free cell centre within `epsilon` (m) of
-// it that sees the most vertices; it stays unless a point sees strictly more. Ties among the best
-// points are broken by a generator seeded with `seed`, so the result is deterministic per seed.
-// With min_separation > 0 a point is rejected when it is closer than min_separation to a vertex
-// it sees and nearer to it than the current position.
-Graph nudgeVertices(const Graph& g, const OccupancyGrid& grid, double epsilon, int seed,
-                    const VisibilityOptions& visibility, const PlacementMask& allowed = {},
-                    double min_separation = 0.0);
-// The blocked-edge repair (after pass 5, GraphBuilderParams::repair_blocked_edges). For each
-// edge uv, in order, that is not a line of sight: a shortest free path from u to v is found
-// over the allowed cells (other free cells cost 20 times more; cost grows near walls, so the
-// path keeps to the middle of passages). The edge is dropped when pathDist(u, v) without it is
-// at most detour_factor x that path's length; else it is replaced by a chain u - b1 - .. - v
-// along the path, each b the furthest allowed path cell the previous vertex sees, moved back
-// along the path where needed so it is at least min_separation from every vertex it sees, or
-// replaced by an existing vertex within min_separation of it (or, when every bend would be
-// crowded, of any path cell the previous vertex sees) that sees the previous one and further
-// along. A chain that still crowds a vertex is used only for a bridge; otherwise the edge is
-// dropped. Edges whose ends no free path joins are kept. `log` (may be null) gets one line of
-// counts.
-Graph repairBlockedEdges(const Graph& g, const OccupancyGrid& grid, const VisibilityOptions& visibility,
-                         const PlacementMask& allowed, double min_separation, double detour_factor,
-                         std::string* log = nullptr);
-// After the repair: of two vertices closer than min_separation that see each other (closest
-// pair first), one is removed and its edges given to the other when the other sees all its
-// neighbours (so no edge loses its line of sight), else both become one vertex at the allowed
-// cell nearest their midpoint (within min_separation) that sees all their neighbours and no
-// other vertex closer than min_separation; repeated until no such pair can be removed.
-Graph separateCloseVertices(const Graph& g, const OccupancyGrid& grid, const VisibilityOptions& visibility,
-                            const PlacementMask& allowed, double min_separation, std::string* log = nullptr);
-// Pass 5: for each edge uv in order (u < v ascending), removes it when
-// pathDist(u, v) without it <= factor * euclidDist(u, v).
-Graph removeRedundantEdges(const Graph& g, double factor);
+// The refinement passes (refinement.h) and the SLAM repair (slam_repair.h) can be run on their
+// own: removeDegreeTwoVertices, mergeCloseVertices, nudgeVertices, removeRedundantEdges,
+// repairBlockedEdges, separateCloseVertices.
 
 }  // namespace mrg

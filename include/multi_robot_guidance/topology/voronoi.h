@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "multi_robot_guidance/map/occupancy_grid.h"
-#include "multi_robot_guidance/topology/topological_map.h"
+#include "multi_robot_guidance/topology/topology_types.h"
 
 namespace mrg {
 
