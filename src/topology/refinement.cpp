@@ -107,8 +107,16 @@ bool tooCloseToSeen(const Graph& g, const OccupancyGrid& grid, size_t v, const P
 
 }  // namespace
 
-Graph mergeCloseVertices(const Graph& g, const OccupancyGrid& grid, double distance,
-                         bool along_edges_only, const PlacementMask& allowed) {
+namespace {
+
+// Vertices in groups to merge: group_of per vertex, numbered in order of their smallest member.
+struct Groups {
+  std::vector<VertexId> group_of;
+  std::vector<std::vector<VertexId>> members;
+};
+
+// The connected components of the close pairs (of the close edges when along_edges_only).
+Groups closeGroups(const Graph& g, double distance, bool along_edges_only) {
   const size_t n = g.numVertices();
   std::vector<size_t> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
@@ -134,48 +142,66 @@ Graph mergeCloseVertices(const Graph& g, const OccupancyGrid& grid, double dista
       }
     }
   }
-  // Groups numbered in order of their smallest member.
-  std::vector<VertexId> group_of(n, kNoVertex);
-  std::vector<std::vector<VertexId>> members;
+  Groups groups;
+  groups.group_of.assign(n, kNoVertex);
   for (size_t v = 0; v < n; ++v) {
     const size_t root = find(v);
-    if (group_of[root] == kNoVertex) {
-      group_of[root] = static_cast<VertexId>(members.size());
-      members.emplace_back();
+    if (groups.group_of[root] == kNoVertex) {
+      groups.group_of[root] = static_cast<VertexId>(groups.members.size());
+      groups.members.emplace_back();
     }
-    group_of[v] = group_of[root];
-    members[static_cast<size_t>(group_of[v])].push_back(static_cast<VertexId>(v));
+    groups.group_of[v] = groups.group_of[root];
+    groups.members[static_cast<size_t>(groups.group_of[v])].push_back(static_cast<VertexId>(v));
   }
-  Graph merged;
-  for (const auto& group : members) {
-    double x = 0, y = 0, size = 0;
+  return groups;
+}
+
+// The merged vertex of a group: at its members' mean, sizes added up.
+Vertex mergedVertex(const Graph& g, const OccupancyGrid& grid, const std::vector<VertexId>& group,
+                    const PlacementMask& allowed) {
+  double x = 0, y = 0, size = 0;
+  for (VertexId v : group) {
+    x += g.vertex(v).x;
+    y += g.vertex(v).y;
+    size += g.vertex(v).size;
+  }
+  x /= static_cast<double>(group.size());
+  y /= static_cast<double>(group.size());
+  if (group.size() > 1 && !placeable(grid, allowed, grid.worldToCell(x, y))) {
+    // The mean fell into an obstacle or next to one (e.g. the inside corner of an L): take the
+    // member nearest it.
+    VertexId best = group[0];
+    double best_d = kInfinity;
     for (VertexId v : group) {
-      x += g.vertex(v).x;
-      y += g.vertex(v).y;
-      size += g.vertex(v).size;
-    }
-    x /= static_cast<double>(group.size());
-    y /= static_cast<double>(group.size());
-    if (group.size() > 1 && !placeable(grid, allowed, grid.worldToCell(x, y))) {
-      // The mean fell into an obstacle or next to one (e.g. the inside corner of an L): take the
-      // member nearest it.
-      VertexId best = group[0];
-      double best_d = kInfinity;
-      for (VertexId v : group) {
-        const double d = std::hypot(g.vertex(v).x - x, g.vertex(v).y - y);
-        if (d < best_d) {
-          best_d = d;
-          best = v;
-        }
+      const double d = std::hypot(g.vertex(v).x - x, g.vertex(v).y - y);
+      if (d < best_d) {
+        best_d = d;
+        best = v;
       }
-      x = g.vertex(best).x;
-      y = g.vertex(best).y;
     }
-    merged.addVertex(x, y, size);
+    x = g.vertex(best).x;
+    y = g.vertex(best).y;
   }
-  for (size_t u = 0; u < n; ++u) {
+  Vertex merged;
+  merged.x = x;
+  merged.y = y;
+  merged.size = size;
+  return merged;
+}
+
+}  // namespace
+
+Graph mergeCloseVertices(const Graph& g, const OccupancyGrid& grid, double distance,
+                         bool along_edges_only, const PlacementMask& allowed) {
+  const Groups groups = closeGroups(g, distance, along_edges_only);
+  Graph merged;
+  for (const auto& group : groups.members) {
+    const Vertex v = mergedVertex(g, grid, group, allowed);
+    merged.addVertex(v.x, v.y, v.size);
+  }
+  for (size_t u = 0; u < g.numVertices(); ++u) {
     for (VertexId v : g.adjacentNodes(static_cast<VertexId>(u))) {
-      merged.addEdge(group_of[u], group_of[static_cast<size_t>(v)]);
+      merged.addEdge(groups.group_of[u], groups.group_of[static_cast<size_t>(v)]);
     }
   }
   return merged;
