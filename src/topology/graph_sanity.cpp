@@ -168,23 +168,12 @@ const SanityRule* GraphSanityReport::rule(const std::string& name) const {
   return nullptr;
 }
 
-GraphSanityReport checkGraphSanity(const OccupancyGrid& grid, const Graph& graph,
-                                   const GraphSanityParams& params) {
-  if (graph.numVertices() == 0) throw std::invalid_argument("graph sanity: the graph has no vertices");
-  if (grid.width <= 0 || grid.height <= 0 || grid.resolution <= 0 ||
-      grid.data.size() != static_cast<size_t>(grid.width) * grid.height) {
-    throw std::invalid_argument("graph sanity: the map is empty or malformed");
-  }
-  GraphSanityReport report;
-  const size_t n = graph.numVertices();
-  report.num_vertices = n;
-  report.num_edges = graph.numEdges();
-  const double cell_area = grid.resolution * grid.resolution;
-  VisibilityOptions sight;
-  sight.unknown_blocks = params.unknown_blocks_sight;
+namespace {
 
-  // ---- Rule 1: clearance ---------------------------------------------------------------------
-  const std::vector<float> clearance = clearanceMap(grid);
+// Rule 1: every vertex on a free cell at least min_clearance from the nearest non-free cell.
+void clearanceRule(const OccupancyGrid& grid, const Graph& graph, const std::vector<float>& clearance,
+                   const GraphSanityParams& params, GraphSanityReport& report) {
+  const size_t n = graph.numVertices();
   report.min_vertex_clearance = kInfinity;
   for (size_t v = 0; v < n; ++v) {
     const Point2 p = graph.position(static_cast<VertexId>(v));
@@ -206,20 +195,23 @@ GraphSanityReport checkGraphSanity(const OccupancyGrid& grid, const Graph& graph
     }
     if (!issue.problem.empty()) report.clearance_issues.push_back(issue);
   }
-  {
-    SanityRule r;
-    r.name = "clearance";
-    r.passed = report.clearance_issues.empty();
-    r.summary = std::to_string(n - report.clearance_issues.size()) + "/" + std::to_string(n) +
-                " vertices on free cells with clearance >= " + fmt("%.2f", params.min_clearance) +
-                " m; lowest " + fmt("%.2f", report.min_vertex_clearance) + " m (vertex " +
-                std::to_string(report.min_clearance_vertex) + ")";
-    report.rules.push_back(r);
-  }
+  SanityRule r;
+  r.name = "clearance";
+  r.passed = report.clearance_issues.empty();
+  r.summary = std::to_string(n - report.clearance_issues.size()) + "/" + std::to_string(n) +
+              " vertices on free cells with clearance >= " + fmt("%.2f", params.min_clearance) +
+              " m; lowest " + fmt("%.2f", report.min_vertex_clearance) + " m (vertex " +
+              std::to_string(report.min_clearance_vertex) + ")";
+  report.rules.push_back(r);
+}
 
-  // ---- Rule 2: line of sight along the edges -------------------------------------------------
+// Rule 2: at least min_line_of_sight_share of the edges a clear line of sight; the others listed.
+void lineOfSightRule(const OccupancyGrid& grid, const Graph& graph, const GraphSanityParams& params,
+                     GraphSanityReport& report) {
+  VisibilityOptions sight;
+  sight.unknown_blocks = params.unknown_blocks_sight;
   size_t clear_edges = 0, edges = 0;
-  for (size_t u = 0; u < n; ++u) {
+  for (size_t u = 0; u < graph.numVertices(); ++u) {
     for (VertexId v : graph.adjacentNodes(static_cast<VertexId>(u))) {
       if (static_cast<size_t>(v) <= u) continue;
       ++edges;
@@ -236,22 +228,24 @@ GraphSanityReport checkGraphSanity(const OccupancyGrid& grid, const Graph& graph
     }
   }
   report.line_of_sight_share = edges == 0 ? 1.0 : static_cast<double>(clear_edges) / edges;
-  {
-    SanityRule r;
-    r.name = "line_of_sight";
-    r.passed = report.line_of_sight_share + 1e-12 >= params.min_line_of_sight_share;
-    r.summary = std::to_string(clear_edges) + "/" + std::to_string(edges) + " edges clear (" +
-                fmt("%.1f", 100.0 * report.line_of_sight_share) + "%, need >= " +
-                fmt("%.0f", 100.0 * params.min_line_of_sight_share) + "%)";
-    report.rules.push_back(r);
-  }
+  SanityRule r;
+  r.name = "line_of_sight";
+  r.passed = report.line_of_sight_share + 1e-12 >= params.min_line_of_sight_share;
+  r.summary = std::to_string(clear_edges) + "/" + std::to_string(edges) + " edges clear (" +
+              fmt("%.1f", 100.0 * report.line_of_sight_share) + "%, need >= " +
+              fmt("%.0f", 100.0 * params.min_line_of_sight_share) + "%)";
+  report.rules.push_back(r);
+}
 
-  // ---- Rule 3: one connected graph; free space it does not reach -----------------------------
-  for (const auto& component : graph.connectedComponents()) report.component_sizes.push_back(component.size());
+// The free components at the clearance, each with its vertex count, largest first; the served
+// and dropped areas follow from them (rules 3 and 5).
+void freeComponents(const OccupancyGrid& grid, const Graph& graph, const std::vector<float>& clearance,
+                    const GraphSanityParams& params, GraphSanityReport& report) {
+  const double cell_area = grid.resolution * grid.resolution;
   const Components comp = labelComponents(grid, clearance, params.min_clearance);
   std::vector<int> vertices_in(comp.cells.size(), 0);
   const int search_radius = std::max(1, static_cast<int>(std::ceil(1.0 / grid.resolution)));
-  for (size_t v = 0; v < n; ++v) {
+  for (size_t v = 0; v < graph.numVertices(); ++v) {
     const int id = componentOfVertex(grid, comp, grid.worldToCell(graph.position(static_cast<VertexId>(v))),
                                      search_radius);
     if (id >= 0) ++vertices_in[static_cast<size_t>(id)];
@@ -274,18 +268,30 @@ GraphSanityReport checkGraphSanity(const OccupancyGrid& grid, const Graph& graph
   std::stable_sort(report.free_components.begin(), report.free_components.end(),
                    [](const FreeComponent& a, const FreeComponent& b) { return a.area > b.area; });
   report.free_area = static_cast<double>(grid.countFree()) * cell_area;
-  {
-    SanityRule r;
-    r.name = "connected";
-    r.passed = report.component_sizes.size() == 1;
-    r.summary = std::to_string(report.component_sizes.size()) + " connected component" +
-                (report.component_sizes.size() == 1 ? "" : "s") + "; free area at the clearance: " +
-                fmt("%.1f", report.served_area) + " m^2 served, " + fmt("%.1f", report.dropped_area) +
-                " m^2 in " + std::to_string(report.dropped_components) + " parts without a vertex";
-    report.rules.push_back(r);
-  }
+}
 
-  // ---- Rule 4: separation ---------------------------------------------------------------------
+// Rule 3: one connected graph; the free space it does not reach is reported alongside.
+void connectedRule(const OccupancyGrid& grid, const Graph& graph, const std::vector<float>& clearance,
+                   const GraphSanityParams& params, GraphSanityReport& report) {
+  for (const auto& component : graph.connectedComponents()) report.component_sizes.push_back(component.size());
+  freeComponents(grid, graph, clearance, params, report);
+  SanityRule r;
+  r.name = "connected";
+  r.passed = report.component_sizes.size() == 1;
+  r.summary = std::to_string(report.component_sizes.size()) + " connected component" +
+              (report.component_sizes.size() == 1 ? "" : "s") + "; free area at the clearance: " +
+              fmt("%.1f", report.served_area) + " m^2 served, " + fmt("%.1f", report.dropped_area) +
+              " m^2 in " + std::to_string(report.dropped_components) + " parts without a vertex";
+  report.rules.push_back(r);
+}
+
+// Rule 4: no two vertices that see each other closer than merge_distance (pairs with a wall
+// between them fail only when close_pairs_through_walls_fail).
+void separationRule(const OccupancyGrid& grid, const Graph& graph, const GraphSanityParams& params,
+                    GraphSanityReport& report) {
+  VisibilityOptions sight;
+  sight.unknown_blocks = params.unknown_blocks_sight;
+  const size_t n = graph.numVertices();
   for (size_t u = 0; u < n; ++u) {
     for (size_t v = u + 1; v < n; ++v) {
       const double d = euclidDist(graph, static_cast<VertexId>(u), static_cast<VertexId>(v));
@@ -302,34 +308,53 @@ GraphSanityReport checkGraphSanity(const OccupancyGrid& grid, const Graph& graph
   }
   std::stable_sort(report.close_pairs.begin(), report.close_pairs.end(),
                    [](const ClosePair& a, const ClosePair& b) { return a.distance < b.distance; });
-  {
-    size_t failing = 0, behind_walls = 0;
-    for (const ClosePair& p : report.close_pairs) {
-      if (p.visible || params.close_pairs_through_walls_fail) ++failing;
-      if (!p.visible) ++behind_walls;
-    }
-    SanityRule r;
-    r.name = "separation";
-    r.passed = failing == 0;
-    r.summary = std::to_string(report.close_pairs.size()) + " vertex pairs closer than " +
-                fmt("%.2f", params.merge_distance) + " m (" + std::to_string(behind_walls) +
-                " with a wall between" + (params.close_pairs_through_walls_fail ? ", counted" : ", allowed") +
-                "); nearest pair " + (n > 1 ? fmt("%.2f", report.min_vertex_distance) + " m" : "none");
-    report.rules.push_back(r);
+  size_t failing = 0, behind_walls = 0;
+  for (const ClosePair& p : report.close_pairs) {
+    if (p.visible || params.close_pairs_through_walls_fail) ++failing;
+    if (!p.visible) ++behind_walls;
   }
+  SanityRule r;
+  r.name = "separation";
+  r.passed = failing == 0;
+  r.summary = std::to_string(report.close_pairs.size()) + " vertex pairs closer than " +
+              fmt("%.2f", params.merge_distance) + " m (" + std::to_string(behind_walls) +
+              " with a wall between" + (params.close_pairs_through_walls_fail ? ", counted" : ", allowed") +
+              "); nearest pair " + (n > 1 ? fmt("%.2f", report.min_vertex_distance) + " m" : "none");
+  report.rules.push_back(r);
+}
 
-  // ---- Rule 5: proportion ---------------------------------------------------------------------
+// Rule 5: vertices per 100 m^2 of the served free area within [min, max] (after rule 3, which
+// measures that area).
+void proportionRule(size_t n, const GraphSanityParams& params, GraphSanityReport& report) {
   report.vertices_per_100m2 = report.served_area > 0 ? 100.0 * static_cast<double>(n) / report.served_area : kInfinity;
-  {
-    SanityRule r;
-    r.name = "proportion";
-    r.passed = report.vertices_per_100m2 >= params.min_vertices_per_100m2 &&
-               report.vertices_per_100m2 <= params.max_vertices_per_100m2;
-    r.summary = std::to_string(n) + " vertices for " + fmt("%.1f", report.served_area) + " m^2 served: " +
-                fmt("%.2f", report.vertices_per_100m2) + " per 100 m^2 (allowed " +
-                fmt("%.2f", params.min_vertices_per_100m2) + " .. " + fmt("%.2f", params.max_vertices_per_100m2) + ")";
-    report.rules.push_back(r);
+  SanityRule r;
+  r.name = "proportion";
+  r.passed = report.vertices_per_100m2 >= params.min_vertices_per_100m2 &&
+             report.vertices_per_100m2 <= params.max_vertices_per_100m2;
+  r.summary = std::to_string(n) + " vertices for " + fmt("%.1f", report.served_area) + " m^2 served: " +
+              fmt("%.2f", report.vertices_per_100m2) + " per 100 m^2 (allowed " +
+              fmt("%.2f", params.min_vertices_per_100m2) + " .. " + fmt("%.2f", params.max_vertices_per_100m2) + ")";
+  report.rules.push_back(r);
+}
+
+}  // namespace
+
+GraphSanityReport checkGraphSanity(const OccupancyGrid& grid, const Graph& graph,
+                                   const GraphSanityParams& params) {
+  if (graph.numVertices() == 0) throw std::invalid_argument("graph sanity: the graph has no vertices");
+  if (grid.width <= 0 || grid.height <= 0 || grid.resolution <= 0 ||
+      grid.data.size() != static_cast<size_t>(grid.width) * grid.height) {
+    throw std::invalid_argument("graph sanity: the map is empty or malformed");
   }
+  GraphSanityReport report;
+  report.num_vertices = graph.numVertices();
+  report.num_edges = graph.numEdges();
+  const std::vector<float> clearance = clearanceMap(grid);
+  clearanceRule(grid, graph, clearance, params, report);
+  lineOfSightRule(grid, graph, params, report);
+  connectedRule(grid, graph, clearance, params, report);
+  separationRule(grid, graph, params, report);
+  proportionRule(graph.numVertices(), params, report);
   return report;
 }
 
