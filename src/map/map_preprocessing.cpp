@@ -125,129 +125,149 @@ bool PreprocessParams::enabled() const {
   return min_obstacle_area > 0.0 || min_free_area > 0.0 || close_gap_width > 0.0 || unknown_is_free;
 }
 
+namespace {
+
+// Step 1, unknown as free: first, so that the later steps see the space it opens.
+void unknownAsFree(OccupancyGrid& out, PreprocessReport& rep) {
+  size_t changed = 0;
+  for (auto& v : out.data) {
+    if (v < 0) {
+      v = kCellFree;
+      ++changed;
+    }
+  }
+  rep.log.push_back("unknown_is_free: " + areaText(changed, out.resolution) + " of unknown space made free");
+}
+
+// Per cell, the distance (cells, centre to centre) to the nearest occupied cell: only a cell
+// within half the gap width of one can be on a run shorter than the width.
+cv::Mat occupiedDistance(const OccupancyGrid& g) {
+  cv::Mat clear_mask(g.height, g.width, CV_8U);
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      clear_mask.at<uint8_t>(y, x) = isOccupiedValue(g.at(x, y)) ? 0 : 255;
+    }
+  }
+  cv::Mat dist;
+  if (cv::countNonZero(clear_mask) == clear_mask.rows * clear_mask.cols) {
+    dist = cv::Mat(g.height, g.width, CV_32F, cv::Scalar(1e9f));  // no obstacle at all
+  } else {
+    cv::distanceTransform(clear_mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  }
+  return dist;
+}
+
+// The free cells on a run between two occupied cells shorter than width_cells along one of the
+// kGapOrientations orientations, in grid index order.
+std::vector<int> gapCells(const OccupancyGrid& g, double width_cells) {
+  const cv::Mat dist = occupiedDistance(g);
+  std::vector<double> ux(kGapOrientations), uy(kGapOrientations);
+  for (int k = 0; k < kGapOrientations; ++k) {
+    ux[k] = std::cos(kPi * k / kGapOrientations);
+    uy[k] = std::sin(kPi * k / kGapOrientations);
+  }
+  std::vector<int> closed;
+  for (int y = 0; y < g.height; ++y) {
+    for (int x = 0; x < g.width; ++x) {
+      if (!isFreeValue(g.at(x, y))) continue;
+      // Centre-to-centre distance; the boundary of that cell is at most ~0.71 cells nearer.
+      if (dist.at<float>(y, x) - 1.0 >= width_cells / 2.0) continue;
+      for (int k = 0; k < kGapOrientations; ++k) {
+        const double forward = distanceToBlocked(g, x, y, ux[k], uy[k], width_cells);
+        if (forward >= width_cells) continue;
+        // The run is forward + backward < width; compared this way, "no hit" (which returns
+        // the limit itself) can never pass as a hit through rounding.
+        const double limit = width_cells - forward;
+        const double backward = distanceToBlocked(g, x, y, -ux[k], -uy[k], limit);
+        if (backward < limit) {
+          closed.push_back(g.index(x, y));
+          break;
+        }
+      }
+    }
+  }
+  return closed;
+}
+
+// Step 2, gap closing: a free cell is closed when, along one of kGapOrientations line
+// orientations, the run through it between two occupied cells is shorter than close_gap_width.
+// That closes gaps in walls of any thickness and passages narrower than the width, and never a
+// corridor at least as wide as it (every run across such a corridor is at least its width).
+// Unknown cells and the map's edge do not end a run: free rays reaching into unknown space in
+// SLAM maps are not wall gaps. Concave wall corners are trimmed slightly (an astroid of about
+// 0.29 * width^2 per right angle).
+void closeWallGaps(OccupancyGrid& out, const PreprocessParams& params, PreprocessReport& rep) {
+  // Decided on the map before closing, so that the result does not depend on scan order.
+  const std::vector<int> closed = gapCells(out, params.close_gap_width / out.resolution);
+  for (int c : closed) out.data[static_cast<size_t>(c)] = kCellOccupied;
+  rep.gap_cells_closed = static_cast<int>(closed.size());
+  rep.log.push_back("close_gap_width " + shortestDecimal(params.close_gap_width) + " m: " +
+                    areaText(closed.size(), out.resolution) + " closed");
+}
+
+// Step 3, obstacle specks: small occupied components with free cells all around (speckle in
+// free space). After gap closing, so that the fragments of a broken wall are joined into one
+// wall first. Components that touch unknown space or the map's edge are left alone: they may be
+// the visible end of a wall or a real obstacle's shadowed side.
+void removeObstacleSpecks(OccupancyGrid& out, const PreprocessParams& params, PreprocessReport& rep) {
+  const double cell_area = out.resolution * out.resolution;
+  size_t cells_removed = 0;
+  const OccupancyGrid before = out;
+  forEachComponent(
+      before, [&](int i) { return isOccupiedValue(before.data[i]); },
+      [&](int i) { return isFreeValue(before.data[i]); },
+      [&](const std::vector<int>& cells, bool touches_other) {
+        if (touches_other || static_cast<double>(cells.size()) * cell_area >= params.min_obstacle_area) {
+          return;
+        }
+        for (int c : cells) out.data[static_cast<size_t>(c)] = kCellFree;
+        ++rep.obstacle_specks_removed;
+        cells_removed += cells.size();
+      });
+  rep.log.push_back("min_obstacle_area " + shortestDecimal(params.min_obstacle_area) + " m^2: " +
+                    std::to_string(rep.obstacle_specks_removed) + " specks (" +
+                    areaText(cells_removed, out.resolution) + ") made free");
+}
+
+// Step 4, free islands: last, so that pockets cut off by gap closing go too.
+void removeFreeIslands(OccupancyGrid& out, const PreprocessParams& params, PreprocessReport& rep) {
+  const double cell_area = out.resolution * out.resolution;
+  size_t cells_filled = 0;
+  const OccupancyGrid before = out;
+  size_t largest = 0;
+  forEachComponent(
+      before, [&](int i) { return isFreeValue(before.data[i]); }, [](int) { return true; },
+      [&](const std::vector<int>& cells, bool) {
+        largest = std::max(largest, cells.size());
+        if (static_cast<double>(cells.size()) * cell_area >= params.min_free_area) return;
+        for (int c : cells) out.data[static_cast<size_t>(c)] = kCellOccupied;
+        ++rep.free_islands_removed;
+        cells_filled += cells.size();
+      });
+  rep.log.push_back("min_free_area " + shortestDecimal(params.min_free_area) + " m^2: " +
+                    std::to_string(rep.free_islands_removed) + " free islands (" +
+                    areaText(cells_filled, out.resolution) + ") made occupied; largest free "
+                    "component " + areaText(largest, out.resolution));
+}
+
+}  // namespace
+
 OccupancyGrid preprocessMap(const OccupancyGrid& grid, const PreprocessParams& params,
                             PreprocessReport* report) {
   PreprocessReport local;
   PreprocessReport& rep = report ? *report : local;
   rep = PreprocessReport();
-  OccupancyGrid out = grid;
   if (grid.width <= 0 || grid.height <= 0 || grid.resolution <= 0.0 ||
       grid.data.size() != static_cast<size_t>(grid.width) * grid.height) {
     throw std::invalid_argument("preprocessMap: inconsistent grid (" + std::to_string(grid.width) +
                                 " x " + std::to_string(grid.height) + ", " +
                                 std::to_string(grid.data.size()) + " values)");
   }
-  const double cell_area = grid.resolution * grid.resolution;
-
-  // 1. Unknown as free: first, so that the later steps see the space it opens.
-  if (params.unknown_is_free) {
-    size_t changed = 0;
-    for (auto& v : out.data) {
-      if (v < 0) {
-        v = kCellFree;
-        ++changed;
-      }
-    }
-    rep.log.push_back("unknown_is_free: " + areaText(changed, grid.resolution) +
-                      " of unknown space made free");
-  }
-
-  // 2. Gap closing: a free cell is closed when, along one of kGapOrientations line
-  //    orientations, the run through it between two occupied cells is shorter than
-  //    close_gap_width. That closes gaps in walls of any thickness and passages narrower than
-  //    the width, and never a corridor at least as wide as it (every run across such a
-  //    corridor is at least its width). Unknown cells and the map's edge do not end a run:
-  //    free rays reaching into unknown space in SLAM maps are not wall gaps. Concave wall
-  //    corners are trimmed slightly (an astroid of about 0.29 * width^2 per right angle).
-  if (params.close_gap_width > 0.0) {
-    const double width_cells = params.close_gap_width / grid.resolution;
-    // A cell can only be on a run shorter than the width if an occupied cell is within half of it.
-    cv::Mat clear_mask(grid.height, grid.width, CV_8U);
-    for (int y = 0; y < grid.height; ++y) {
-      for (int x = 0; x < grid.width; ++x) {
-        clear_mask.at<uint8_t>(y, x) = isOccupiedValue(out.at(x, y)) ? 0 : 255;
-      }
-    }
-    cv::Mat dist;
-    if (cv::countNonZero(clear_mask) == clear_mask.rows * clear_mask.cols) {
-      dist = cv::Mat(grid.height, grid.width, CV_32F, cv::Scalar(1e9f));  // no obstacle at all
-    } else {
-      cv::distanceTransform(clear_mask, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-    }
-    std::vector<double> ux(kGapOrientations), uy(kGapOrientations);
-    for (int k = 0; k < kGapOrientations; ++k) {
-      ux[k] = std::cos(kPi * k / kGapOrientations);
-      uy[k] = std::sin(kPi * k / kGapOrientations);
-    }
-    std::vector<int> closed;
-    for (int y = 0; y < grid.height; ++y) {
-      for (int x = 0; x < grid.width; ++x) {
-        if (!isFreeValue(out.at(x, y))) continue;
-        // Centre-to-centre distance; the boundary of that cell is at most ~0.71 cells nearer.
-        if (dist.at<float>(y, x) - 1.0 >= width_cells / 2.0) continue;
-        for (int k = 0; k < kGapOrientations; ++k) {
-          const double forward = distanceToBlocked(out, x, y, ux[k], uy[k], width_cells);
-          if (forward >= width_cells) continue;
-          // The run is forward + backward < width; compared this way, "no hit" (which returns
-          // the limit itself) can never pass as a hit through rounding.
-          const double limit = width_cells - forward;
-          const double backward = distanceToBlocked(out, x, y, -ux[k], -uy[k], limit);
-          if (backward < limit) {
-            closed.push_back(out.index(x, y));
-            break;
-          }
-        }
-      }
-    }
-    // Decided on the map before closing, so that the result does not depend on scan order.
-    for (int c : closed) out.data[static_cast<size_t>(c)] = kCellOccupied;
-    rep.gap_cells_closed = static_cast<int>(closed.size());
-    rep.log.push_back("close_gap_width " + shortestDecimal(params.close_gap_width) + " m: " +
-                      areaText(closed.size(), grid.resolution) + " closed");
-  }
-
-  // 3. Obstacle specks: small occupied components with free cells all around (speckle in free
-  //    space). After gap closing, so that the fragments of a broken wall are joined into one
-  //    wall first. Components that touch unknown space or the map's edge are left alone: they
-  //    may be the visible end of a wall or a real obstacle's shadowed side.
-  if (params.min_obstacle_area > 0.0) {
-    size_t cells_removed = 0;
-    const OccupancyGrid before = out;
-    forEachComponent(
-        before, [&](int i) { return isOccupiedValue(before.data[i]); },
-        [&](int i) { return isFreeValue(before.data[i]); },
-        [&](const std::vector<int>& cells, bool touches_other) {
-          if (touches_other || static_cast<double>(cells.size()) * cell_area >= params.min_obstacle_area) {
-            return;
-          }
-          for (int c : cells) out.data[static_cast<size_t>(c)] = kCellFree;
-          ++rep.obstacle_specks_removed;
-          cells_removed += cells.size();
-        });
-    rep.log.push_back("min_obstacle_area " + shortestDecimal(params.min_obstacle_area) + " m^2: " +
-                      std::to_string(rep.obstacle_specks_removed) + " specks (" +
-                      areaText(cells_removed, grid.resolution) + ") made free");
-  }
-
-  // 4. Free islands: last, so that pockets cut off by gap closing go too.
-  if (params.min_free_area > 0.0) {
-    size_t cells_filled = 0;
-    const OccupancyGrid before = out;
-    size_t largest = 0;
-    forEachComponent(
-        before, [&](int i) { return isFreeValue(before.data[i]); }, [](int) { return true; },
-        [&](const std::vector<int>& cells, bool) {
-          largest = std::max(largest, cells.size());
-          if (static_cast<double>(cells.size()) * cell_area >= params.min_free_area) return;
-          for (int c : cells) out.data[static_cast<size_t>(c)] = kCellOccupied;
-          ++rep.free_islands_removed;
-          cells_filled += cells.size();
-        });
-    rep.log.push_back("min_free_area " + shortestDecimal(params.min_free_area) + " m^2: " +
-                      std::to_string(rep.free_islands_removed) + " free islands (" +
-                      areaText(cells_filled, grid.resolution) + ") made occupied; largest free "
-                      "component " + areaText(largest, grid.resolution));
-  }
+  OccupancyGrid out = grid;
+  if (params.unknown_is_free) unknownAsFree(out, rep);
+  if (params.close_gap_width > 0.0) closeWallGaps(out, params, rep);
+  if (params.min_obstacle_area > 0.0) removeObstacleSpecks(out, params, rep);
+  if (params.min_free_area > 0.0) removeFreeIslands(out, params, rep);
   return out;
 }
 
