@@ -5,12 +5,6 @@
 
 namespace mrg {
 
-bool blocksSight(const OccupancyGrid& grid, int x, int y, bool unknown_blocks) {
-  if (!grid.inBounds(x, y)) return true;
-  const int8_t value = grid.at(x, y);
-  return value != kCellFree && (value != kCellUnknown || unknown_blocks);
-}
-
 bool isVisible(const OccupancyGrid& grid, const Point2& a, const Point2& b,
                const VisibilityOptions& options) {
   if (options.max_range < kInfinity && std::hypot(b.x - a.x, b.y - a.y) >= options.max_range) {

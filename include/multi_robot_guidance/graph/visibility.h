@@ -36,7 +36,13 @@ bool walkLineCells(const OccupancyGrid& grid, const Point2& a, const Point2& b, 
 }
 
 // Whether cell (x, y) blocks sight: outside the map, occupied, or unknown when unknown_blocks.
-bool blocksSight(const OccupancyGrid& grid, int x, int y, bool unknown_blocks);
+// Inline: it is the inner step of every line-of-sight walk (the nudge pass calls it millions of
+// times), and a call per cell made the graph build's speed depend on where the linker put it.
+inline bool blocksSight(const OccupancyGrid& grid, int x, int y, bool unknown_blocks) {
+  if (!grid.inBounds(x, y)) return true;
+  const int8_t value = grid.at(x, y);
+  return value != kCellFree && (value != kCellUnknown || unknown_blocks);
+}
 
 // Line of sight on the grid: the Bresenham line between the two points' cells, endpoints
 // included; blocked by any occupied cell (and by unknown cells when unknown_blocks), and by
