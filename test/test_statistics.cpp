@@ -48,6 +48,19 @@ TEST(IncompleteBeta, ClosedFormsAndScipyValues) {
   EXPECT_EQ(regularizedIncompleteBeta(3, 4, 1.0), 1.0);
 }
 
+// More scipy 1.10.1 values (scipy.special.betainc, 2 * scipy.stats.t.sf, scipy.stats.t.cdf):
+// small and non-integer shape parameters and degrees of freedom.
+TEST(IncompleteBeta, SmallShapesScipyValues) {
+  EXPECT_NEAR(regularizedIncompleteBeta(0.3, 7, 0.01), 0.4874920509337245, 1e-13);
+  EXPECT_NEAR(regularizedIncompleteBeta(2.5, 0.5, 0.9), 0.4895897445644274, 1e-13);
+}
+
+TEST(StudentT, NonIntegerDofScipyValues) {
+  expectRelNear(0.016904343624830565, studentTTwoSidedP(3.7, 4.5), 1e-10);
+  expectRelNear(0.007656644131043445, studentTTwoSidedP(-8.0, 2.5), 1e-10);
+  expectRelNear(4.067640213581984e-05, studentTCdf(-30.0, 3), 1e-10);
+}
+
 TEST(IncompleteBeta, RejectsOutsideDomain) {
   EXPECT_THROW(regularizedIncompleteBeta(0, 1, 0.5), std::domain_error);
   EXPECT_THROW(regularizedIncompleteBeta(1, 1, 1.5), std::domain_error);

@@ -1,5 +1,7 @@
 #include "multi_robot_guidance/experiment/statistics.h"
 
+#include <boost/math/distributions/students_t.hpp>
+#include <boost/math/special_functions/beta.hpp>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -11,45 +13,10 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// The continued fraction of I_x(a, b) (Numerical Recipes' betacf, modified Lentz method);
-// converges quickly for x < (a + 1) / (a + b + 2).
-double betaContinuedFraction(double a, double b, double x) {
-  constexpr int kMaxIterations = 10000;
-  constexpr double kEpsilon = 1e-16;
-  constexpr double kTiny = 1e-300;
-  const double qab = a + b, qap = a + 1.0, qam = a - 1.0;
-  double c = 1.0;
-  double d = 1.0 - qab * x / qap;
-  if (std::fabs(d) < kTiny) d = kTiny;
-  d = 1.0 / d;
-  double h = d;
-  for (int m = 1; m <= kMaxIterations; ++m) {
-    const double m2 = 2.0 * m;
-    double aa = m * (b - m) * x / ((qam + m2) * (a + m2));
-    d = 1.0 + aa * d;
-    if (std::fabs(d) < kTiny) d = kTiny;
-    c = 1.0 + aa / c;
-    if (std::fabs(c) < kTiny) c = kTiny;
-    d = 1.0 / d;
-    h *= d * c;
-    aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
-    d = 1.0 + aa * d;
-    if (std::fabs(d) < kTiny) d = kTiny;
-    c = 1.0 + aa / c;
-    if (std::fabs(c) < kTiny) c = kTiny;
-    d = 1.0 / d;
-    const double delta = d * c;
-    h *= delta;
-    if (std::fabs(delta - 1.0) < kEpsilon) return h;
-  }
-  return h;  // not converged to 1e-16; still accurate far beyond what a p value needs
-}
-
-// x^a (1-x)^b / (a B(a, b)) * continued fraction, in logs so that tiny results stay finite.
-double incompleteBetaDirect(double a, double b, double x) {
-  const double log_front = a * std::log(x) + b * std::log1p(-x) - logBeta(a, b) - std::log(a);
-  return std::exp(log_front) * betaContinuedFraction(a, b, x);
-}
+// Boost.Math's default evaluates double functions in long double; in double they are still
+// accurate to a few ulp (far beyond a p value's needs: test_statistics) and about 4x faster.
+using DoublePolicy = boost::math::policies::policy<boost::math::policies::promote_double<false>>;
+using StudentT = boost::math::students_t_distribution<double, DoublePolicy>;
 
 }  // namespace
 
@@ -71,34 +38,28 @@ SampleStats sampleStats(const std::vector<double>& xs) {
   return s;
 }
 
-double logBeta(double a, double b) { return std::lgamma(a) + std::lgamma(b) - std::lgamma(a + b); }
-
 double regularizedIncompleteBeta(double a, double b, double x) {
   if (!(a > 0.0) || !(b > 0.0) || !(x >= 0.0) || !(x <= 1.0)) {
     throw std::domain_error("regularizedIncompleteBeta: needs a > 0, b > 0 and 0 <= x <= 1 (a = " +
                             std::to_string(a) + ", b = " + std::to_string(b) +
                             ", x = " + std::to_string(x) + ")");
   }
-  if (x == 0.0) return 0.0;
-  if (x == 1.0) return 1.0;
-  if (x < (a + 1.0) / (a + b + 2.0)) return incompleteBetaDirect(a, b, x);
-  return 1.0 - incompleteBetaDirect(b, a, 1.0 - x);
+  return boost::math::ibeta(a, b, x, DoublePolicy());
 }
 
 double studentTTwoSidedP(double t, double dof) {
   if (!(dof > 0.0)) throw std::domain_error("studentTTwoSidedP: dof must be > 0");
   if (std::isnan(t)) return kNaN;
   if (std::isinf(t)) return 0.0;
-  // P(|T| >= |t|) = I_{dof / (dof + t^2)}(dof / 2, 1 / 2).
-  const double x = dof / (dof + t * t);
-  return regularizedIncompleteBeta(dof / 2.0, 0.5, x);
+  // The upper tail as a complement keeps tiny p values' digits (no 1 - cdf cancellation).
+  return 2.0 * boost::math::cdf(boost::math::complement(StudentT(dof), std::fabs(t)));
 }
 
 double studentTCdf(double t, double dof) {
   if (!(dof > 0.0)) throw std::domain_error("studentTCdf: dof must be > 0");
   if (std::isnan(t)) return kNaN;
-  const double tail = 0.5 * studentTTwoSidedP(t, dof);  // P(T >= |t|)
-  return t < 0.0 ? tail : 1.0 - tail;
+  if (std::isinf(t)) return t < 0.0 ? 0.0 : 1.0;
+  return boost::math::cdf(StudentT(dof), t);
 }
 
 namespace {

@@ -1,7 +1,6 @@
 #pragma once
 // The statistics the paper's Fig. 4 reports: means with standard errors and Student's
-// two-sample t-test, with the t distribution computed here (regularized incomplete beta
-// function) so the evaluator needs no statistics library.
+// two-sample t-test, with the t distribution and the incomplete beta function from Boost.Math.
 #include <cstddef>
 #include <vector>
 
@@ -15,16 +14,14 @@ struct SampleStats {
 };
 SampleStats sampleStats(const std::vector<double>& xs);
 
-// ln B(a, b) for a, b > 0.
-double logBeta(double a, double b);
-// I_x(a, b), the regularized incomplete beta function, for a, b > 0 and 0 <= x <= 1 (Lentz's
-// continued fraction, with the symmetry I_x(a, b) = 1 - I_{1-x}(b, a) where that converges
-// faster). Throws std::domain_error outside that domain.
+// I_x(a, b), the regularized incomplete beta function (boost::math::ibeta), for a, b > 0 and
+// 0 <= x <= 1. Throws std::domain_error outside that domain.
 double regularizedIncompleteBeta(double a, double b, double x);
 
 // P(T <= t) for Student's t distribution with `dof` > 0 degrees of freedom (non-integer allowed).
 double studentTCdf(double t, double dof);
-// P(|T| >= |t|), computed without cancellation so that tiny p values (1e-80) keep their digits.
+// P(|T| >= |t|), computed as a complement (no cancellation) so that tiny p values (1e-80) keep
+// their digits.
 double studentTTwoSidedP(double t, double dof);
 
 struct TTestResult {
