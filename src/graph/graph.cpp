@@ -1,10 +1,15 @@
 #include "multi_robot_guidance/graph/graph.h"
 
+// vector_as_graph.hpp first: the algorithms find its out_edges / num_vertices only when declared
+// before them.
+#include <boost/graph/vector_as_graph.hpp>
+#include <boost/graph/dijkstra_shortest_paths_no_color_map.hpp>
+#include <boost/property_map/function_property_map.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <functional>
-#include <queue>
 
 namespace mrg {
 
@@ -122,40 +127,20 @@ double nodeAngle(const Graph& g, VertexId u, VertexId v) {
   return std::atan2(b.y - a.y, b.x - a.x);
 }
 
-namespace {
-// Dijkstra with predecessor tracking; ties keep the lower predecessor id.
-void dijkstra(const Graph& g, VertexId source, std::vector<double>& dist,
-              std::vector<VertexId>* pred) {
-  const size_t n = g.numVertices();
-  dist.assign(n, kInfinity);
-  if (pred) pred->assign(n, kNoVertex);
-  if (!g.contains(source)) return;
-  using Item = std::pair<double, VertexId>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-  dist[static_cast<size_t>(source)] = 0.0;
-  queue.push({0.0, source});
-  while (!queue.empty()) {
-    auto [d, v] = queue.top();
-    queue.pop();
-    if (d > dist[static_cast<size_t>(v)]) continue;
-    for (VertexId nb : g.adjacentNodes(v)) {
-      const double nd = d + euclidDist(g, v, nb);
-      double& cur = dist[static_cast<size_t>(nb)];
-      if (nd < cur) {
-        cur = nd;
-        if (pred) (*pred)[static_cast<size_t>(nb)] = v;
-        queue.push({nd, nb});
-      } else if (pred && nd == cur && v < (*pred)[static_cast<size_t>(nb)]) {
-        (*pred)[static_cast<size_t>(nb)] = v;
-      }
-    }
-  }
-}
-}  // namespace
-
 std::vector<double> shortestPathDistances(const Graph& g, VertexId source) {
-  std::vector<double> dist;
-  dijkstra(g, source, dist, nullptr);
+  // Boost.Graph's Dijkstra on the adjacency lists (a std::vector of id lists is a Boost graph:
+  // vector_as_graph.hpp) with Euclidean edge lengths.
+  using Lists = std::vector<std::vector<VertexId>>;
+  using Edge = boost::graph_traits<Lists>::edge_descriptor;
+  std::vector<double> dist(g.numVertices(), kInfinity);
+  if (!g.contains(source)) return dist;
+  dist[static_cast<size_t>(source)] = 0.0;
+  boost::dijkstra_shortest_paths_no_color_map_no_init(
+      g.adjacencyLists(), source, boost::dummy_property_map(),
+      boost::make_iterator_property_map(dist.begin(), boost::identity_property_map()),
+      boost::make_function_property_map<Edge>([&g](const Edge& e) { return euclidDist(g, e.first, e.second); }),
+      boost::identity_property_map(), std::less<double>(), std::plus<double>(), kInfinity, 0.0,
+      boost::dijkstra_visitor<>());
   return dist;
 }
 
@@ -164,12 +149,23 @@ double pathDist(const Graph& g, VertexId u, VertexId v) {
 }
 
 std::vector<VertexId> shortestPath(const Graph& g, VertexId u, VertexId v) {
-  std::vector<double> dist;
-  std::vector<VertexId> pred;
-  dijkstra(g, u, dist, &pred);
+  const std::vector<double> dist = shortestPathDistances(g, u);
   if (!g.contains(v) || dist[static_cast<size_t>(v)] == kInfinity) return {};
-  std::vector<VertexId> path;
-  for (VertexId cur = v; cur != kNoVertex; cur = pred[static_cast<size_t>(cur)]) path.push_back(cur);
+  // Back from v: the predecessor is the lowest-id neighbour w on a shortest path, i.e. with
+  // dist[w] + |w cur| == dist[cur] (the same sum Dijkstra compared), so ties go to the lower id.
+  std::vector<VertexId> path{v};
+  for (VertexId cur = v; cur != u;) {
+    const double d = dist[static_cast<size_t>(cur)];
+    const auto& adj = g.adjacentNodes(cur);
+    const auto pred = std::find_if(adj.begin(), adj.end(), [&](VertexId w) {
+      return dist[static_cast<size_t>(w)] + euclidDist(g, w, cur) == d;
+    });
+    if (pred == adj.end() || path.size() > g.numVertices()) {
+      throw std::logic_error("shortestPath: no predecessor on a shortest path (zero-length cycle?)");
+    }
+    cur = *pred;
+    path.push_back(cur);
+  }
   std::reverse(path.begin(), path.end());
   return path;
 }

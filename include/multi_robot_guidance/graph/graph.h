@@ -42,6 +42,8 @@ class Graph {
     return adjacency_.at(static_cast<size_t>(v));
   }
   const std::vector<Vertex>& vertices() const { return vertices_; }
+  // adjacentNodes of every vertex, by id (a Boost graph through boost/graph/vector_as_graph.hpp).
+  const std::vector<std::vector<VertexId>>& adjacencyLists() const { return adjacency_; }
 
   // Keeps only the vertices in `keep` (in the order given), renumbering them 0..k-1 and
   // dropping edges to removed vertices. Returns old id -> new id (kNoVertex when removed).
@@ -63,7 +65,7 @@ double euclidDist(const Graph& g, VertexId u, VertexId v);
 // Angle of the direction u -> v: atan2(v.y - u.y, v.x - u.x) (the paper writes arctan).
 double nodeAngle(const Graph& g, VertexId u, VertexId v);
 
-// Dijkstra over Euclidean edge lengths from `source`; kInfinity where unreachable.
+// Dijkstra (Boost.Graph) over Euclidean edge lengths from `source`; kInfinity where unreachable.
 std::vector<double> shortestPathDistances(const Graph& g, VertexId source);
 double pathDist(const Graph& g, VertexId u, VertexId v);
 // Vertices of a shortest path u .. v (inclusive); empty when unreachable. Ties between equal
