@@ -337,6 +337,11 @@ void GuidanceModel::buildComponents() {
   // Within a level a combo leads by wait (UNASSIGNED: by directHuman) to other combos of the
   // same level. Iterative Tarjan: it emits a component only after all components reachable
   // from it, which is the order the solver needs.
+  // Kept by hand rather than boost::strong_components: Boost needs the transitions copied into a
+  // graph of its own (compressed_sparse_row_graph) plus root and discover-time maps to recover
+  // the order inside a component. Measured (same components, same order; GuidanceModel build
+  // with 5 robots, thread CPU, median of 5 x 3 alternated runs): map1 12.3 ms by hand, 14.4 ms
+  // with Boost; map3 30.5 ms by hand, 33.2 ms with Boost.
   const size_t n = num_combos_;
   auto successors = [this](size_t c) -> std::pair<const uint32_t*, const uint32_t*> {
     if (combo_flags_[c] & kFlagUnassigned) return {det_next_.data() + det_begin_[c], det_next_.data() + det_begin_[c + 1]};
