@@ -1,18 +1,19 @@
 # Benchmarks (make bench) and the core's gtests, shared by the catkin build and the plain-CMake
 # core build (MRG_WITH_ROS=OFF). Expects the target multi_robot_guidance_core and MRG_EXECUTABLES.
 
-# ---- Benchmarks: timing programs, never run as tests ----------------------------------------
+# ---- Benchmarks: timing programs, never run as tests; they time with Google Benchmark ----------
 find_package(benchmark QUIET)
-file(GLOB MRG_BENCH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/benchmarks/*.cpp)
-foreach(bench_source ${MRG_BENCH_SOURCES})
-  get_filename_component(bench_name ${bench_source} NAME_WE)
-  add_executable(${bench_name} ${bench_source})
-  target_link_libraries(${bench_name} multi_robot_guidance_core)
-  if(benchmark_FOUND)
-    target_link_libraries(${bench_name} benchmark::benchmark)
-  endif()
-  list(APPEND MRG_EXECUTABLES ${bench_name})
-endforeach()
+if(benchmark_FOUND)
+  file(GLOB MRG_BENCH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/benchmarks/*.cpp)
+  foreach(bench_source ${MRG_BENCH_SOURCES})
+    get_filename_component(bench_name ${bench_source} NAME_WE)
+    add_executable(${bench_name} ${bench_source})
+    target_link_libraries(${bench_name} multi_robot_guidance_core benchmark::benchmark)
+    list(APPEND MRG_EXECUTABLES ${bench_name})
+  endforeach()
+else()
+  message(STATUS "Google Benchmark (libbenchmark-dev) not found: the benchmark programs are not built")
+endif()
 
 # ---- gtests of the core (test/test_*.cpp): built by the `tests` target, run by ctest ---------
 if(MRG_WITH_ROS)

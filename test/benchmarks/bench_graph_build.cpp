@@ -6,15 +6,14 @@
 // Without arguments: the paper's maps in ../shared/reference/maps/ (when present) and the
 // project's maps/{grid,barricades,open_spaces,fig1}.yaml that exist, relative to the working
 // directory (make bench runs it from the repository root).
-#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <ctime>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -25,18 +24,10 @@
 namespace {
 
 using mrg_bench::Clock;
-using mrg_bench::median;
+using mrg_bench::Measured;
 constexpr int kRuns = 5;
 
 double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
-
-// CPU time of the whole process (all threads) so far, in seconds: less sensitive than wall time
-// to other programs running on the machine.
-double processCpuSeconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
 
 // Runs in the child: prints one table row.
 int benchmarkMap(const std::string& path) {
@@ -46,12 +37,12 @@ int benchmarkMap(const std::string& path) {
     const double load = seconds(load_start, Clock::now());
     // Stage ends, in the order buildTopologicalGraph reports them.
     const std::vector<std::string> marks = {"voronoi", "regions", "G3", "G4"};
-    std::vector<double> total, cpu, voronoi, regions, passes_1_3, nudge, rest;
     mrg::GraphBuildResult result;
-    for (int run = 0; run < kRuns; ++run) {
+    // Google Benchmark: kRuns builds, wall and process CPU time (all threads); the stages are
+    // timed inside each run from the builder's progress lines, as counters.
+    const Measured m = mrg_bench::measure("graph build " + path, kRuns, [&](benchmark::State& state) {
       std::vector<Clock::time_point> at;
       size_t next = 0;
-      const double cpu_start = processCpuSeconds();
       const auto start = Clock::now();
       result = mrg::buildTopologicalGraph(grid, mrg::GraphBuilderParams{}, [&](const std::string& line) {
         if (next < marks.size() && line.rfind(marks[next], 0) == 0) {
@@ -61,20 +52,17 @@ int benchmarkMap(const std::string& path) {
       });
       const auto end = Clock::now();
       if (at.size() != marks.size()) throw std::runtime_error("unexpected progress lines");
-      total.push_back(seconds(start, end));
-      cpu.push_back(processCpuSeconds() - cpu_start);
-      voronoi.push_back(seconds(start, at[0]));
-      regions.push_back(seconds(at[0], at[1]));
-      passes_1_3.push_back(seconds(at[1], at[2]));
-      nudge.push_back(seconds(at[2], at[3]));
-      rest.push_back(seconds(at[3], end));
-    }
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
+      state.counters["voronoi"] = seconds(start, at[0]);
+      state.counters["regions"] = seconds(at[0], at[1]);
+      state.counters["passes_1_3"] = seconds(at[1], at[2]);
+      state.counters["nudge"] = seconds(at[2], at[3]);
+      state.counters["rest"] = seconds(at[3], end);
+    }, /*process_cpu=*/true);
     std::printf("| %s | %d x %d | %zu / %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f |\n",
                 path.c_str(), grid.width, grid.height, result.graph.numVertices(),
-                result.graph.numEdges(), median(total), median(cpu), load, median(voronoi), median(regions), median(passes_1_3),
-                median(nudge), median(rest), usage.ru_maxrss / 1024.0);
+                result.graph.numEdges(), m.medianWall(), m.medianCpu(), load, m.medianCounter("voronoi"),
+                m.medianCounter("regions"), m.medianCounter("passes_1_3"), m.medianCounter("nudge"),
+                m.medianCounter("rest"), mrg_bench::peakMegabytes());
     return 0;
   } catch (const std::exception& e) {
     std::printf("| %s | error: %s | | | | | | | | | | |\n", path.c_str(), e.what());

@@ -47,22 +47,23 @@ int main(int argc, char** argv) {
   double experiment_total = 0.0;
   for (const std::string& path : maps) {
     const OccupancyGrid grid = loadMap(path);
-    std::vector<double> build_times;
+    // Google Benchmark: the graph build repeated, each goal's solve once (thread CPU).
     Graph graph;
-    for (int run = 0; run < 3; ++run) {
-      const auto t0 = Clock::now();
+    const Measured build = measure("graph build " + path, 3, [&](benchmark::State&) {
       graph = buildTopologicalGraph(grid, GraphBuilderParams{}).graph;
-      build_times.push_back(secondsSince(t0));
-    }
+    });
     const GuidanceModel model(graph, grid, ModelParams{}, kMaxRobots);
     std::vector<VertexId> goals;
     for (VertexId v = 0; v < static_cast<VertexId>(graph.numVertices()); ++v) goals.push_back(v);
     std::vector<double> per_goal;
     for (VertexId goal : goals) {
-      const double c0 = threadCpuSeconds();
-      solveValueIteration(model, goal);
-      per_goal.push_back(threadCpuSeconds() - c0);
+      per_goal.push_back(measure("solve " + path + " goal " + std::to_string(goal), 1, [&](benchmark::State&) {
+                           benchmark::DoNotOptimize(solveValueIteration(model, goal).stats.sweeps);
+                         }).medianCpu());
     }
+    // Measured once by the clock: the whole parallel job over every goal and the whole
+    // Experiment 1 (each takes as long as all the per-goal solves; repeating them would only
+    // multiply the program's run time).
     const auto t_all = Clock::now();
     solveGoalsInParallel(model, goals, ValueIterationParams{}, kThreads,
                          [](VertexId, const ValueIterationSolution&) {});
@@ -78,7 +79,7 @@ int main(int argc, char** argv) {
     if (name != "fig1") experiment_total += experiment;
     const double episodes = 2.0 * kMaxRobots * static_cast<double>(result.runs.size());
     std::printf("| %s | %d x %d | %.3f | %zu / %zu | %zu | %.4f | %.2f | %.2f | %.0f | %.0f |\n",
-                name.c_str(), grid.width, grid.height, median(build_times), graph.numVertices(),
+                name.c_str(), grid.width, grid.height, build.medianWall(), graph.numVertices(),
                 graph.numEdges(), model.numStates(), median(per_goal), all_goals, experiment,
                 episodes / experiment, peakMegabytes());
     std::fflush(stdout);

@@ -44,17 +44,11 @@
 #include "multi_robot_guidance/guidance/value_iteration.h"
 
 using namespace mrg;
+using mrg_bench::median;
 using mrg_bench::secondsSince;
-using mrg_bench::threadCpuSeconds;
 namespace fs = std::filesystem;
 
 namespace {
-
-template <typename T>
-T median(std::vector<T> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? T() : v[v.size() / 2];
-}
 
 std::vector<std::string> split(const std::string& text, char sep) {
   std::vector<std::string> out;
@@ -94,7 +88,11 @@ int childBuild(const std::string& map, const std::string& out) {
 }
 
 // --child-solve MAP GRAPH RANGE ROBOTS GOALS BY_COMPONENT: builds the model and solves GOALS goals
-// one after another on one thread; prints one line of numbers (read back by the parent).
+// one after another on one thread; prints one line of numbers (read back by the parent). Each
+// goal's solve is timed by Google Benchmark (wall and thread CPU); the visibility table and the
+// model are built once by the plain clock, as is the graph in childBuild: each configuration is
+// a process of its own for its peak memory, and repeating the builds would multiply the sweep's
+// run time (minutes) for figures that are not the subject of this table.
 int childSolve(const std::string& map, const std::string& graph_path, double range, int robots, int goals,
                bool by_component) {
   const OccupancyGrid grid = loadMap(map);
@@ -119,13 +117,14 @@ int childSolve(const std::string& map, const std::string& graph_path, double ran
   for (int i = 0; i < goals; ++i) {
     // Goals spread over the ids (the builder numbers vertices across the building).
     const VertexId goal = static_cast<VertexId>((n * static_cast<size_t>(2 * i + 1)) / static_cast<size_t>(2 * goals));
-    t0 = std::chrono::steady_clock::now();
-    const double cpu0 = threadCpuSeconds();
-    const ValueIterationSolution solution = solveValueIteration(model, goal, solver);
-    solve_cpu.push_back(threadCpuSeconds() - cpu0);
-    solve_seconds.push_back(secondsSince(t0));
-    sweeps.push_back(solution.stats.sweeps);
-    backups.push_back(solution.stats.backups);
+    ValueIterationStats stats;
+    const mrg_bench::Measured solve = mrg_bench::measure("solve goal " + std::to_string(goal), 1, [&](benchmark::State&) {
+      stats = solveValueIteration(model, goal, solver).stats;
+    });
+    solve_cpu.push_back(solve.medianCpu());
+    solve_seconds.push_back(solve.medianWall());
+    sweeps.push_back(stats.sweeps);
+    backups.push_back(stats.backups);
   }
   const size_t solution_bytes = model.numStates() * (sizeof(float) + sizeof(uint16_t));
   std::printf("%zu %zu %zu %.6f %.6f %.6f %.1f %.1f %.3f %zu %.6f\n", model.numStates(), model.numCombos(),

@@ -4,9 +4,6 @@
 // given as arguments. Prints markdown tables: model build time, per-goal solve time (median
 // over several goals) and sweeps with 5 robots, the same goal with plain Jacobi sweeps over all
 // levels (the authors' scheme) for comparison, all goals on 2 threads, and peak memory.
-#include <sys/resource.h>
-#include <time.h>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -82,24 +79,27 @@ int main(int argc, char** argv) {
     try {
       const OccupancyGrid grid = loadMap(c.map);
       const Graph graph = loadGraphYaml(c.graph);
-      std::vector<double> build_times;
-      for (int i = 0; i < build_runs; ++i) {
-        const auto t0 = std::chrono::steady_clock::now();
+      // Google Benchmark: the model build repeated, each goal's solve once (wall and thread CPU).
+      const Measured build = measure("model build " + c.name, build_runs, [&](benchmark::State&) {
         const GuidanceModel m(graph, grid, ModelParams{}, robots);
-        build_times.push_back(secondsSince(t0));
-      }
+        benchmark::DoNotOptimize(m.numStates());
+      });
       const GuidanceModel model(graph, grid, ModelParams{}, robots);
       const size_t n = graph.numVertices();
       std::vector<double> solve_times, cpu_times, sweeps, equivalents;
       for (int i = 0; i < goal_samples && static_cast<size_t>(i) < n; ++i) {
         const VertexId goal = static_cast<VertexId>(i * n / static_cast<size_t>(goal_samples));
-        const double cpu0 = threadCpuSeconds();
-        const ValueIterationSolution sol = solveValueIteration(model, goal);
-        cpu_times.push_back(threadCpuSeconds() - cpu0);
-        solve_times.push_back(sol.stats.seconds);
-        sweeps.push_back(sol.stats.sweeps);
-        equivalents.push_back(sol.stats.backups / static_cast<double>(model.numStates()));
+        ValueIterationStats stats;
+        const Measured solve = measure("solve " + c.name + " goal " + std::to_string(goal), 1,
+                                       [&](benchmark::State&) { stats = solveValueIteration(model, goal).stats; });
+        solve_times.push_back(solve.medianWall());
+        cpu_times.push_back(solve.medianCpu());
+        sweeps.push_back(stats.sweeps);
+        equivalents.push_back(stats.backups / static_cast<double>(model.numStates()));
       }
+      // Measured once, by the solver's and a plain clock: one comparison solve, and one whole
+      // parallel job over every goal (Google Benchmark's repetitions would only multiply their
+      // run time; the per-goal figure above is the repeated measurement).
       ValueIterationParams jacobi;
       jacobi.in_place = false;
       jacobi.by_level = false;
@@ -108,14 +108,14 @@ int main(int argc, char** argv) {
       std::vector<VertexId> goals(n);
       for (size_t v = 0; v < n; ++v) goals[v] = static_cast<VertexId>(v);
       std::atomic<size_t> solved{0};
-      const auto t_all = std::chrono::steady_clock::now();
+      const auto t_all = Clock::now();
       solveGoalsInParallel(model, goals, ValueIterationParams{}, 2,
                            [&](VertexId, const ValueIterationSolution&) { ++solved; });
       const double all_seconds = secondsSince(t_all);
 
       std::sort(sweeps.begin(), sweeps.end());
       std::printf("| %s | %zu / %zu | %zu | %.3f | %.1f | %.3f / %.3f | %.0f / %.0f / %.0f | %.1f | %.2f / %d | %.2f (%zu goals) |\n",
-                  c.name.c_str(), n, graph.numEdges(), model.numStates(), median(build_times),
+                  c.name.c_str(), n, graph.numEdges(), model.numStates(), build.medianWall(),
                   model.memoryBytes() / 1e6, median(solve_times), median(cpu_times), sweeps.front(), median(sweeps), sweeps.back(),
                   median(equivalents), plain.stats.seconds, plain.stats.sweeps, all_seconds, solved.load());
     } catch (const std::exception& e) {
