@@ -8,16 +8,15 @@ export DEBIAN_FRONTEND=noninteractive
 PACKAGES=(
   build-essential cmake catkin ros-message-generation ros-message-runtime
   libroscpp-dev python3-rospy python3-roslaunch python3-rosmaster rosout rosbash
-  python3-rostest librostest-dev python3-rosbag librosbag-dev
-  python3-rosnode python3-rostopic python3-rosservice python3-rosparam python3-rosmsg
+  python3-rostest librostest-dev
+  python3-rosnode python3-rostopic python3-rosservice python3-rosparam
   ros-std-msgs libstd-msgs-dev python3-std-msgs
   ros-geometry-msgs libgeometry-msgs-dev python3-geometry-msgs
   ros-nav-msgs libnav-msgs-dev python3-nav-msgs
   ros-visualization-msgs libvisualization-msgs-dev python3-visualization-msgs
-  ros-tf2-msgs libtf2-ros-dev python3-tf2-ros libtf2-geometry-msgs-dev python3-tf2-geometry-msgs
+  ros-tf2-msgs libtf2-ros-dev python3-tf2-ros libtf2-geometry-msgs-dev
   ros-std-srvs libstd-srvs-dev python3-std-srvs
-  libopencv-dev libeigen3-dev libboost-dev libyaml-cpp-dev libgtest-dev libgmock-dev
-  libbenchmark-dev libboost-program-options-dev
+  libopencv-dev libboost-dev libyaml-cpp-dev libgtest-dev libbenchmark-dev
   python3-numpy python3-scipy python3-matplotlib python3-yaml python3-distributed python3-dask
 )
 

@@ -7,8 +7,7 @@ set(MRG_CORE_LAYERS ${MRG_CORE_LAYERS} PARENT_SCOPE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
-find_package(Eigen3 REQUIRED NO_MODULE)
-find_package(Boost REQUIRED COMPONENTS program_options)
+find_package(Boost REQUIRED)  # header-only parts: Boost.Math (statistics), Boost.Graph (Dijkstra)
 
 set(MRG_CORE_SOURCES)
 foreach(layer ${MRG_CORE_LAYERS})
@@ -19,14 +18,13 @@ add_library(multi_robot_guidance_core ${MRG_CORE_SOURCES})
 target_include_directories(multi_robot_guidance_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(multi_robot_guidance_core PUBLIC
-  ${OpenCV_LIBS} yaml-cpp Threads::Threads Eigen3::Eigen Boost::boost)
+  ${OpenCV_LIBS} yaml-cpp Threads::Threads Boost::boost)
 
 # Code of the command-line tools only (their shared command-line reader and exit statuses); the
 # tools themselves are src/tools/*.cpp with a main() each.
 add_library(multi_robot_guidance_tools STATIC ${CMAKE_CURRENT_SOURCE_DIR}/tools/command_line.cpp)
 target_include_directories(multi_robot_guidance_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
-target_link_libraries(multi_robot_guidance_tools PUBLIC multi_robot_guidance_core
-  Boost::program_options)
+target_link_libraries(multi_robot_guidance_tools PUBLIC multi_robot_guidance_core)
 set_target_properties(multi_robot_guidance_tools PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 file(GLOB MRG_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp)
