@@ -27,7 +27,7 @@
   <depend>tf2_geometry_msgs</depend>
   <depend>libopencv-dev</depend>
   <depend>yaml-cpp</depend>
-  <build_depend>boost</build_depend>
+  <depend>boost</depend>
 
   <exec_depend>rospy</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

@@ -16,7 +16,8 @@ PACKAGES=(
   ros-visualization-msgs libvisualization-msgs-dev python3-visualization-msgs
   ros-tf2-msgs libtf2-ros-dev python3-tf2-ros libtf2-geometry-msgs-dev
   ros-std-srvs libstd-srvs-dev python3-std-srvs
-  libopencv-dev libboost-dev libyaml-cpp-dev libgtest-dev libbenchmark-dev
+  libopencv-dev libboost-dev libboost-program-options-dev libyaml-cpp-dev libgtest-dev
+  libbenchmark-dev
   python3-numpy python3-scipy python3-matplotlib python3-yaml python3-distributed python3-dask
 )
 

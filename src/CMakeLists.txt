@@ -1,5 +1,5 @@
 # The ROS-free core: one library built from the layer folders below, in the order of the layers
-# (each includes only those before it; test/check_layers.py checks that). Plain CMake: the catkin
+# (each includes only those before it; test/python/test_layers.py checks that). Plain CMake: the catkin
 # package uses this target, and `cmake -DMRG_WITH_ROS=OFF` builds it with no ROS installed.
 set(MRG_CORE_LAYERS util map graph topology guidance experiment)
 set(MRG_CORE_LAYERS ${MRG_CORE_LAYERS} PARENT_SCOPE)
@@ -7,7 +7,9 @@ set(MRG_CORE_LAYERS ${MRG_CORE_LAYERS} PARENT_SCOPE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
-find_package(Boost REQUIRED)  # header-only parts: Boost.Math (statistics), Boost.Graph (Dijkstra)
+# Header-only parts in the core: Boost.Math (statistics), Boost.Graph (Dijkstra); the tools'
+# command-line reader links Boost.Program_options.
+find_package(Boost REQUIRED COMPONENTS program_options)
 
 set(MRG_CORE_SOURCES)
 foreach(layer ${MRG_CORE_LAYERS})
@@ -24,7 +26,8 @@ target_link_libraries(multi_robot_guidance_core PUBLIC
 # tools themselves are src/tools/*.cpp with a main() each.
 add_library(multi_robot_guidance_tools STATIC ${CMAKE_CURRENT_SOURCE_DIR}/tools/command_line.cpp)
 target_include_directories(multi_robot_guidance_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tools)
-target_link_libraries(multi_robot_guidance_tools PUBLIC multi_robot_guidance_core)
+target_link_libraries(multi_robot_guidance_tools PUBLIC multi_robot_guidance_core
+  Boost::program_options)
 set_target_properties(multi_robot_guidance_tools PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 file(GLOB MRG_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp)
