@@ -8,6 +8,16 @@ export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
 cd "$(dirname "$0")/.."
 BUILD_DIR=${BUILD_DIR:-build}
 bin_dir="$BUILD_DIR/devel/lib/multi_robot_guidance"
+if [ ! -f "$BUILD_DIR/devel/setup.bash" ]; then
+  echo "bench: $BUILD_DIR/devel/setup.bash not found: run 'make build' first" >&2
+  exit 1
+fi
+# bench_scale draws its buildings with scripts/make_building.py, which imports the package's
+# Python modules from the devel space.
+set +u
+# shellcheck disable=SC1091
+source "$BUILD_DIR/devel/setup.bash"
+set -u
 out=docs/benchmarks.md
 BEGIN_MARK='<!-- BEGIN GENERATED: make bench -->'
 END_MARK='<!-- END GENERATED -->'

@@ -209,18 +209,29 @@ std::string readPolicyBytes(const std::string& path) {
   }
 }
 
-std::string encodePayload(const ValueIterationSolution& s) {
+// The payload (every value as little-endian float bits, then every action as uint16) in pieces
+// of at most kPayloadChunk states, each handed to `use` (bytes, size): the writer hashes it once
+// and writes it once, so no copy of the whole payload (10 MB for a large building) is built.
+constexpr size_t kPayloadChunk = 16384;
+
+template <class Use>
+void forEachPayloadChunk(const ValueIterationSolution& s, Use&& use) {
+  unsigned char buf[kPayloadChunk * sizeof(float)];
   const size_t n = s.values.size();
-  std::string bytes(n * kBytesPerState, '\0');
-  auto* p = reinterpret_cast<unsigned char*>(&bytes[0]);
-  for (size_t i = 0; i < n; ++i) {
-    uint32_t bits;
-    std::memcpy(&bits, &s.values[i], sizeof bits);
-    putU32(p + 4 * i, bits);
+  for (size_t begin = 0; begin < n; begin += kPayloadChunk) {
+    const size_t count = std::min(kPayloadChunk, n - begin);
+    for (size_t i = 0; i < count; ++i) {
+      uint32_t bits;
+      std::memcpy(&bits, &s.values[begin + i], sizeof bits);
+      putU32(buf + 4 * i, bits);
+    }
+    use(buf, 4 * count);
   }
-  unsigned char* a = p + 4 * n;
-  for (size_t i = 0; i < n; ++i) putU16(a + 2 * i, s.action_index[i]);
-  return bytes;
+  for (size_t begin = 0; begin < n; begin += kPayloadChunk) {
+    const size_t count = std::min(kPayloadChunk, n - begin);
+    for (size_t i = 0; i < count; ++i) putU16(buf + 2 * i, s.action_index[begin + i]);
+    use(buf, 2 * count);
+  }
 }
 
 std::string hexFields(uint64_t got, uint64_t want) {
@@ -294,15 +305,19 @@ void savePolicyFile(const std::string& path, const PolicyFileHeader& header_in,
                               " values and " + std::to_string(solution.action_index.size()) +
                               " actions for " + std::to_string(header_in.num_states) + " states");
   }
-  const std::string payload = encodePayload(solution);
   PolicyFileHeader header = header_in;
-  header.payload_checksum = fnv1a64(payload.data(), payload.size());
+  header.payload_checksum = kFnvOffsetBasis;
+  forEachPayloadChunk(solution, [&](const unsigned char* bytes, size_t size) {
+    header.payload_checksum = fnv1a64(bytes, size, header.payload_checksum);
+  });
   const std::string head = encodeHeader(header);
   writeFileAtomically(
       path,
       [&](std::ostream& out) {
         out.write(head.data(), static_cast<std::streamsize>(head.size()));
-        out.write(payload.data(), static_cast<std::streamsize>(payload.size()));
+        forEachPayloadChunk(solution, [&](const unsigned char* bytes, size_t size) {
+          out.write(reinterpret_cast<const char*>(bytes), static_cast<std::streamsize>(size));
+        });
       },
       /*binary=*/true);
 }
