@@ -477,6 +477,23 @@ class SimulatedHuman:
             self.events_seen.pop(episode, None)
 
 
+# Every private parameter this node reads (the module docstring says what each does), so that a
+# misspelt one is named in a warning instead of being silently ignored (as the C++ nodes do).
+KNOWN_PARAMS = frozenset((
+    "graph_file", "map_file", "seed", "speed", "distance_cap", "frame_id", "child_frame_id",
+    "tf_rate", "echo_timeout", "resend_period", "perception_timeout", "controller_wait",
+    "max_reattach", "model", "visibility_cone", "robot_follow_probability", "gaussian_variance",
+    "gaussian_share", "goal_attracts", "unknown_blocks_sight", "visibility_range", "auto_start",
+    "start_node", "start_dir", "goal", "robots", "graph_markers"))
+
+
+def unknown_private_params(names, node_name, known=KNOWN_PARAMS):
+    """The private parameters among `names` (full parameter names) that `known` lacks, sorted."""
+    prefix = node_name.rstrip("/") + "/"
+    return sorted(n[len(prefix):] for n in names
+                  if n.startswith(prefix) and n[len(prefix):].split("/")[0] not in known)
+
+
 def main():
     rospy.init_node("simulated_human")
     try:
@@ -484,4 +501,7 @@ def main():
     except hm.ModelError as e:
         rospy.logfatal("simulated_human: %s", e)
         sys.exit(1)
+    for name in unknown_private_params(rospy.get_param_names(), rospy.get_name()):
+        rospy.logwarn("%s/%s is not a parameter of this node and is ignored (misspelt?); it knows: %s",
+                      rospy.get_name(), name, ", ".join(sorted(KNOWN_PARAMS)))
     rospy.spin()
