@@ -262,10 +262,12 @@ EpisodeOutcome simulateEpisode(const GuidanceModel& model, const Policy& policy,
 
 // ---- Experiment 1 ---------------------------------------------------------------------------------
 
-Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<ProblemInstance>& instances,
-                                 const Experiment1Options& options,
-                                 const Experiment1ProgressCallback& progress) {
-  const auto wall_start = std::chrono::steady_clock::now();
+namespace {
+
+// Throws std::invalid_argument for a robot range the model cannot serve or an instance that does
+// not fit its graph, before any solve.
+void checkExperiment1Input(const GuidanceModel& model, const std::vector<ProblemInstance>& instances,
+                           const Experiment1Options& options) {
   const Graph& graph = model.graph();
   if (options.first_robot_count < 0 || options.last_robot_count < options.first_robot_count) {
     throw std::invalid_argument("runExperiment1: robot counts " + std::to_string(options.first_robot_count) + ".." +
@@ -284,6 +286,43 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
                                   std::to_string(graph.numVertices()) + " vertices");
     }
   }
+}
+
+// One instance's episodes with every robot count of the sweep, under each policy given (null:
+// not run); `to_goal` is pathDist(., goal), the normaliser.
+InstanceRuns runInstance(const GuidanceModel& model, const ProblemInstance& inst,
+                         const std::vector<double>& to_goal, const ValueIterationPolicy* vi,
+                         const HeuristicPolicy* heuristic, const Experiment1Options& options) {
+  InstanceRuns runs;
+  runs.instance = inst;
+  runs.path_distance = to_goal[static_cast<size_t>(inst.start_node)];
+  if (!(runs.path_distance > 0.0) || std::isinf(runs.path_distance)) {
+    throw std::invalid_argument("runExperiment1: instance " + std::to_string(inst.id) +
+                                ": the goal cannot be reached from the start");
+  }
+  for (int k = options.first_robot_count; k <= options.last_robot_count; ++k) {
+    const State start = model.startState(inst.start_node, inst.start_dir, k);
+    if (vi) {
+      std::mt19937_64 rng(episodeSeed(options.seed, inst.id, k, vi->name()));
+      runs.vi.push_back(simulateEpisode(model, *vi, start, rng, options.episode));
+      runs.vi_expected.push_back(vi->expectedDistance(start));
+    }
+    if (heuristic) {
+      std::mt19937_64 rng(episodeSeed(options.seed, inst.id, k, heuristic->name()));
+      runs.heuristic.push_back(simulateEpisode(model, *heuristic, start, rng, options.episode));
+    }
+  }
+  return runs;
+}
+
+}  // namespace
+
+Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<ProblemInstance>& instances,
+                                 const Experiment1Options& options,
+                                 const Experiment1ProgressCallback& progress) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const Graph& graph = model.graph();
+  checkExperiment1Input(model, instances, options);
 
   Experiment1Result result;
   result.first_robot_count = options.first_robot_count;
@@ -313,27 +352,8 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
     if (options.run_heuristic) heuristic = std::make_unique<HeuristicPolicy>(model, goal);
     const std::vector<double> to_goal = shortestPathDistances(graph, goal);
     for (size_t index : goals[g].second) {
-      const ProblemInstance& inst = instances[index];
-      InstanceRuns runs;
-      runs.instance = inst;
-      runs.path_distance = to_goal[static_cast<size_t>(inst.start_node)];
-      if (!(runs.path_distance > 0.0) || std::isinf(runs.path_distance)) {
-        throw std::invalid_argument("runExperiment1: instance " + std::to_string(inst.id) +
-                                    ": the goal cannot be reached from the start");
-      }
-      for (int k = options.first_robot_count; k <= options.last_robot_count; ++k) {
-        const State start = model.startState(inst.start_node, inst.start_dir, k);
-        if (vi) {
-          std::mt19937_64 rng(episodeSeed(options.seed, inst.id, k, vi->name()));
-          runs.vi.push_back(simulateEpisode(model, *vi, start, rng, options.episode));
-          runs.vi_expected.push_back(vi->expectedDistance(start));
-        }
-        if (heuristic) {
-          std::mt19937_64 rng(episodeSeed(options.seed, inst.id, k, heuristic->name()));
-          runs.heuristic.push_back(simulateEpisode(model, *heuristic, start, rng, options.episode));
-        }
-      }
-      result.runs[index] = std::move(runs);
+      result.runs[index] =
+          runInstance(model, instances[index], to_goal, vi.get(), heuristic.get(), options);
       std::lock_guard<std::mutex> lock(mutex);
       ++done;
       if (progress) {

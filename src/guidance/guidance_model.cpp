@@ -225,7 +225,7 @@ void GuidanceModel::motionProbabilities(VertexId node, DirectionBin dir, int poi
   }
 }
 
-void GuidanceModel::build() {
+void GuidanceModel::indexVisibleNodes() {
   const size_t n = graph_.numVertices();
   visible_others_.assign(n, {});
   vis_slot_.assign(n * n, 0);
@@ -236,6 +236,10 @@ void GuidanceModel::build() {
       vis_slot_[v * n + static_cast<size_t>(u)] = static_cast<int>(visible_others_[v].size());
     }
   }
+}
+
+void GuidanceModel::layOutCombos() {
+  const size_t n = graph_.numVertices();
   block_b_begin_.assign(n + 1, 0);
   size_t total = kNumDirections * n;
   for (size_t v = 0; v < n; ++v) {
@@ -248,6 +252,12 @@ void GuidanceModel::build() {
   if (static_cast<double>(num_combos_) * (max_robots_ + 1) > 4.0e9) {
     throw std::invalid_argument("GuidanceModel: the state space is too large for 32-bit indices");
   }
+}
+
+void GuidanceModel::build() {
+  const size_t n = graph_.numVertices();
+  indexVisibleNodes();
+  layOutCombos();
 
   combo_node_.assign(num_combos_, 0);
   combo_flags_.assign(num_combos_, 0);
@@ -394,8 +404,12 @@ void GuidanceModel::buildComponents() {
     }
   }
   full.begin.push_back(static_cast<uint32_t>(full.combos.size()));
+  buildTopComponents();
+}
 
+void GuidanceModel::buildTopComponents() {
   // The top level: the components of the (NONE, NONE) combos, which lead only to each other.
+  const ComponentOrder& full = full_components_;
   ComponentOrder& top = top_components_;
   top = ComponentOrder{};
   const size_t top_size = numTopCombos();

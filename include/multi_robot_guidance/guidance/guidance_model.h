@@ -169,7 +169,10 @@ class GuidanceModel {
  private:
   static constexpr uint8_t kFlagUnassigned = 1;
   void build();
+  void indexVisibleNodes();  // visible_others_ and vis_slot_
+  void layOutCombos();       // block_b_begin_ and num_combos_ (the state index layout)
   void buildComponents();
+  void buildTopComponents();  // top_components_ from full_components_
   State comboState(size_t combo) const;  // the combo's parts, robotsLeft 0
   // Human model for (node, dir, pointTo, visRobot) with an optional attracting goal.
   void motionProbabilities(VertexId node, DirectionBin dir, int point_to, VertexId vis_robot,
