@@ -93,6 +93,7 @@ class GuidanceControllerNode {
   std::unique_ptr<mrg::GuidanceProblem> loadProblem(mrg_ros::NodeParams& params) {
     const std::string own_map = params.string("map_file", "");
     const std::string own_graph = params.string("graph_file", "");
+    const bool own_preset = params.has("model");
     mrg::GuidanceProblemParams own =
         mrg::GuidanceProblemParams::fromPreset(params.string("model", "exp1"));
     params.fields(own.fields());
@@ -107,15 +108,19 @@ class GuidanceControllerNode {
     mrg::GuidanceProblemParams solved_copy = solved;
     const std::vector<mrg::ParamField> solved_fields = solved_copy.fields();
     const std::vector<mrg::ParamField> own_fields = own.fields();
+    // A field given here must agree; so must every field of a ~model preset given here.
     for (size_t i = 0; i < own_fields.size(); ++i) {
-      if (params.has(own_fields[i].name) &&
-          own_fields[i].valueString() != solved_fields[i].valueString()) {
-        throw mrg_ros::paramError(
-            pnh_, own_fields[i].name,
-            "is " + own_fields[i].valueString() + " here, but the policy solver (" +
-                index_file_ + ") solved for " + own_fields[i].name + " " +
-                solved_fields[i].valueString() + "; leave it unset here or make the two agree");
+      const bool given = params.has(own_fields[i].name);
+      if ((!given && !(own_preset && own_fields[i].name != "max_robots")) ||
+          own_fields[i].valueString() == solved_fields[i].valueString()) {
+        continue;
       }
+      const std::string from = given ? "" : " (from ~model " + own.preset + ")";
+      throw mrg_ros::paramError(
+          pnh_, given ? own_fields[i].name : "model",
+          own_fields[i].name + " is " + own_fields[i].valueString() + " here" + from +
+              ", but the policy solver (" + index_file_ + ") solved for " + own_fields[i].name +
+              " " + solved_fields[i].valueString() + "; leave it unset here or make the two agree");
     }
     auto problem = std::make_unique<mrg::GuidanceProblem>(
         own_map.empty() ? index_.map_file : own_map,

@@ -2,9 +2,9 @@
 """rostest node: the guidance controller's problem comes from the policy solver's index.
   - test_a_takes_the_problem_from_the_index: a controller given only ~policy (vi) starts,
     reports the solver's max_robots (4) and refuses an episode with 5 robots.
-  - test_b_refuses_a_disagreeing_max_robots / test_c_... model field: a controller given
-    ~max_robots 3 (or ~gaussian_variance 0.1) exits with status 1 before it offers any service,
-    and its message names the parameter and both values.
+  - test_b_refuses_a_disagreeing_max_robots / test_c_... model field / test_c2_... preset: a
+    controller given ~max_robots 3 (or ~gaussian_variance 0.1, or ~model exp2) exits with status
+    1 before it offers any service, and its message names the parameter and both values.
   - test_d_warns_about_an_unknown_parameter: ~max_robot (misspelt) is named in a warning.
 Each controller runs as a child process under its own name, so its output can be read."""
 import os
@@ -76,12 +76,17 @@ class ControllerProblem(unittest.TestCase):
 
     def test_b_refuses_a_disagreeing_max_robots(self):
         self.expect_refusal("ctl_robots", {"max_robots": 3},
-                            ["/ctl_robots/max_robots", "is 3 here", "max_robots 4"])
+                            ["/ctl_robots/max_robots", "max_robots is 3 here", "max_robots 4"])
 
     def test_c_refuses_a_disagreeing_model_field(self):
         self.expect_refusal("ctl_variance", {"gaussian_variance": 0.1},
-                            ["/ctl_variance/gaussian_variance", "is 0.1 here",
+                            ["/ctl_variance/gaussian_variance", "gaussian_variance is 0.1 here",
                              "gaussian_variance 0.2"])
+
+    def test_c2_refuses_a_preset_whose_fields_disagree(self):
+        # The solver ran exp1 with gaussian_variance 0.2: exp2 here differs in that field and more.
+        self.expect_refusal("ctl_preset", {"model": "exp2", "gaussian_variance": 0.2},
+                            ["/ctl_preset/model", "(from ~model exp2)"])
 
     def test_d_warns_about_an_unknown_parameter(self):
         proc = self.start_controller("ctl_typo", {"max_robot": 4})
