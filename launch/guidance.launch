@@ -2,13 +2,17 @@
   <!-- Guidance on a map: map_publisher serves the map, policy_solver precomputes (or reuses)
        the value-iteration policies of the goals, guidance_controller runs episodes
        (~start_episode) from the person's locations (person_location / person_pose / tf).
-       Solver parameters: config/guidance.yaml. Example:
+       Solver parameters: config/guidance.yaml; controller: config/guidance_controller.yaml.
+       Defaults: the project's grid map and its graph (maps/grid_graph.yaml). Example:
          roslaunch multi_robot_guidance guidance.launch map:=$(rospack find multi_robot_guidance)/maps/fig1.yaml graph:=/tmp/fig1_graph.yaml -->
-  <arg name="map" default="$(find multi_robot_guidance)/maps/fig1.yaml" doc="map YAML (map_server format)"/>
-  <arg name="graph" doc="graph YAML of the map (build_graph --map MAP --out GRAPH)"/>
+  <arg name="map" default="$(find multi_robot_guidance)/maps/grid.yaml" doc="map YAML (map_server format)"/>
+  <arg name="graph" default="$(find multi_robot_guidance)/maps/grid_graph.yaml"
+       doc="graph YAML of the map (build_graph --map MAP --out GRAPH)"/>
+  <!-- The folder is named by the graph's whole path, so two graphs with the same file name in
+       different folders do not share (and keep re-solving) one policy folder. -->
   <arg name="policy_dir"
-       default="$(eval env('HOME') + '/.ros/multi_robot_guidance/policies/' + arg('graph').split('/')[-1].rsplit('.', 1)[0])"
-       doc="where the policy files and index.yaml go (one folder per graph)"/>
+       default="$(eval env('HOME') + '/.ros/multi_robot_guidance/policies/' + arg('graph').strip('/').replace('/', '_').rsplit('.', 1)[0])"
+       doc="where the policy files and index.yaml go (one folder per graph file)"/>
   <arg name="goals" default="all" doc="goals to precompute: all or a list like 3,7,12 (others on demand)"/>
   <arg name="max_robots" default="5" doc="maxRobots of the model"/>
   <arg name="model" default="exp1" doc="model preset: exp1 or exp2"/>
@@ -16,6 +20,7 @@
   <arg name="threads" default="0" doc="solver threads (0: every core)"/>
   <arg name="use_tf" default="false" doc="controller follows the tf frame 'person' in 'map'"/>
   <arg name="frame_id" default="map" doc="map frame"/>
+  <arg name="rviz" default="false" doc="start rviz with rviz/guidance.rviz"/>
 
   <node pkg="multi_robot_guidance" type="map_publisher" name="map_publisher" output="screen" required="true">
     <param name="map_file" value="$(arg map)"/>
@@ -46,4 +51,7 @@
     <param name="use_tf" value="$(arg use_tf)"/>
     <param name="frame_id" value="$(arg frame_id)"/>
   </node>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(find multi_robot_guidance)/rviz/guidance.rviz"/>
 </launch>

@@ -11,6 +11,7 @@
 #include <std_srvs/Trigger.h>
 #include <visualization_msgs/MarkerArray.h>
 
+#include "lib/node_help.h"
 #include "lib/graph_markers.h"
 #include "lib/map_conversions.h"
 #include "lib/ros_params.h"
@@ -173,6 +174,12 @@ class GraphBuilderNode {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (mrg_ros::printHelpIfAsked(argc, argv, "graph_builder",
+                                "Builds the topological graph of ~map_file, or of every map on the "
+                                "map topic; latched rviz markers, ~write_graph, optional stage "
+                                "pictures.")) {
+    return 0;
+  }
   ros::init(argc, argv, "graph_builder");
   GraphBuilderNode node;
   if (!node.start()) return 1;

@@ -16,6 +16,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
+#include "lib/node_help.h"
 #include "lib/guidance_conversions.h"
 #include "lib/guidance_markers.h"
 #include "lib/ros_params.h"
@@ -403,6 +404,12 @@ class GuidanceControllerNode {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (mrg_ros::printHelpIfAsked(argc, argv, "guidance_controller",
+                                "Runs guidance episodes (~start_episode): person locations or poses "
+                                "in, robot placements, arrows, the guidance state and rviz markers "
+                                "out.")) {
+    return 0;
+  }
   ros::init(argc, argv, "guidance_controller");
   GuidanceControllerNode node{ros::NodeHandle(), ros::NodeHandle("~")};
   if (!node.start()) return 1;

@@ -14,12 +14,18 @@
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
 
+#include "lib/node_help.h"
 #include "lib/map_conversions.h"
 #include "lib/ros_params.h"
 #include "multi_robot_guidance/map/map_loader.h"
 #include "multi_robot_guidance/util/parameters.h"
 
 int main(int argc, char** argv) {
+  if (mrg_ros::printHelpIfAsked(argc, argv, "map_publisher",
+                                "Serves a map file (map_server YAML + PGM/PNG) like map_server: "
+                                "latched map and map_metadata, the static_map service.", "[MAP.yaml]")) {
+    return 0;
+  }
   ros::init(argc, argv, "map_publisher");
   ros::NodeHandle nh;
   ros::NodeHandle pnh("~");

@@ -8,6 +8,7 @@
 
 #include <ros/ros.h>
 
+#include "lib/node_help.h"
 #include "lib/guidance_conversions.h"
 #include "lib/ros_params.h"
 #include "multi_robot_guidance/GetPolicy.h"
@@ -136,6 +137,12 @@ class PolicySolverNode {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (mrg_ros::printHelpIfAsked(argc, argv, "policy_solver",
+                                "Precomputes (or reuses) the value-iteration policy files of the "
+                                "goals of ~map_file / ~graph_file, names them on the parameter "
+                                "server, and solves a missing goal on demand (~get_policy).")) {
+    return 0;
+  }
   ros::init(argc, argv, "policy_solver");
   PolicySolverNode node(ros::NodeHandle("~"));
   if (!node.start()) return 1;

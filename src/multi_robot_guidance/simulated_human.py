@@ -495,6 +495,13 @@ def unknown_private_params(names, node_name, known=KNOWN_PARAMS):
 
 
 def main():
+    if "--help" in sys.argv[1:] or "-h" in sys.argv[1:]:
+        print("usage: rosrun multi_robot_guidance simulated_human [_PARAM:=VALUE ...] [__name:=NAME]\n"
+              "A person walking the topological graph by the paper's human motion model, guided by\n"
+              "the guidance controller's robots (~start_episode). Private parameters are given as\n"
+              "_name:=value; one the node does not read is named in a warning.\n"
+              "Topics, services and every parameter with its default: docs/nodes.md#simulated_human")
+        return
     rospy.init_node("simulated_human")
     try:
         SimulatedHuman()
