@@ -34,6 +34,9 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
+  <!-- scripts/dask_solve_policies.py (the policies solved on a Dask cluster) -->
+  <exec_depend>python3-dask</exec_depend>
+  <exec_depend>python3-distributed</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
