@@ -3,6 +3,7 @@ simulated_human node of nodes/ (each a thin main importing from here), and what 
 and rostest check nodes share.
 
   files               atomic file output (write_atomically, write_with)
+  programs            where the C++ tools and nodes are (find_program)
   pgm                 the PGM reader (and writer) of the map tools
   reference           where the reference data is (MRG_REFERENCE_DIR)
   human_model         the paper's human motion model, written again independently of the C++ core

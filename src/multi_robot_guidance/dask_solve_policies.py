@@ -37,7 +37,6 @@ merge unless --keep-parts.
 Exit status: 0 done, 1 a task or the merge failed, 2 bad command line.
 """
 import argparse
-import glob
 import os
 import re
 import shutil
@@ -47,6 +46,7 @@ import tempfile
 import time
 
 from multi_robot_guidance.files import write_atomically
+from multi_robot_guidance.programs import find_program
 
 PART_PATTERN = re.compile(r"^index\.part-(\d+)-of-(\d+)\.yaml$")
 
@@ -70,29 +70,15 @@ def quoted(text):
 
 
 def find_solve_policies(explicit):
-    """The solve_policies executable: --solve-policies, then the catkin devel/install prefixes on
-    CMAKE_PREFIX_PATH, then PATH, then this repository's build/ folders."""
+    """The solve_policies executable: --solve-policies, else programs.find_program (the catkin
+    prefixes on CMAKE_PREFIX_PATH, PATH, this checkout's build folders)."""
     if explicit:
         if not (os.path.isfile(explicit) and os.access(explicit, os.X_OK)):
             raise RunnerError(f"--solve-policies: {explicit} is not an executable file")
         return os.path.abspath(explicit)
-    candidates = []
-    for prefix in os.environ.get("CMAKE_PREFIX_PATH", "").split(os.pathsep):
-        if prefix:
-            candidates.append(os.path.join(prefix, "lib", "multi_robot_guidance", "solve_policies"))
-    on_path = shutil.which("solve_policies")
-    if on_path:
-        candidates.append(on_path)
-    # This checkout: the module is src/multi_robot_guidance/ in it (the real path: the build may
-    # reach the source through links).
-    repo = os.path.dirname(os.path.dirname(os.path.dirname(os.path.realpath(__file__))))
-    candidates += sorted(glob.glob(os.path.join(repo, "build", "devel", "lib", "multi_robot_guidance",
-                                                "solve_policies")))
-    candidates += sorted(glob.glob(os.path.join(repo, "build", "*", "devel", "lib",
-                                                "multi_robot_guidance", "solve_policies")))
-    for c in candidates:
-        if os.path.isfile(c) and os.access(c, os.X_OK):
-            return os.path.abspath(c)
+    found = find_program("solve_policies")
+    if found:
+        return found
     raise RunnerError("solve_policies not found (source a devel/setup.bash, or give --solve-policies PATH)")
 
 

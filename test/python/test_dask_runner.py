@@ -6,13 +6,14 @@ the same policy files as one solve_policies run, byte for byte outside each file
 
 Small on purpose: the project's fig1 map, its graph from build_graph, five goals, two robots.
 """
-import glob
 import os
 import re
 import subprocess
 import sys
 import tempfile
 import unittest
+
+from multi_robot_guidance.programs import find_program
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 RUNNER = os.path.join(REPO, "scripts", "dask_solve_policies.py")
@@ -22,16 +23,7 @@ ROBOTS = "2"
 
 
 def find_tool(name):
-    candidates = []
-    for prefix in os.environ.get("CMAKE_PREFIX_PATH", "").split(os.pathsep):
-        if prefix:
-            candidates.append(os.path.join(prefix, "lib", "multi_robot_guidance", name))
-    candidates += sorted(glob.glob(os.path.join(REPO, "build", "devel", "lib", "multi_robot_guidance", name)))
-    candidates += sorted(glob.glob(os.path.join(REPO, "build", "*", "devel", "lib", "multi_robot_guidance", name)))
-    for c in candidates:
-        if os.path.isfile(c) and os.access(c, os.X_OK):
-            return c
-    return None
+    return find_program(name)
 
 
 def run(cmd, cwd=None):

@@ -24,6 +24,7 @@ import numpy as np
 
 from multi_robot_guidance import human_model as hm
 from multi_robot_guidance import reference
+from multi_robot_guidance.programs import find_program
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.normpath(os.path.join(HERE, "..", ".."))
@@ -219,14 +220,7 @@ class Files(unittest.TestCase):
 
 
 def find_print_motion():
-    explicit = os.environ.get("MRG_PRINT_MOTION")
-    if explicit:
-        return explicit
-    for entry in os.environ.get("CMAKE_PREFIX_PATH", "").split(os.pathsep):
-        candidate = os.path.join(entry, "lib", "multi_robot_guidance", "print_motion")
-        if entry and os.access(candidate, os.X_OK):
-            return candidate
-    return None
+    return find_program("print_motion", env_var="MRG_PRINT_MOTION")
 
 
 class AgreesWithCpp(unittest.TestCase):

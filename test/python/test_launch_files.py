@@ -9,6 +9,8 @@ import os
 import subprocess
 import tempfile
 import unittest
+
+from multi_robot_guidance.programs import require_program
 import xml.etree.ElementTree as ET
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
@@ -16,12 +18,6 @@ LAUNCH = sorted(glob.glob(os.path.join(REPO, "launch", "*.launch")))
 SHOWS_SOMETHING = {"graph_builder.launch", "guidance.launch", "guidance_episode.launch"}
 
 
-def find_tool(name):
-    for prefix in os.environ.get("CMAKE_PREFIX_PATH", "").split(os.pathsep):
-        path = os.path.join(prefix, "lib", "multi_robot_guidance", name)
-        if prefix and os.path.isfile(path) and os.access(path, os.X_OK):
-            return path
-    raise AssertionError("%s not found in CMAKE_PREFIX_PATH (run through build/devel/env.sh)" % name)
 
 
 class LaunchFiles(unittest.TestCase):
@@ -45,7 +41,7 @@ class LaunchFiles(unittest.TestCase):
     def test_the_default_graph_is_build_graphs_graph_of_the_default_map(self):
         with tempfile.TemporaryDirectory() as tmp:
             out = os.path.join(tmp, "grid_graph.yaml")
-            subprocess.run([find_tool("build_graph"), "--map", os.path.join(REPO, "maps", "grid.yaml"),
+            subprocess.run([require_program("build_graph"), "--map", os.path.join(REPO, "maps", "grid.yaml"),
                             "--out", out], check=True, stdout=subprocess.DEVNULL)
             self.assertTrue(filecmp.cmp(out, os.path.join(REPO, "maps", "grid_graph.yaml"), shallow=False),
                             "maps/grid_graph.yaml is not what build_graph makes of maps/grid.yaml "

@@ -6,16 +6,12 @@ import re
 import subprocess
 import unittest
 
+from multi_robot_guidance.programs import require_program
+
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 NODES = ["map_publisher", "graph_builder", "policy_solver", "guidance_controller", "simulated_human"]
 
 
-def find_node(name):
-    for prefix in os.environ.get("CMAKE_PREFIX_PATH", "").split(os.pathsep):
-        path = os.path.join(prefix, "lib", "multi_robot_guidance", name)
-        if prefix and os.path.isfile(path) and os.access(path, os.X_OK):
-            return path
-    raise AssertionError("%s not found in CMAKE_PREFIX_PATH (run through build/devel/env.sh)" % name)
 
 
 class NodeHelp(unittest.TestCase):
@@ -26,7 +22,7 @@ class NodeHelp(unittest.TestCase):
         for name in NODES:
             for flag in ("--help", "-h"):
                 with self.subTest(node=name, flag=flag):
-                    done = subprocess.run([find_node(name), flag], stdout=subprocess.PIPE,
+                    done = subprocess.run([require_program(name), flag], stdout=subprocess.PIPE,
                                           stderr=subprocess.PIPE, text=True, timeout=20, env=env)
                     self.assertEqual(done.returncode, 0, done.stderr)
                     self.assertIn("usage: rosrun multi_robot_guidance " + name, done.stdout)

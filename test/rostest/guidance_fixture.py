@@ -12,21 +12,16 @@ import os
 import subprocess
 import sys
 
+from multi_robot_guidance.programs import find_program
 
-def find_executable(name):
-    """`name` in the first devel/install prefix of CMAKE_PREFIX_PATH that has it."""
-    for prefix in os.environ.get("CMAKE_PREFIX_PATH", "").split(os.pathsep):
-        path = os.path.join(prefix, "lib", "multi_robot_guidance", name)
-        if prefix and os.path.isfile(path) and os.access(path, os.X_OK):
-            return path
-    return None
+
 
 
 def main():
     if len(sys.argv) != 3:
         sys.exit("usage: guidance_fixture.py FIXTURE_DIR MAP.yaml")
     fixture_dir, map_file = sys.argv[1], sys.argv[2]
-    build_graph = find_executable("build_graph")
+    build_graph = find_program("build_graph")
     if build_graph is None:
         sys.exit("guidance_fixture.py: build_graph not found under CMAKE_PREFIX_PATH "
                  "(build the workspace first)")

@@ -15,15 +15,10 @@ import unittest
 import rospy
 import rostest
 
+from multi_robot_guidance.programs import require_program
 from multi_robot_guidance.srv import StartEpisode
 
 
-def find_executable(name):
-    for prefix in os.environ.get("CMAKE_PREFIX_PATH", "").split(os.pathsep):
-        path = os.path.join(prefix, "lib", "multi_robot_guidance", name)
-        if prefix and os.path.isfile(path) and os.access(path, os.X_OK):
-            return path
-    raise AssertionError("%s not found in CMAKE_PREFIX_PATH" % name)
 
 
 def wait_for_solver(timeout=30.0):
@@ -40,7 +35,7 @@ class ControllerProblem(unittest.TestCase):
     def setUpClass(cls):
         rospy.init_node("guidance_problem_check")
         wait_for_solver()
-        cls.controller = find_executable("guidance_controller")
+        cls.controller = require_program("guidance_controller")
 
     def start_controller(self, name, params):
         args = [self.controller, "__name:=" + name, "_policy:=vi", "_policy_timeout:=20.0"]
