@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "multi_robot_guidance/util/atomic_file.h"
+#include "multi_robot_guidance/util/yaml_checks.h"
 
 namespace mrg {
 
@@ -25,6 +26,12 @@ double number(const YAML::Node& entry, const char* key, size_t index, const std:
                            "' is not a number");
   }
 }
+
+// yaml-cpp keeps the first of two equal keys silently: a repeated key is refused instead.
+void refuseDuplicateKeys(const YAML::Node& root, const std::string& src) {
+  const std::string duplicate = duplicateYamlKeyProblem(root);
+  if (!duplicate.empty()) throw GraphFormatError(src + ": " + duplicate);
+}
 }  // namespace
 
 Graph parseGraphYaml(const std::string& text, const std::string& src) {
@@ -34,6 +41,7 @@ Graph parseGraphYaml(const std::string& text, const std::string& src) {
   } catch (const YAML::Exception& e) {
     throw GraphFormatError(src + ": not valid YAML: " + e.what());
   }
+  refuseDuplicateKeys(root, src);
   if (!root.IsSequence()) throw GraphFormatError(src + ": expected a YAML list of vertices");
   if (root.size() == 0) throw GraphFormatError(src + ": the graph has no vertices");
   Graph g;

@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "multi_robot_guidance/util/atomic_file.h"
+#include "multi_robot_guidance/util/yaml_checks.h"
 #include "multi_robot_guidance/util/parameters.h"
 #include "multi_robot_guidance/util/parallel.h"
 
@@ -268,6 +269,9 @@ PolicyIndex parsePolicyIndexYaml(const std::string& text, const std::string& sou
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw PolicyIndexError(source + ": not valid YAML (" + e.msg + ")");
+  }
+  if (const std::string duplicate = duplicateYamlKeyProblem(root); !duplicate.empty()) {
+    throw PolicyIndexError(source + ": " + duplicate);
   }
   if (!root.IsMap()) throw PolicyIndexError(source + ": not a policy index (expected a map)");
   if (!root["format"] || root["format"].as<std::string>() != kIndexFormat) {

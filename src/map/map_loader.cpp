@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "multi_robot_guidance/util/atomic_file.h"
+#include "multi_robot_guidance/util/yaml_checks.h"
 
 namespace mrg {
 
@@ -297,6 +298,9 @@ MapMetadata loadMapMetadata(const std::string& yaml_path) {
     root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
     throw MapLoadError(src + ": not valid YAML: " + e.what());
+  }
+  if (const std::string duplicate = duplicateYamlKeyProblem(root); !duplicate.empty()) {
+    throw MapLoadError(src + ": " + duplicate);
   }
   if (!root.IsMap()) {
     throw MapLoadError(src + ": not a map description (expected a YAML mapping with image, "
