@@ -109,6 +109,38 @@ TEST(Instances, CsvErrorsNameFileLineAndProblem) {
   EXPECT_THROW(loadInstancesCsv("/nonexistent/instances.csv"), InstanceFormatError);
 }
 
+// Hostile input: an integer field too large for its type is refused, never narrowed (4294967297
+// read as an int was node 1); the message names the file, the line and the column.
+TEST(Instances, CsvIntegerFieldsAreRangeChecked) {
+  const Graph g = lineGraphWithIsland();
+  auto message = [&](const std::string& text, const Graph* graph) {
+    try {
+      parseInstancesCsv(text, "big.csv", graph);
+    } catch (const InstanceFormatError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string header = "id,start_node,start_dir,goal_node\n";
+  for (const Graph* graph : {&g, static_cast<const Graph*>(nullptr)}) {
+    const std::string start = message(header + "0,4294967297,3,2\n", graph);
+    EXPECT_NE(start.find("big.csv:2: column 2 ('start_node'): node 4294967297"), std::string::npos) << start;
+    const std::string goal = message(header + "0,1,3,4294967298\n", graph);
+    EXPECT_NE(goal.find("big.csv:2: column 4 ('goal_node'): node 4294967298"), std::string::npos) << goal;
+    const std::string id = message(header + "0,1,3,2\n4294967296,2,3,1\n", graph);
+    EXPECT_NE(id.find("big.csv:3: column 1 ('id'): id 4294967296 is out of range"), std::string::npos) << id;
+    const std::string dir = message(header + "0,1,4294967299,2\n", graph);
+    EXPECT_NE(dir.find("big.csv:2: column 3 ('start_dir'): start_dir 4294967299 is not a direction bin"),
+              std::string::npos) << dir;
+    // beyond 64 bits: out of range too, not "not an integer"
+    const std::string huge = message(header + "0,99999999999999999999999,3,2\n", graph);
+    EXPECT_NE(huge.find("column 2 ('start_node'): node 99999999999999999999999"), std::string::npos) << huge;
+    const std::string negative = message(header + "0,-4294967295,3,2\n", graph);
+    EXPECT_NE(negative.find("column 2 ('start_node'): node -4294967295"), std::string::npos) << negative;
+  }
+  EXPECT_NE(message(header + "0,1,3,9\n", &g).find("(0..4)"), std::string::npos);
+}
+
 TEST(Sampling, UniformUnitAndMotionFrequencies) {
   std::mt19937_64 rng(42);
   for (int i = 0; i < 1000; ++i) {

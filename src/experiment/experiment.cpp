@@ -58,15 +58,21 @@ std::vector<std::string> splitCsvLine(const std::string& line) {
   return fields;
 }
 
-bool parseInt(const std::string& text, long long* value) {
-  if (text.empty()) return false;
+// How an integer field reads: a number, not an integer at all, or an integer too large for
+// 64 bits (std::stoll's out_of_range).
+enum class IntParse { Ok, NotInteger, OutOfRange };
+
+IntParse parseInt(const std::string& text, long long* value) {
+  if (text.empty()) return IntParse::NotInteger;
   size_t used = 0;
   try {
     *value = std::stoll(text, &used);
+  } catch (const std::out_of_range&) {
+    return IntParse::OutOfRange;
   } catch (const std::exception&) {
-    return false;
+    return IntParse::NotInteger;
   }
-  return used == text.size();
+  return used == text.size() ? IntParse::Ok : IntParse::NotInteger;
 }
 
 std::string formatNumber(double v, const char* format = "%.6g") {
@@ -147,6 +153,15 @@ std::vector<ProblemInstance> parseInstancesCsv(const std::string& text, const st
     if (it == header.end()) throw fail("the header has no column '" + required[r] + "'");
     column[r] = static_cast<size_t>(it - header.begin());
   }
+  // Every field is range-checked as read (a 64-bit value is never narrowed to an int unseen):
+  // the message names the file, the line and the column (number and name).
+  const long long max_node = graph ? static_cast<long long>(graph->numVertices()) - 1
+                                   : static_cast<long long>(std::numeric_limits<VertexId>::max());
+  const long long lowest[4] = {0, 0, 0, 0};
+  const long long highest[4] = {std::numeric_limits<int>::max(), max_node, kNumDirections - 1, max_node};
+  const std::string node_wrong = graph ? "is not a vertex of the graph" : "is out of range for a vertex id";
+  const std::string what_is_wrong[4] = {"is out of range for an id", node_wrong, "is not a direction bin",
+                                        node_wrong};
   std::vector<ProblemInstance> instances;
   std::set<int> ids;
   while (std::getline(in, line)) {
@@ -155,9 +170,18 @@ std::vector<ProblemInstance> parseInstancesCsv(const std::string& text, const st
     const std::vector<std::string> fields = splitCsvLine(line);
     long long values[4];
     for (size_t r = 0; r < required.size(); ++r) {
-      if (column[r] >= fields.size()) throw fail("missing value for '" + required[r] + "'");
-      if (!parseInt(fields[column[r]], &values[r])) {
-        throw fail("'" + required[r] + "' is not an integer: '" + fields[column[r]] + "'");
+      const std::string where = "column " + std::to_string(column[r] + 1) + " ('" + required[r] + "')";
+      if (column[r] >= fields.size()) throw fail("missing value for '" + required[r] + "' (" + where + ")");
+      const std::string& text = fields[column[r]];
+      const IntParse parsed = parseInt(text, &values[r]);
+      if (parsed == IntParse::NotInteger) {
+        throw fail("'" + required[r] + "' is not an integer: '" + text + "' (" + where + ")");
+      }
+      if (parsed == IntParse::OutOfRange || values[r] < lowest[r] || values[r] > highest[r]) {
+        const std::string shown = parsed == IntParse::OutOfRange ? text : std::to_string(values[r]);
+        const std::string noun = r == 1 || r == 3 ? "node " : r == 2 ? "start_dir " : "id ";
+        throw fail(where + ": " + noun + shown + " " + what_is_wrong[r] + " (" + std::to_string(lowest[r]) + ".." +
+                   std::to_string(highest[r]) + ")");
       }
     }
     ProblemInstance inst;
@@ -165,17 +189,7 @@ std::vector<ProblemInstance> parseInstancesCsv(const std::string& text, const st
     inst.start_node = static_cast<VertexId>(values[1]);
     inst.start_dir = static_cast<DirectionBin>(values[2]);
     inst.goal_node = static_cast<VertexId>(values[3]);
-    if (values[0] < 0 || values[0] > std::numeric_limits<int>::max()) throw fail("id out of range");
     if (!ids.insert(inst.id).second) throw fail("duplicate id " + std::to_string(inst.id));
-    if (values[2] < 0 || values[2] >= kNumDirections) {
-      throw fail("start_dir " + std::to_string(values[2]) + " is not a direction bin 0..15");
-    }
-    for (long long node : {values[1], values[3]}) {
-      if (node < 0 || (graph && !graph->contains(static_cast<VertexId>(node)))) {
-        throw fail("node " + std::to_string(node) + " is not a vertex of the graph" +
-                   (graph ? " (0.." + std::to_string(graph->numVertices() - 1) + ")" : ""));
-      }
-    }
     if (inst.start_node == inst.goal_node) throw fail("start_node equals goal_node");
     instances.push_back(inst);
   }

@@ -45,8 +45,9 @@ std::vector<ProblemInstance> randomInstances(const Graph& graph, int count, uint
 // Reads a CSV with a header naming at least id, start_node, start_dir, goal_node (found by
 // name; other columns, such as a previous run's results, are ignored). Throws
 // InstanceFormatError naming the file, the line and what is wrong (missing column, not an
-// integer, node outside the graph, direction outside 0..15, start == goal, duplicate id).
-// `graph` may be null to skip the node range check.
+// integer, an integer out of range -- named with its column --, node outside the graph,
+// direction outside 0..15, start == goal, duplicate id). `graph` may be null: nodes are then
+// only checked against the range of a vertex id.
 std::vector<ProblemInstance> loadInstancesCsv(const std::string& path, const Graph* graph = nullptr);
 std::vector<ProblemInstance> parseInstancesCsv(const std::string& text, const std::string& source_name,
                                                const Graph* graph = nullptr);
