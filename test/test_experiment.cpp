@@ -141,6 +141,51 @@ TEST(Instances, CsvIntegerFieldsAreRangeChecked) {
   EXPECT_NE(message(header + "0,1,3,9\n", &g).find("(0..4)"), std::string::npos);
 }
 
+// Hostile input: encodings and line endings that used to give only "the header has no column
+// 'id'", and a header naming a column twice (which was resolved to the first).
+TEST(Instances, CsvEncodingLineEndingsAndDuplicateColumns) {
+  const Graph g = lineGraphWithIsland();
+  auto message = [&](const std::string& text) {
+    try {
+      parseInstancesCsv(text, "enc.csv", &g);
+    } catch (const InstanceFormatError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  // a UTF-8 byte-order mark is accepted silently
+  const auto bom = parseInstancesCsv("\xEF\xBB\xBFid,start_node,start_dir,goal_node\r\n4,1,3,2\r\n", "bom.csv", &g);
+  ASSERT_EQ(bom.size(), 1u);
+  EXPECT_EQ(bom[0].id, 4);
+  EXPECT_EQ(bom[0].goal_node, 2);
+  // CR-only line endings
+  const std::string cr = message("id,start_node,start_dir,goal_node\r0,1,3,2\r");
+  EXPECT_NE(cr.find("enc.csv: the file has CR-only line endings"), std::string::npos) << cr;
+  // UTF-16, little and big endian, with a byte-order mark, and without one (NUL bytes)
+  auto utf16 = [](const std::string& ascii, bool little, bool bom_mark) {
+    std::string out = bom_mark ? (little ? "\xFF\xFE" : "\xFE\xFF") : "";
+    for (char c : ascii) {
+      if (little) out += c;
+      out += '\0';
+      if (!little) out += c;
+    }
+    return out;
+  };
+  const std::string text = "id,start_node,start_dir,goal_node\n0,1,3,2\n";
+  for (bool little : {true, false}) {
+    const std::string with_bom = message(utf16(text, little, true));
+    EXPECT_NE(with_bom.find("enc.csv: the file is UTF-16"), std::string::npos) << with_bom;
+    const std::string no_bom = message(utf16(text, little, false));
+    EXPECT_NE(no_bom.find("enc.csv: the file has NUL bytes (UTF-16"), std::string::npos) << no_bom;
+  }
+  // a column named twice: refused, whether a required one or another
+  const std::string twice = message("id,start_node,start_dir,goal_node,start_node\n0,1,3,2,3\n");
+  EXPECT_NE(twice.find("enc.csv:1: the header has column 'start_node' twice (columns 2 and 5)"), std::string::npos)
+      << twice;
+  const std::string other = message("id,start_node,start_dir,goal_node,note,note\n0,1,3,2,a,b\n");
+  EXPECT_NE(other.find("column 'note' twice (columns 5 and 6)"), std::string::npos) << other;
+}
+
 TEST(Sampling, UniformUnitAndMotionFrequencies) {
   std::mt19937_64 rng(42);
   for (int i = 0; i < 1000; ++i) {

@@ -126,15 +126,62 @@ std::vector<ProblemInstance> randomInstances(const Graph& graph, int count, uint
   return instances;
 }
 
+namespace {
+
+// The text of a CSV as the reader takes it: a UTF-8 byte-order mark dropped; UTF-16 (or
+// UTF-32: NUL bytes) and CR-only line endings refused, with a message saying so (read as they
+// are, they would give only "the header has no column 'id'").
+std::string csvTextOf(const std::string& text, const std::string& source_name) {
+  if (text.compare(0, 2, "\xFF\xFE") == 0 || text.compare(0, 2, "\xFE\xFF") == 0) {
+    throw InstanceFormatError(source_name + ": the file is UTF-16 (it starts with a UTF-16 byte-order mark); "
+                              "save it as UTF-8 or ASCII");
+  }
+  if (text.find('\0') != std::string::npos) {
+    throw InstanceFormatError(source_name + ": the file has NUL bytes (UTF-16 or UTF-32 text, or not text at all); "
+                              "save it as UTF-8 or ASCII");
+  }
+  for (size_t cr = text.find('\r'); cr != std::string::npos; cr = text.find('\r', cr + 1)) {
+    if (cr + 1 == text.size() || text[cr + 1] != '\n') {
+      throw InstanceFormatError(source_name + ": the file has CR-only line endings (a carriage return not followed "
+                                "by a line feed); save it with LF or CRLF line endings");
+    }
+  }
+  return text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? text.substr(3) : text;
+}
+
+// Where each of `required` is in the header; a missing one, or a name given twice (any name,
+// not only the required ones), is refused rather than resolved to the first.
+template <typename Fail>
+std::vector<size_t> instanceColumns(const std::vector<std::string>& header, const std::vector<std::string>& required,
+                                    const Fail& fail) {
+  for (size_t c = 0; c < header.size(); ++c) {
+    const auto here = header.begin() + static_cast<std::ptrdiff_t>(c);
+    const auto first = std::find(header.begin(), here, header[c]);
+    if (!header[c].empty() && first != here) {
+      throw fail("the header has column '" + header[c] + "' twice (columns " +
+                 std::to_string(first - header.begin() + 1) + " and " + std::to_string(c + 1) + ")");
+    }
+  }
+  std::vector<size_t> column(required.size());
+  for (size_t r = 0; r < required.size(); ++r) {
+    const auto it = std::find(header.begin(), header.end(), required[r]);
+    if (it == header.end()) throw fail("the header has no column '" + required[r] + "'");
+    column[r] = static_cast<size_t>(it - header.begin());
+  }
+  return column;
+}
+
+}  // namespace
+
 std::vector<ProblemInstance> parseInstancesCsv(const std::string& text, const std::string& source_name,
                                                const Graph* graph) {
-  std::istringstream in(text);
+  std::istringstream in(csvTextOf(text, source_name));
   std::string line;
   int line_number = 0;
   auto fail = [&](const std::string& what) -> InstanceFormatError {
     return InstanceFormatError(source_name + ":" + std::to_string(line_number) + ": " + what);
   };
-  // header: the first non-empty line
+  // header: the first non-empty line; a name given twice is refused, not resolved to the first
   std::vector<std::string> header;
   while (std::getline(in, line)) {
     ++line_number;
@@ -147,12 +194,7 @@ std::vector<ProblemInstance> parseInstancesCsv(const std::string& text, const st
     throw InstanceFormatError(source_name + ": empty file (expected a header with id,start_node,start_dir,goal_node)");
   }
   const std::vector<std::string> required{"id", "start_node", "start_dir", "goal_node"};
-  std::vector<size_t> column(required.size());
-  for (size_t r = 0; r < required.size(); ++r) {
-    const auto it = std::find(header.begin(), header.end(), required[r]);
-    if (it == header.end()) throw fail("the header has no column '" + required[r] + "'");
-    column[r] = static_cast<size_t>(it - header.begin());
-  }
+  const std::vector<size_t> column = instanceColumns(header, required, fail);
   // Every field is range-checked as read (a 64-bit value is never narrowed to an int unseen):
   // the message names the file, the line and the column (number and name).
   const long long max_node = graph ? static_cast<long long>(graph->numVertices()) - 1

@@ -43,11 +43,12 @@ struct InstanceFormatError : std::runtime_error {
 std::vector<ProblemInstance> randomInstances(const Graph& graph, int count, uint64_t seed);
 
 // Reads a CSV with a header naming at least id, start_node, start_dir, goal_node (found by
-// name; other columns, such as a previous run's results, are ignored). Throws
-// InstanceFormatError naming the file, the line and what is wrong (missing column, not an
-// integer, an integer out of range -- named with its column --, node outside the graph,
-// direction outside 0..15, start == goal, duplicate id). `graph` may be null: nodes are then
-// only checked against the range of a vertex id.
+// name; other columns, such as a previous run's results, are ignored). UTF-8 or ASCII (a UTF-8
+// byte-order mark is skipped), LF or CRLF line endings. Throws InstanceFormatError naming the
+// file, the line and what is wrong (UTF-16 or NUL bytes, CR-only line endings, a column named
+// twice, missing column, not an integer, an integer out of range -- named with its column --,
+// node outside the graph, direction outside 0..15, start == goal, duplicate id). `graph` may be
+// null: nodes are then only checked against the range of a vertex id.
 std::vector<ProblemInstance> loadInstancesCsv(const std::string& path, const Graph* graph = nullptr);
 std::vector<ProblemInstance> parseInstancesCsv(const std::string& text, const std::string& source_name,
                                                const Graph* graph = nullptr);
