@@ -462,6 +462,25 @@ TEST(Experiment1, ExpectedDistancesMatchTheSolver) {
   EXPECT_TRUE(result.summary[0].heuristic.n == 0 && std::isnan(result.summary[0].ratio));
 }
 
+// Hostile input: a goal the start is not connected to has V at the value floor (500 m), which
+// is no expected distance: the query is refused, naming it, before any solve.
+TEST(Experiment1, ExpectedDistancesRefuseAnUnreachableGoal) {
+  Graph g = gridGraph();
+  const VertexId island = g.addVertex(1.5, 4.5);  // no edges
+  const GuidanceModel model(g, openGrid(), ModelParams{}, 2);
+  const std::vector<ExpectedDistanceQuery> queries{{0, 0, 8}, {0, 3, island}};
+  try {
+    expectedDistances(model, queries, ValueIterationParams{}, 1);
+    ADD_FAILURE() << "an unreachable goal gave expected distances";
+  } catch (const UnreachableGoalError& e) {
+    EXPECT_EQ(e.query, 1u);
+    EXPECT_NE(std::string(e.what()).find("query 1: goal node 9 cannot be reached from start node 0"),
+              std::string::npos) << e.what();
+  }
+  EXPECT_THROW(expectedDistances(model, {{island, 0, 4}}, ValueIterationParams{}, 1), UnreachableGoalError);
+  EXPECT_EQ(expectedDistances(model, {{0, 0, 8}}, ValueIterationParams{}, 1).size(), 1u);
+}
+
 TEST(Experiment1, RejectsBadOptionsAndInstances) {
   const GuidanceModel model(gridGraph(), openGrid(), ModelParams{}, 2);
   Experiment1Options options;

@@ -327,6 +327,19 @@ std::vector<std::vector<double>> expectedDistances(const GuidanceModel& model,
   }
   std::vector<VertexId> goals;
   for (const auto& entry : by_goal) goals.push_back(entry.first);
+  // A start the goal cannot be reached from keeps the value floor: that is no distance, so the
+  // query is refused before any solve.
+  for (const auto& [goal, indices] : by_goal) {
+    const std::vector<double> to_goal = shortestPathDistances(model.graph(), goal);
+    for (size_t qi : indices) {
+      if (std::isinf(to_goal[static_cast<size_t>(queries[qi].start)])) {
+        throw UnreachableGoalError(qi, "expectedDistances: query " + std::to_string(qi) + ": goal node " +
+                                           std::to_string(goal) + " cannot be reached from start node " +
+                                           std::to_string(queries[qi].start) +
+                                           " (its value would be the floor, not an expected distance)");
+      }
+    }
+  }
   const int m = model.maxRobots();
   std::vector<std::vector<double>> result(queries.size(), std::vector<double>(static_cast<size_t>(m), 0.0));
   // Each goal writes only its own queries' rows, so the workers need no lock.

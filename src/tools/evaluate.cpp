@@ -14,6 +14,7 @@
 // Exit codes: 0 done, 1 an input or the output failed (nothing written), 2 bad command line.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -81,7 +82,8 @@ void printUsage(std::ostream& out, mrg::ModelParams model, mrg::ValueIterationPa
          "vi_expected_k is minus the value-iteration value of the start state\n"
          "<start_node, start_dir, NONE, NONE, k> in the one solve of the instance's goal with\n"
          "maxRobots = M: the expected distance in metres under the VI policy. path_distance is\n"
-         "the shortest-path distance from start to goal.\n"
+         "the shortest-path distance from start to goal. In both modes an instance whose goal cannot\n"
+         "be reached from its start is refused (exit 1, nothing written), naming the file and its id.\n"
          "\n"
          "Options:\n"
          "  --map FILE          map_server YAML of the occupancy grid (required; for visibility)\n"
@@ -216,6 +218,28 @@ void checkOutput(const std::string& path) {
   if (fs::is_directory(out, ec)) throw mrg::FileError(path + ": is a directory");
 }
 
+// pathDist(., goal) for each goal of `instances` (Dijkstra once per goal). An instance whose goal
+// cannot be reached from its start is refused, naming the file and its id (exit 1): no row is
+// written for it, since its VI value would be the value floor, not an expected distance.
+std::map<mrg::VertexId, std::vector<double>> distancesToGoals(const mrg::Graph& graph,
+                                                              const std::vector<mrg::ProblemInstance>& instances,
+                                                              const std::string& source) {
+  std::map<mrg::VertexId, std::vector<double>> distances;
+  for (const auto& inst : instances) {
+    auto it = distances.find(inst.goal_node);
+    if (it == distances.end()) {
+      it = distances.emplace(inst.goal_node, mrg::shortestPathDistances(graph, inst.goal_node)).first;
+    }
+    if (std::isinf(it->second[static_cast<size_t>(inst.start_node)])) {
+      throw mrg::InstanceFormatError(source + ": instance " + std::to_string(inst.id) + " (start_node " +
+                                     std::to_string(inst.start_node) + ", goal_node " +
+                                     std::to_string(inst.goal_node) +
+                                     "): the goal cannot be reached from the start in the graph");
+    }
+  }
+  return distances;
+}
+
 double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -229,6 +253,7 @@ int runExpectedOnly(const ToolOptions& options, const mrg::GuidanceProblemParams
   const mrg::Graph& graph = problem.graph();
   const mrg::GuidanceModel& model = problem.model();
   const std::vector<mrg::ProblemInstance> instances = mrg::loadInstancesCsv(options.instances_path, &graph);
+  const auto distances = distancesToGoals(graph, instances, options.instances_path);
   std::cerr << "evaluate: " << graph.numVertices() << " vertices, " << model.numStates() << " states with "
             << problem.maxRobots() << " robots, model tables " << std::fixed << std::setprecision(1)
             << model.memoryBytes() / 1e6 << " MB, built in " << std::setprecision(3) << secondsSince(t_model) << " s\n";
@@ -248,15 +273,10 @@ int runExpectedOnly(const ToolOptions& options, const mrg::GuidanceProblemParams
     out << "id,start_node,start_dir,goal_node,path_distance";
     for (int k = 1; k <= problem.maxRobots(); ++k) out << ",vi_expected_k" << k;
     out << "\n" << std::fixed << std::setprecision(4);
-    std::map<mrg::VertexId, std::vector<double>> distances;  // per goal, Dijkstra once
     for (size_t i = 0; i < instances.size(); ++i) {
       const auto& inst = instances[i];
-      auto it = distances.find(inst.goal_node);
-      if (it == distances.end()) {
-        it = distances.emplace(inst.goal_node, mrg::shortestPathDistances(graph, inst.goal_node)).first;
-      }
       out << inst.id << "," << inst.start_node << "," << inst.start_dir << "," << inst.goal_node << ","
-          << it->second[static_cast<size_t>(inst.start_node)];
+          << distances.at(inst.goal_node)[static_cast<size_t>(inst.start_node)];
       for (double d : expected[i]) out << "," << d;
       out << "\n";
     }
@@ -322,6 +342,7 @@ int runSimulation(const ToolOptions& options, const mrg::GuidanceProblemParams& 
   if (!options.instances_path.empty()) {
     instances = mrg::loadInstancesCsv(options.instances_path, &graph);
     if (instances.empty()) throw mrg::InstanceFormatError(options.instances_path + ": no instances");
+    distancesToGoals(graph, instances, options.instances_path);  // refuses an unreachable goal
   } else {
     instances = mrg::randomInstances(graph, options.num_instances, options.seed);
   }

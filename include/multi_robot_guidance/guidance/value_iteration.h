@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "multi_robot_guidance/guidance/guidance_model.h"
@@ -62,9 +64,16 @@ struct ExpectedDistanceQuery {
   DirectionBin start_dir = 0;
   VertexId goal = kNoVertex;
 };
+// A query whose goal cannot be reached from its start (`query`: its index).
+struct UnreachableGoalError : std::invalid_argument {
+  UnreachableGoalError(size_t query, const std::string& what) : std::invalid_argument(what), query(query) {}
+  size_t query;
+};
 // For each query and k = 1 .. model.maxRobots(): minus V of (start, dir, NONE, NONE, k) in the one
 // solve of its goal (the paper's expected distance; 0 when start = goal). Each distinct goal is
-// solved once, goals spread over `threads` threads. Throws std::out_of_range for a bad query.
+// solved once, goals spread over `threads` threads. Throws std::out_of_range for a bad query and
+// UnreachableGoalError, before any solve, for a goal the start is not connected to (there V
+// stays at the value floor, which is not a distance).
 std::vector<std::vector<double>> expectedDistances(const GuidanceModel& model,
                                                    const std::vector<ExpectedDistanceQuery>& queries,
                                                    const ValueIterationParams& params, int threads);
