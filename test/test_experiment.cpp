@@ -109,6 +109,83 @@ TEST(Instances, CsvErrorsNameFileLineAndProblem) {
   EXPECT_THROW(loadInstancesCsv("/nonexistent/instances.csv"), InstanceFormatError);
 }
 
+// Hostile input: an integer field too large for its type is refused, never narrowed (4294967297
+// read as an int was node 1); the message names the file, the line and the column.
+TEST(Instances, CsvIntegerFieldsAreRangeChecked) {
+  const Graph g = lineGraphWithIsland();
+  auto message = [&](const std::string& text, const Graph* graph) {
+    try {
+      parseInstancesCsv(text, "big.csv", graph);
+    } catch (const InstanceFormatError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string header = "id,start_node,start_dir,goal_node\n";
+  for (const Graph* graph : {&g, static_cast<const Graph*>(nullptr)}) {
+    const std::string start = message(header + "0,4294967297,3,2\n", graph);
+    EXPECT_NE(start.find("big.csv:2: column 2 ('start_node'): node 4294967297"), std::string::npos) << start;
+    const std::string goal = message(header + "0,1,3,4294967298\n", graph);
+    EXPECT_NE(goal.find("big.csv:2: column 4 ('goal_node'): node 4294967298"), std::string::npos) << goal;
+    const std::string id = message(header + "0,1,3,2\n4294967296,2,3,1\n", graph);
+    EXPECT_NE(id.find("big.csv:3: column 1 ('id'): id 4294967296 is out of range"), std::string::npos) << id;
+    const std::string dir = message(header + "0,1,4294967299,2\n", graph);
+    EXPECT_NE(dir.find("big.csv:2: column 3 ('start_dir'): start_dir 4294967299 is not a direction bin"),
+              std::string::npos) << dir;
+    // beyond 64 bits: out of range too, not "not an integer"
+    const std::string huge = message(header + "0,99999999999999999999999,3,2\n", graph);
+    EXPECT_NE(huge.find("column 2 ('start_node'): node 99999999999999999999999"), std::string::npos) << huge;
+    const std::string negative = message(header + "0,-4294967295,3,2\n", graph);
+    EXPECT_NE(negative.find("column 2 ('start_node'): node -4294967295"), std::string::npos) << negative;
+  }
+  EXPECT_NE(message(header + "0,1,3,9\n", &g).find("(0..4)"), std::string::npos);
+}
+
+// Hostile input: encodings and line endings that used to give only "the header has no column
+// 'id'", and a header naming a column twice (which was resolved to the first).
+TEST(Instances, CsvEncodingLineEndingsAndDuplicateColumns) {
+  const Graph g = lineGraphWithIsland();
+  auto message = [&](const std::string& text) {
+    try {
+      parseInstancesCsv(text, "enc.csv", &g);
+    } catch (const InstanceFormatError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  // a UTF-8 byte-order mark is accepted silently
+  const auto bom = parseInstancesCsv("\xEF\xBB\xBFid,start_node,start_dir,goal_node\r\n4,1,3,2\r\n", "bom.csv", &g);
+  ASSERT_EQ(bom.size(), 1u);
+  EXPECT_EQ(bom[0].id, 4);
+  EXPECT_EQ(bom[0].goal_node, 2);
+  // CR-only line endings
+  const std::string cr = message("id,start_node,start_dir,goal_node\r0,1,3,2\r");
+  EXPECT_NE(cr.find("enc.csv: the file has CR-only line endings"), std::string::npos) << cr;
+  // UTF-16, little and big endian, with a byte-order mark, and without one (NUL bytes)
+  auto utf16 = [](const std::string& ascii, bool little, bool bom_mark) {
+    std::string out = bom_mark ? (little ? "\xFF\xFE" : "\xFE\xFF") : "";
+    for (char c : ascii) {
+      if (little) out += c;
+      out += '\0';
+      if (!little) out += c;
+    }
+    return out;
+  };
+  const std::string text = "id,start_node,start_dir,goal_node\n0,1,3,2\n";
+  for (bool little : {true, false}) {
+    const std::string with_bom = message(utf16(text, little, true));
+    EXPECT_NE(with_bom.find("enc.csv: the file is UTF-16"), std::string::npos) << with_bom;
+    const std::string no_bom = message(utf16(text, little, false));
+    EXPECT_NE(no_bom.find("enc.csv: the file has NUL bytes (UTF-16"), std::string::npos) << no_bom;
+  }
+  // a column named twice: refused, whether a required one or another
+  const std::string twice = message("id,start_node,start_dir,goal_node,start_node\n0,1,3,2,3\n");
+  EXPECT_NE(twice.find("enc.csv:1: the header has column 'start_node' twice (columns 2 and 5)"), std::string::npos)
+      << twice;
+  const std::string other = message("id,start_node,start_dir,goal_node,note,note\n0,1,3,2,a,b\n");
+  EXPECT_NE(other.find("column 'note' twice (columns 5 and 6)"), std::string::npos) << other;
+}
+
 TEST(Sampling, UniformUnitAndMotionFrequencies) {
   std::mt19937_64 rng(42);
   for (int i = 0; i < 1000; ++i) {
@@ -383,6 +460,25 @@ TEST(Experiment1, ExpectedDistancesMatchTheSolver) {
     for (size_t k = 0; k < 2; ++k) EXPECT_NEAR(result.runs[i].vi_expected[k], expected[i][k], 1e-9);
   }
   EXPECT_TRUE(result.summary[0].heuristic.n == 0 && std::isnan(result.summary[0].ratio));
+}
+
+// Hostile input: a goal the start is not connected to has V at the value floor (500 m), which
+// is no expected distance: the query is refused, naming it, before any solve.
+TEST(Experiment1, ExpectedDistancesRefuseAnUnreachableGoal) {
+  Graph g = gridGraph();
+  const VertexId island = g.addVertex(1.5, 4.5);  // no edges
+  const GuidanceModel model(g, openGrid(), ModelParams{}, 2);
+  const std::vector<ExpectedDistanceQuery> queries{{0, 0, 8}, {0, 3, island}};
+  try {
+    expectedDistances(model, queries, ValueIterationParams{}, 1);
+    ADD_FAILURE() << "an unreachable goal gave expected distances";
+  } catch (const UnreachableGoalError& e) {
+    EXPECT_EQ(e.query, 1u);
+    EXPECT_NE(std::string(e.what()).find("query 1: goal node 9 cannot be reached from start node 0"),
+              std::string::npos) << e.what();
+  }
+  EXPECT_THROW(expectedDistances(model, {{island, 0, 4}}, ValueIterationParams{}, 1), UnreachableGoalError);
+  EXPECT_EQ(expectedDistances(model, {{0, 0, 8}}, ValueIterationParams{}, 1).size(), 1u);
 }
 
 TEST(Experiment1, RejectsBadOptionsAndInstances) {

@@ -58,15 +58,21 @@ std::vector<std::string> splitCsvLine(const std::string& line) {
   return fields;
 }
 
-bool parseInt(const std::string& text, long long* value) {
-  if (text.empty()) return false;
+// How an integer field reads: a number, not an integer at all, or an integer too large for
+// 64 bits (std::stoll's out_of_range).
+enum class IntParse { Ok, NotInteger, OutOfRange };
+
+IntParse parseInt(const std::string& text, long long* value) {
+  if (text.empty()) return IntParse::NotInteger;
   size_t used = 0;
   try {
     *value = std::stoll(text, &used);
+  } catch (const std::out_of_range&) {
+    return IntParse::OutOfRange;
   } catch (const std::exception&) {
-    return false;
+    return IntParse::NotInteger;
   }
-  return used == text.size();
+  return used == text.size() ? IntParse::Ok : IntParse::NotInteger;
 }
 
 std::string formatNumber(double v, const char* format = "%.6g") {
@@ -120,15 +126,62 @@ std::vector<ProblemInstance> randomInstances(const Graph& graph, int count, uint
   return instances;
 }
 
+namespace {
+
+// The text of a CSV as the reader takes it: a UTF-8 byte-order mark dropped; UTF-16 (or
+// UTF-32: NUL bytes) and CR-only line endings refused, with a message saying so (read as they
+// are, they would give only "the header has no column 'id'").
+std::string csvTextOf(const std::string& text, const std::string& source_name) {
+  if (text.compare(0, 2, "\xFF\xFE") == 0 || text.compare(0, 2, "\xFE\xFF") == 0) {
+    throw InstanceFormatError(source_name + ": the file is UTF-16 (it starts with a UTF-16 byte-order mark); "
+                              "save it as UTF-8 or ASCII");
+  }
+  if (text.find('\0') != std::string::npos) {
+    throw InstanceFormatError(source_name + ": the file has NUL bytes (UTF-16 or UTF-32 text, or not text at all); "
+                              "save it as UTF-8 or ASCII");
+  }
+  for (size_t cr = text.find('\r'); cr != std::string::npos; cr = text.find('\r', cr + 1)) {
+    if (cr + 1 == text.size() || text[cr + 1] != '\n') {
+      throw InstanceFormatError(source_name + ": the file has CR-only line endings (a carriage return not followed "
+                                "by a line feed); save it with LF or CRLF line endings");
+    }
+  }
+  return text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? text.substr(3) : text;
+}
+
+// Where each of `required` is in the header; a missing one, or a name given twice (any name,
+// not only the required ones), is refused rather than resolved to the first.
+template <typename Fail>
+std::vector<size_t> instanceColumns(const std::vector<std::string>& header, const std::vector<std::string>& required,
+                                    const Fail& fail) {
+  for (size_t c = 0; c < header.size(); ++c) {
+    const auto here = header.begin() + static_cast<std::ptrdiff_t>(c);
+    const auto first = std::find(header.begin(), here, header[c]);
+    if (!header[c].empty() && first != here) {
+      throw fail("the header has column '" + header[c] + "' twice (columns " +
+                 std::to_string(first - header.begin() + 1) + " and " + std::to_string(c + 1) + ")");
+    }
+  }
+  std::vector<size_t> column(required.size());
+  for (size_t r = 0; r < required.size(); ++r) {
+    const auto it = std::find(header.begin(), header.end(), required[r]);
+    if (it == header.end()) throw fail("the header has no column '" + required[r] + "'");
+    column[r] = static_cast<size_t>(it - header.begin());
+  }
+  return column;
+}
+
+}  // namespace
+
 std::vector<ProblemInstance> parseInstancesCsv(const std::string& text, const std::string& source_name,
                                                const Graph* graph) {
-  std::istringstream in(text);
+  std::istringstream in(csvTextOf(text, source_name));
   std::string line;
   int line_number = 0;
   auto fail = [&](const std::string& what) -> InstanceFormatError {
     return InstanceFormatError(source_name + ":" + std::to_string(line_number) + ": " + what);
   };
-  // header: the first non-empty line
+  // header: the first non-empty line; a name given twice is refused, not resolved to the first
   std::vector<std::string> header;
   while (std::getline(in, line)) {
     ++line_number;
@@ -141,12 +194,16 @@ std::vector<ProblemInstance> parseInstancesCsv(const std::string& text, const st
     throw InstanceFormatError(source_name + ": empty file (expected a header with id,start_node,start_dir,goal_node)");
   }
   const std::vector<std::string> required{"id", "start_node", "start_dir", "goal_node"};
-  std::vector<size_t> column(required.size());
-  for (size_t r = 0; r < required.size(); ++r) {
-    const auto it = std::find(header.begin(), header.end(), required[r]);
-    if (it == header.end()) throw fail("the header has no column '" + required[r] + "'");
-    column[r] = static_cast<size_t>(it - header.begin());
-  }
+  const std::vector<size_t> column = instanceColumns(header, required, fail);
+  // Every field is range-checked as read (a 64-bit value is never narrowed to an int unseen):
+  // the message names the file, the line and the column (number and name).
+  const long long max_node = graph ? static_cast<long long>(graph->numVertices()) - 1
+                                   : static_cast<long long>(std::numeric_limits<VertexId>::max());
+  const long long lowest[4] = {0, 0, 0, 0};
+  const long long highest[4] = {std::numeric_limits<int>::max(), max_node, kNumDirections - 1, max_node};
+  const std::string node_wrong = graph ? "is not a vertex of the graph" : "is out of range for a vertex id";
+  const std::string what_is_wrong[4] = {"is out of range for an id", node_wrong, "is not a direction bin",
+                                        node_wrong};
   std::vector<ProblemInstance> instances;
   std::set<int> ids;
   while (std::getline(in, line)) {
@@ -155,9 +212,18 @@ std::vector<ProblemInstance> parseInstancesCsv(const std::string& text, const st
     const std::vector<std::string> fields = splitCsvLine(line);
     long long values[4];
     for (size_t r = 0; r < required.size(); ++r) {
-      if (column[r] >= fields.size()) throw fail("missing value for '" + required[r] + "'");
-      if (!parseInt(fields[column[r]], &values[r])) {
-        throw fail("'" + required[r] + "' is not an integer: '" + fields[column[r]] + "'");
+      const std::string where = "column " + std::to_string(column[r] + 1) + " ('" + required[r] + "')";
+      if (column[r] >= fields.size()) throw fail("missing value for '" + required[r] + "' (" + where + ")");
+      const std::string& text = fields[column[r]];
+      const IntParse parsed = parseInt(text, &values[r]);
+      if (parsed == IntParse::NotInteger) {
+        throw fail("'" + required[r] + "' is not an integer: '" + text + "' (" + where + ")");
+      }
+      if (parsed == IntParse::OutOfRange || values[r] < lowest[r] || values[r] > highest[r]) {
+        const std::string shown = parsed == IntParse::OutOfRange ? text : std::to_string(values[r]);
+        const std::string noun = r == 1 || r == 3 ? "node " : r == 2 ? "start_dir " : "id ";
+        throw fail(where + ": " + noun + shown + " " + what_is_wrong[r] + " (" + std::to_string(lowest[r]) + ".." +
+                   std::to_string(highest[r]) + ")");
       }
     }
     ProblemInstance inst;
@@ -165,17 +231,7 @@ std::vector<ProblemInstance> parseInstancesCsv(const std::string& text, const st
     inst.start_node = static_cast<VertexId>(values[1]);
     inst.start_dir = static_cast<DirectionBin>(values[2]);
     inst.goal_node = static_cast<VertexId>(values[3]);
-    if (values[0] < 0 || values[0] > std::numeric_limits<int>::max()) throw fail("id out of range");
     if (!ids.insert(inst.id).second) throw fail("duplicate id " + std::to_string(inst.id));
-    if (values[2] < 0 || values[2] >= kNumDirections) {
-      throw fail("start_dir " + std::to_string(values[2]) + " is not a direction bin 0..15");
-    }
-    for (long long node : {values[1], values[3]}) {
-      if (node < 0 || (graph && !graph->contains(static_cast<VertexId>(node)))) {
-        throw fail("node " + std::to_string(node) + " is not a vertex of the graph" +
-                   (graph ? " (0.." + std::to_string(graph->numVertices() - 1) + ")" : ""));
-      }
-    }
     if (inst.start_node == inst.goal_node) throw fail("start_node equals goal_node");
     instances.push_back(inst);
   }
