@@ -18,18 +18,13 @@ import subprocess
 import tempfile
 import unittest
 
+from multi_robot_guidance.programs import find_program
+
 HEADER = "id,start_node,start_dir,goal_node\n"
 
 
 def find_evaluate():
-    explicit = os.environ.get("MRG_EVALUATE")
-    if explicit:
-        return explicit
-    for entry in os.environ.get("CMAKE_PREFIX_PATH", "").split(os.pathsep):
-        candidate = os.path.join(entry, "lib", "multi_robot_guidance", "evaluate")
-        if entry and os.access(candidate, os.X_OK):
-            return candidate
-    return None
+    return find_program("evaluate", env_var="MRG_EVALUATE")
 
 
 def write_inputs(d):
