@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <utility>
+#include <vector>
 
 #include "multi_robot_guidance/graph/direction.h"
 #include "multi_robot_guidance/graph/graph.h"
@@ -113,4 +116,83 @@ TEST(GraphIo, RoundTripAndErrors) {
   } catch (const GraphFormatError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/graph.yaml"), std::string::npos);
   }
+}
+
+// Hostile input: a NaN, infinite or far-off point once overflowed the Bresenham walk's int
+// arithmetic (UB; check_graph looped forever). The walk is bounded for any input and keeps the
+// exact cells of normal lines.
+TEST(Visibility, WalkIsBoundedForNonFiniteAndFarOffPoints) {
+  const OccupancyGrid grid = wallGrid();
+  const double nan = std::nan(""), inf = kInfinity;
+  for (const Point2& far : {Point2{nan, 0.5}, Point2{0.5, nan}, Point2{inf, 0.5}, Point2{-inf, -inf},
+                            Point2{1e8, 0.5}, Point2{-1e8, 1e8}, Point2{1e300, -1e300}}) {
+    for (const auto& [a, b] : {std::pair<Point2, Point2>{Point2{0.5, 0.5}, far}, {far, Point2{0.5, 0.5}}, {far, far}}) {
+      long visits = 0;
+      const bool reached = walkLineCells(grid, a, b, [&](int, int) { ++visits; return true; });
+      EXPECT_FALSE(reached && !(std::isfinite(far.x) && std::isfinite(far.y) && std::abs(far.x) < 1e3));
+      EXPECT_LT(visits, 10000) << far.x << ", " << far.y;
+      EXPECT_FALSE(isVisible(grid, a, b));
+    }
+  }
+  // Normal lines, some partly off the map, walk the cells of the textbook (int) Bresenham line.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> coord(-3.0, 5.0);
+  for (int trial = 0; trial < 500; ++trial) {
+    const Point2 a{coord(rng), coord(rng)}, b{coord(rng), coord(rng)};
+    std::vector<std::pair<int, int>> cells, expected;
+    EXPECT_TRUE(walkLineCells(grid, a, b, [&](int x, int y) {
+      cells.emplace_back(x, y);
+      return true;
+    }));
+    const Cell c0 = grid.worldToCell(a), c1 = grid.worldToCell(b);
+    int x = c0.x, y = c0.y, err = std::abs(c1.x - c0.x) - std::abs(c1.y - c0.y);
+    while (true) {
+      expected.emplace_back(x, y);
+      if (x == c1.x && y == c1.y) break;
+      const int e2 = 2 * err;
+      if (e2 >= -std::abs(c1.y - c0.y)) { err -= std::abs(c1.y - c0.y); x += c0.x < c1.x ? 1 : -1; }
+      if (e2 <= std::abs(c1.x - c0.x)) { err += std::abs(c1.x - c0.x); y += c0.y < c1.y ? 1 : -1; }
+    }
+    EXPECT_EQ(cells, expected);
+  }
+}
+
+// Non-finite coordinates are refused by the reader, naming the file and the vertex.
+TEST(GraphIo, NonFiniteCoordinatesAreRefused) {
+  for (const char* value : {".nan", ".inf", "-.inf"}) {
+    for (const char* key : {"x", "y"}) {
+      const std::string text = std::string("- id: 0\n  x: 1\n  y: 1\n  edges: [1]\n- id: 1\n  x: ") +
+                               (std::string(key) == "x" ? value : "2") + "\n  y: " +
+                               (std::string(key) == "y" ? value : "2") + "\n  edges: [0]\n";
+      try {
+        parseGraphYaml(text, "bad.yaml");
+        ADD_FAILURE() << value << " accepted";
+      } catch (const GraphFormatError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("bad.yaml: vertex 1: '" + std::string(key) + "'"), std::string::npos) << what;
+        EXPECT_NE(what.find("finite"), std::string::npos) << what;
+      }
+    }
+  }
+}
+
+// A vertex more than kGraphMapMargin outside the map's extent is refused where the graph meets
+// its map, naming both and the vertex; one a little outside is accepted.
+TEST(Visibility, GraphFarOutsideTheMapIsRefused) {
+  const OccupancyGrid grid = wallGrid();  // 2 m x 1 m at the origin
+  Graph g;
+  g.addVertex(0.5, 0.5);
+  g.addVertex(-kGraphMapMargin + 0.5, 1.0 + kGraphMapMargin - 0.5);
+  EXPECT_NO_THROW(checkGraphWithinMap(g, grid, "g.yaml", "m.yaml"));
+  g.addVertex(1e8, 0.5);
+  try {
+    checkGraphWithinMap(g, grid, "g.yaml", "m.yaml");
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("g.yaml: vertex 2"), std::string::npos) << what;
+    EXPECT_NE(what.find("m.yaml"), std::string::npos) << what;
+  }
+  g.vertex(2).x = std::nan("");
+  EXPECT_THROW(checkGraphWithinMap(g, grid, "g.yaml", "m.yaml"), std::invalid_argument);
 }

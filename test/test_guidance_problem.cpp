@@ -139,3 +139,13 @@ TEST(GuidanceProblem, AnIndexGivesBackItsProblemAndNamesADifference) {
             std::string::npos);
   std::filesystem::remove_all(dir);
 }
+
+// A graph with a vertex far off its map (1e8 m: the wrong frame or units) is refused, naming
+// the graph, the map and the vertex, instead of walking lines of sight far beyond the map.
+TEST(GuidanceProblem, AVertexFarOffTheMapIsRefused) {
+  Graph far = gridGraph();
+  far.vertex(7).y = 1e8;
+  const std::string what = message([&] { GuidanceProblem(far, freeGrid(), GuidanceProblemParams(), "maps/m.yaml", "g.yaml"); });
+  EXPECT_NE(what.find("g.yaml: vertex 7"), std::string::npos) << what;
+  EXPECT_NE(what.find("maps/m.yaml"), std::string::npos) << what;
+}

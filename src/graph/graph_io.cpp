@@ -5,6 +5,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <charconv>
+#include <cmath>
+#include <utility>
 #include <fstream>
 #include <sstream>
 
@@ -48,6 +50,13 @@ Graph parseGraphYaml(const std::string& text, const std::string& src) {
     }
     const double x = number(entry, "x", i, src), y = number(entry, "y", i, src);
     const double size = entry["size"] ? number(entry, "size", i, src) : 0.0;
+    // NaN or infinite positions would poison every distance, angle and line of sight after.
+    for (const auto& [key, value] : {std::pair<const char*, double>{"x", x}, {"y", y}, {"size", size}}) {
+      if (!std::isfinite(value)) {
+        throw GraphFormatError(src + ": vertex " + std::to_string(i) + ": '" + key + "' is " +
+                               shortestDecimal(value) + "; coordinates and sizes must be finite");
+      }
+    }
     g.addVertex(x, y, size);
     const YAML::Node e = entry["edges"];
     if (e && !e.IsNull()) {

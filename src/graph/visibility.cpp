@@ -1,9 +1,29 @@
 #include "multi_robot_guidance/graph/visibility.h"
 
 #include <cmath>
+#include <cstdio>
+#include <stdexcept>
 #include <limits>
 
 namespace mrg {
+
+void checkGraphWithinMap(const Graph& g, const OccupancyGrid& grid, const std::string& graph_name,
+                         const std::string& map_name) {
+  const double x0 = grid.origin_x - kGraphMapMargin, x1 = grid.origin_x + grid.widthMetres() + kGraphMapMargin;
+  const double y0 = grid.origin_y - kGraphMapMargin, y1 = grid.origin_y + grid.heightMetres() + kGraphMapMargin;
+  for (size_t i = 0; i < g.numVertices(); ++i) {
+    const Vertex& v = g.vertices()[i];
+    // Written so that NaN fails too.
+    if (!(v.x >= x0 && v.x <= x1 && v.y >= y0 && v.y <= y1)) {
+      char where[160];
+      std::snprintf(where, sizeof(where), "(%g, %g) lies more than %g m outside the map's extent x %g..%g, y %g..%g",
+                    v.x, v.y, kGraphMapMargin, x0 + kGraphMapMargin, x1 - kGraphMapMargin,
+                    y0 + kGraphMapMargin, y1 - kGraphMapMargin);
+      throw std::invalid_argument(graph_name + ": vertex " + std::to_string(i) + " at " + where +
+                                  " (map " + map_name + ")");
+    }
+  }
+}
 
 bool isVisible(const OccupancyGrid& grid, const Point2& a, const Point2& b,
                const VisibilityOptions& options) {

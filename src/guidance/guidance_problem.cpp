@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "multi_robot_guidance/graph/graph_io.h"
+#include "multi_robot_guidance/graph/visibility.h"
 #include "multi_robot_guidance/guidance/policy_file.h"
 #include "multi_robot_guidance/map/map_loader.h"
 #include "multi_robot_guidance/util/hash.h"
@@ -42,6 +43,7 @@ GuidanceProblem::GuidanceProblem(const std::string& map_file, const std::string&
   // The graph first: of two bad files, the graph's error is the one reported.
   const Graph graph = loadGraphYaml(graph_file);
   grid_ = loadMap(map_file);
+  checkGraphWithinMap(graph, grid_, graph_file, map_file);
   buildModel(graph);
 }
 
@@ -52,6 +54,8 @@ GuidanceProblem::GuidanceProblem(Graph graph, OccupancyGrid grid,
       graph_file_(std::move(graph_file)),
       params_(params),
       grid_(std::move(grid)) {
+  checkGraphWithinMap(graph, grid_, graph_file_.empty() ? "graph (in memory)" : graph_file_,
+                      map_file_.empty() ? "(in memory)" : map_file_);
   buildModel(graph);
 }
 

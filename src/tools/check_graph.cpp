@@ -16,6 +16,7 @@
 
 #include "command_line.h"
 #include "multi_robot_guidance/graph/graph_io.h"
+#include "multi_robot_guidance/graph/visibility.h"
 #include "multi_robot_guidance/topology/graph_sanity.h"
 #include "multi_robot_guidance/map/map_loader.h"
 #include "multi_robot_guidance/map/map_preprocessing.h"
@@ -131,6 +132,9 @@ int run(const std::vector<std::string>& args) {
     std::cerr << "check_graph: " << options.graph_path << ": the graph has no vertices\n";
     return kExitFailure;
   }
+  // A vertex far off the map is a graph in the wrong frame (or units), not one to judge rule by
+  // rule: its lines of sight would run far beyond the map.
+  mrg::checkGraphWithinMap(graph, grid, options.graph_path, options.map_path);
   std::cout << "graph " << options.graph_path << "\n";
   const mrg::GraphSanityReport report = mrg::checkGraphSanity(grid, graph, sanity_params);
   std::cout << report.text(sanity_params);
