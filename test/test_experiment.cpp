@@ -394,3 +394,33 @@ TEST(Experiment1, RejectsBadOptionsAndInstances) {
   EXPECT_THROW(runExperiment1(model, {ProblemInstance{0, 0, 0, 42}}, options), std::invalid_argument);
   EXPECT_THROW(runExperiment1(model, {ProblemInstance{0, 4, 0, 4}}, options), std::invalid_argument);
 }
+
+// The rule for path_distance (the normaliser): infinite means the goal cannot be reached; 0
+// (distinct vertices joined by edges of length 0, which the graph reader refuses but a graph
+// in memory may have) is its own error, not "cannot be reached". The heuristic's shortest
+// paths over such edges end (they once went round a predecessor cycle).
+TEST(Experiment1, PathDistanceZeroIsNotReportedAsUnreachable) {
+  Graph g;
+  g.addVertex(1, 1);
+  g.addVertex(1, 1);  // at vertex 0's position
+  g.addVertex(3, 1);
+  g.addVertex(3, 3);
+  g.addEdge(0, 1);
+  g.addEdge(1, 2);
+  g.addEdge(0, 2);
+  g.addEdge(2, 3);
+  const GuidanceModel model(g, openGrid(), ModelParams{}, 1);
+  Experiment1Options options;
+  options.last_robot_count = 1;
+  std::string what;
+  try {
+    runExperiment1(model, {ProblemInstance{0, 0, 0, 1}}, options);
+  } catch (const std::invalid_argument& e) {
+    what = e.what();
+  }
+  EXPECT_NE(what.find("path distance 0"), std::string::npos) << what;
+  EXPECT_EQ(what.find("cannot be reached"), std::string::npos) << what;
+  // The other instances of this graph run.
+  const Experiment1Result fine = runExperiment1(model, {ProblemInstance{0, 3, 0, 0}, ProblemInstance{1, 0, 4, 3}}, options);
+  EXPECT_EQ(fine.runs.size(), 2u);
+}

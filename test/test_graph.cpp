@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <random>
+#include <set>
 #include <utility>
 #include <vector>
 
@@ -195,4 +196,55 @@ TEST(Visibility, GraphFarOutsideTheMapIsRefused) {
   }
   g.vertex(2).x = std::nan("");
   EXPECT_THROW(checkGraphWithinMap(g, grid, "g.yaml", "m.yaml"), std::invalid_argument);
+}
+
+// Two vertices at one position: each is the other's predecessor on a shortest path, and the
+// walk back once went round them (std::logic_error after n steps, or for ever). It now takes
+// no vertex twice and finds the path; absorbed lengths at huge coordinates end too.
+TEST(Graph, ShortestPathNeverLoopsOnZeroLengthEdges) {
+  Graph g;
+  g.addVertex(0, 0);
+  g.addVertex(0, 0);
+  g.addVertex(1, 0);
+  g.addEdge(0, 1);
+  g.addEdge(1, 2);
+  g.addEdge(0, 2);
+  for (VertexId u = 0; u < 3; ++u) {
+    for (VertexId v = 0; v < 3; ++v) {
+      const std::vector<VertexId> path = shortestPath(g, u, v);
+      ASSERT_FALSE(path.empty());
+      EXPECT_EQ(path.front(), u);
+      EXPECT_EQ(path.back(), v);
+      EXPECT_EQ(std::set<VertexId>(path.begin(), path.end()).size(), path.size());
+      double length = 0;
+      for (size_t k = 1; k < path.size(); ++k) length += euclidDist(g, path[k - 1], path[k]);
+      EXPECT_EQ(length, pathDist(g, u, v));
+    }
+  }
+  Graph huge;  // lengths of 1 m lost in 1e17 m distances
+  for (int k = 0; k < 6; ++k) huge.addVertex(k == 0 ? 0.0 : 1e17 + k, 0.0);
+  for (int k = 0; k + 1 < 6; ++k) huge.addEdge(k, k + 1);
+  huge.addEdge(0, 5);
+  for (VertexId v = 1; v < 6; ++v) {
+    try {
+      const std::vector<VertexId> path = shortestPath(huge, 0, v);
+      EXPECT_LE(path.size(), 6u);
+    } catch (const std::logic_error& e) {
+      EXPECT_NE(std::string(e.what()).find("vertex"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// An edge of length 0 is refused by the reader, naming both vertices.
+TEST(GraphIo, ZeroLengthEdgeIsRefused) {
+  try {
+    parseGraphYaml("- id: 0\n  x: 0\n  y: 0\n  edges: [2]\n- id: 1\n  x: 1\n  y: 1\n  edges: [2]\n"
+                   "- {id: 2, x: 1, y: 1, edges: [0, 1]}\n", "same.yaml");
+    ADD_FAILURE() << "accepted";
+  } catch (const GraphFormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("same.yaml: vertices 1 and 2"), std::string::npos) << e.what();
+  }
+  // Two vertices at one position without an edge between them are allowed.
+  EXPECT_NO_THROW(parseGraphYaml("- {id: 0, x: 1, y: 1, edges: [2]}\n- {id: 1, x: 1, y: 1, edges: [2]}\n"
+                                 "- {id: 2, x: 2, y: 1, edges: [0, 1]}\n", "ok.yaml"));
 }

@@ -296,9 +296,18 @@ InstanceRuns runInstance(const GuidanceModel& model, const ProblemInstance& inst
   InstanceRuns runs;
   runs.instance = inst;
   runs.path_distance = to_goal[static_cast<size_t>(inst.start_node)];
-  if (!(runs.path_distance > 0.0) || std::isinf(runs.path_distance)) {
+  // The rule: the results are distances divided by path_distance, so it must be finite and > 0.
+  // Infinite (or NaN) means the goal cannot be reached; 0 means it can (start != goal is
+  // checked before) but through edges of length 0, and the ratio is undefined: a distinct error.
+  if (std::isinf(runs.path_distance) || std::isnan(runs.path_distance)) {
     throw std::invalid_argument("runExperiment1: instance " + std::to_string(inst.id) +
                                 ": the goal cannot be reached from the start");
+  }
+  if (!(runs.path_distance > 0.0)) {
+    throw std::invalid_argument("runExperiment1: instance " + std::to_string(inst.id) + ": start " +
+                                std::to_string(inst.start_node) + " and goal " +
+                                std::to_string(inst.goal_node) +
+                                " are at path distance 0 (edges of length 0); the distance ratios are undefined");
   }
   for (int k = options.first_robot_count; k <= options.last_robot_count; ++k) {
     const State start = model.startState(inst.start_node, inst.start_dir, k);

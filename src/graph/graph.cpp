@@ -149,17 +149,27 @@ std::vector<VertexId> shortestPath(const Graph& g, VertexId u, VertexId v) {
   if (!g.contains(v) || dist[static_cast<size_t>(v)] == kInfinity) return {};
   // Back from v: the predecessor is the lowest-id neighbour w on a shortest path, i.e. with
   // dist[w] + |w cur| == dist[cur] (the same sum Dijkstra compared), so ties go to the lower id.
+  // A vertex already on the path is never taken again: with a zero-length edge (two vertices
+  // at one position), or a length absorbed in a huge distance, two neighbours can be each
+  // other's predecessor, and the walk would go round them for ever. On a graph of positive,
+  // representable lengths dist strictly falls along the walk, so the rule changes nothing there.
   std::vector<VertexId> path{v};
+  std::vector<char> on_path(g.numVertices(), 0);
+  on_path[static_cast<size_t>(v)] = 1;
   for (VertexId cur = v; cur != u;) {
     const double d = dist[static_cast<size_t>(cur)];
     const auto& adj = g.adjacentNodes(cur);
     const auto pred = std::find_if(adj.begin(), adj.end(), [&](VertexId w) {
-      return dist[static_cast<size_t>(w)] + euclidDist(g, w, cur) == d;
+      return !on_path[static_cast<size_t>(w)] && dist[static_cast<size_t>(w)] + euclidDist(g, w, cur) == d;
     });
-    if (pred == adj.end() || path.size() > g.numVertices()) {
-      throw std::logic_error("shortestPath: no predecessor on a shortest path (zero-length cycle?)");
+    if (pred == adj.end()) {
+      throw std::logic_error("shortestPath " + std::to_string(u) + " -> " + std::to_string(v) +
+                             ": vertex " + std::to_string(cur) +
+                             " has no predecessor on a shortest path that is not already on it "
+                             "(edge lengths of 0, or lost in rounding at huge coordinates)");
     }
     cur = *pred;
+    on_path[static_cast<size_t>(cur)] = 1;
     path.push_back(cur);
   }
   std::reverse(path.begin(), path.end());

@@ -78,6 +78,19 @@ Graph parseGraphYaml(const std::string& text, const std::string& src) {
       g.addEdge(static_cast<VertexId>(i), static_cast<VertexId>(nb));
     }
   }
+  // An edge of length 0 (two vertices at one position) gives shortest paths without a strict
+  // order and a person no direction to walk; the graph builder merges such vertices.
+  for (size_t i = 0; i < g.numVertices(); ++i) {
+    for (VertexId nb : g.adjacentNodes(static_cast<VertexId>(i))) {
+      if (static_cast<size_t>(nb) > i && euclidDist(g, static_cast<VertexId>(i), nb) == 0.0) {
+        const Vertex& v = g.vertices()[i];
+        throw GraphFormatError(src + ": vertices " + std::to_string(i) + " and " + std::to_string(nb) +
+                               " are joined by an edge but lie at the same position (" +
+                               shortestDecimal(v.x) + ", " + shortestDecimal(v.y) +
+                               "); an edge must have a length");
+      }
+    }
+  }
   return g;
 }
 
