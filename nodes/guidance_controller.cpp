@@ -53,6 +53,9 @@ class GuidanceControllerNode {
       const double tf_rate = params.number("tf_rate", 10.0, 0.1, 1000.0);
       policy_timeout_ = params.number("policy_timeout", 120.0, 0.0, 1e6);
       problem_ = loadProblem(params);
+      for (const std::string& warning : problem_->graphWarnings()) {
+        ROS_WARN("guidance_controller: %s", warning.c_str());
+      }
       params.warnUnknown();
       tracker_ = std::make_unique<mrg::GuidanceTracker>(problem_->model());
       ROS_INFO("guidance_controller: %s policy; %s", policy_kind_.c_str(),

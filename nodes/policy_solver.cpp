@@ -42,6 +42,9 @@ class PolicySolverNode {
       for (const char* status : {"index_file", "ready", "policy_files/"}) params.known(status);
 
       problem_ = std::make_unique<mrg::GuidanceProblem>(map_file, graph_file, problem_params);
+      for (const std::string& warning : problem_->graphWarnings()) {
+        ROS_WARN("policy_solver: %s", warning.c_str());
+      }
       options_.goals = params.goals("goals", problem_->graph().numVertices());
       params.warnUnknown();
       ROS_INFO("policy_solver: %s; %zu goals", problem_->summary().c_str(), options_.goals.size());

@@ -248,3 +248,26 @@ TEST(GraphIo, ZeroLengthEdgeIsRefused) {
   EXPECT_NO_THROW(parseGraphYaml("- {id: 0, x: 1, y: 1, edges: [2]}\n- {id: 1, x: 1, y: 1, edges: [2]}\n"
                                  "- {id: 2, x: 2, y: 1, edges: [0, 1]}\n", "ok.yaml"));
 }
+
+// What the reader normalises (an edge listed at one end only, a self-loop, an edge listed
+// twice) it reports, each warning naming the file and the vertex; the graph is as before.
+TEST(GraphIo, NormalisationsAreReported) {
+  const std::string text =
+      "- {id: 0, x: 0, y: 0, edges: [1, 1, 0]}\n"
+      "- {id: 1, x: 1, y: 0, edges: [0]}\n"
+      "- {id: 2, x: 2, y: 0, edges: [1]}\n";
+  GraphLoadReport report;
+  const Graph g = parseGraphYaml(text, "odd.yaml", &report);
+  EXPECT_EQ(g.numEdges(), 2u);
+  EXPECT_TRUE(g.hasEdge(0, 1));
+  EXPECT_TRUE(g.hasEdge(1, 2));
+  const std::vector<std::string> expected{
+      "odd.yaml: vertex 0 lists the edge to 1 2 times (kept once)",
+      "odd.yaml: vertex 0 lists an edge to itself (dropped)",
+      "odd.yaml: vertex 2 lists an edge to 1 that vertex 1 does not list (kept: edges are undirected)"};
+  EXPECT_EQ(report.warnings, expected);
+  EXPECT_EQ(parseGraphYaml(text, "odd.yaml").hash(), g.hash());  // no report: same graph
+  GraphLoadReport clean;
+  parseGraphYaml(graphToYaml(g), "clean.yaml", &clean);
+  EXPECT_TRUE(clean.warnings.empty());
+}

@@ -397,3 +397,12 @@ TEST(GraphSanityMaps, CleanProjectMapsPassEveryRule) {
     EXPECT_TRUE(report.passed()) << report.text({});
   }
 }
+
+// The reader's warnings are notes of the report: printed, and no rule fails for them.
+TEST(GraphSanity, ReaderNotesArePrintedAndDoNotFail) {
+  GraphSanityReport r = checkGraphSanity(building(), cleanGraph());
+  r.notes = {"g.yaml: vertex 0 lists an edge to itself (dropped)"};
+  EXPECT_TRUE(r.passed());
+  EXPECT_NE(r.text({}).find("  note: g.yaml: vertex 0 lists an edge to itself (dropped)\n"), std::string::npos)
+      << r.text({});
+}

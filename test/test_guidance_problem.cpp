@@ -6,12 +6,14 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <string>
 
 #include "guidance_test_graphs.h"
 #include "multi_robot_guidance/guidance/guidance_problem.h"
 #include "multi_robot_guidance/guidance/policy_solving.h"
+#include "multi_robot_guidance/map/map_loader.h"
 
 using namespace mrg;
 using mrg_test::freeGrid;
@@ -148,4 +150,23 @@ TEST(GuidanceProblem, AVertexFarOffTheMapIsRefused) {
   const std::string what = message([&] { GuidanceProblem(far, freeGrid(), GuidanceProblemParams(), "maps/m.yaml", "g.yaml"); });
   EXPECT_NE(what.find("g.yaml: vertex 7"), std::string::npos) << what;
   EXPECT_NE(what.find("maps/m.yaml"), std::string::npos) << what;
+}
+
+// A problem loaded from files keeps what the graph reader changed, for the tools to print and
+// the nodes to log.
+TEST(GuidanceProblem, KeepsTheGraphReadersWarnings) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("mrg_problem_warn_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  saveMap(freeGrid(), (dir / "m.yaml").string());
+  {
+    std::ofstream out(dir / "g.yaml");
+    out << "- {id: 0, x: 1, y: 1, edges: [1]}\n- {id: 1, x: 3, y: 1, edges: []}\n";
+  }
+  const GuidanceProblem problem((dir / "m.yaml").string(), (dir / "g.yaml").string(), GuidanceProblemParams());
+  ASSERT_EQ(problem.graphWarnings().size(), 1u);
+  EXPECT_NE(problem.graphWarnings()[0].find("g.yaml: vertex 0 lists an edge to 1"), std::string::npos)
+      << problem.graphWarnings()[0];
+  EXPECT_TRUE(problem.graph().hasEdge(1, 0));
+  std::filesystem::remove_all(dir);
 }

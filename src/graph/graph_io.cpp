@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <utility>
@@ -27,9 +28,38 @@ double number(const YAML::Node& entry, const char* key, size_t index, const std:
                            "' is not a number");
   }
 }
+
+// What addEdge silently normalises in the lists as written (ids already checked).
+void addNormalisationWarnings(const std::vector<std::vector<long>>& edges, const std::string& src,
+                              GraphLoadReport& report) {
+  auto lists = [&edges](size_t at, long id) {
+    return std::count(edges[at].begin(), edges[at].end(), id);
+  };
+  for (size_t i = 0; i < edges.size(); ++i) {
+    const std::string vertex = src + ": vertex " + std::to_string(i);
+    std::vector<long> seen;
+    for (long nb : edges[i]) {
+      if (std::find(seen.begin(), seen.end(), nb) != seen.end()) continue;
+      seen.push_back(nb);
+      const long count = lists(i, nb);
+      if (static_cast<size_t>(nb) == i) {
+        report.warnings.push_back(vertex + " lists an edge to itself (dropped)");
+        continue;
+      }
+      if (count > 1) {
+        report.warnings.push_back(vertex + " lists the edge to " + std::to_string(nb) + " " +
+                                  std::to_string(count) + " times (kept once)");
+      }
+      if (lists(static_cast<size_t>(nb), static_cast<long>(i)) == 0) {
+        report.warnings.push_back(vertex + " lists an edge to " + std::to_string(nb) + " that vertex " +
+                                  std::to_string(nb) + " does not list (kept: edges are undirected)");
+      }
+    }
+  }
+}
 }  // namespace
 
-Graph parseGraphYaml(const std::string& text, const std::string& src) {
+Graph parseGraphYaml(const std::string& text, const std::string& src, GraphLoadReport* report) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -78,6 +108,7 @@ Graph parseGraphYaml(const std::string& text, const std::string& src) {
       g.addEdge(static_cast<VertexId>(i), static_cast<VertexId>(nb));
     }
   }
+  if (report) addNormalisationWarnings(edges, src, *report);
   // An edge of length 0 (two vertices at one position) gives shortest paths without a strict
   // order and a person no direction to walk; the graph builder merges such vertices.
   for (size_t i = 0; i < g.numVertices(); ++i) {
@@ -94,7 +125,7 @@ Graph parseGraphYaml(const std::string& text, const std::string& src) {
   return g;
 }
 
-Graph loadGraphYaml(const std::string& path) {
+Graph loadGraphYaml(const std::string& path, GraphLoadReport* report) {
   std::string text;
   try {
     text = readWholeFile(path);
@@ -103,7 +134,7 @@ Graph loadGraphYaml(const std::string& path) {
                                        ? ": cannot open graph file"
                                        : ": error while reading graph file"));
   }
-  return parseGraphYaml(text, path);
+  return parseGraphYaml(text, path, report);
 }
 
 std::string graphToYaml(const Graph& g) {

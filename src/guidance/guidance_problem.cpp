@@ -41,7 +41,9 @@ GuidanceProblem::GuidanceProblem(const std::string& map_file, const std::string&
                                  const GuidanceProblemParams& params)
     : map_file_(map_file), graph_file_(graph_file), params_(params) {
   // The graph first: of two bad files, the graph's error is the one reported.
-  const Graph graph = loadGraphYaml(graph_file);
+  GraphLoadReport load_report;
+  const Graph graph = loadGraphYaml(graph_file, &load_report);
+  graph_warnings_ = std::move(load_report.warnings);
   grid_ = loadMap(map_file);
   checkGraphWithinMap(graph, grid_, graph_file, map_file);
   buildModel(graph);

@@ -127,7 +127,9 @@ int run(const std::vector<std::string>& args) {
     mrg::saveMap(grid, options.write_map_path);
     std::cout << "map as checked -> " << options.write_map_path << "\n";
   }
-  const mrg::Graph graph = mrg::loadGraphYaml(options.graph_path);
+  mrg::GraphLoadReport load_report;
+  const mrg::Graph graph = mrg::loadGraphYaml(options.graph_path, &load_report);
+  for (const std::string& warning : load_report.warnings) std::cerr << "check_graph: warning: " << warning << "\n";
   if (graph.numVertices() == 0) {
     std::cerr << "check_graph: " << options.graph_path << ": the graph has no vertices\n";
     return kExitFailure;
@@ -136,7 +138,8 @@ int run(const std::vector<std::string>& args) {
   // rule: its lines of sight would run far beyond the map.
   mrg::checkGraphWithinMap(graph, grid, options.graph_path, options.map_path);
   std::cout << "graph " << options.graph_path << "\n";
-  const mrg::GraphSanityReport report = mrg::checkGraphSanity(grid, graph, sanity_params);
+  mrg::GraphSanityReport report = mrg::checkGraphSanity(grid, graph, sanity_params);
+  report.notes = load_report.warnings;  // what the reader changed: notes, not rules
   std::cout << report.text(sanity_params);
   if (!options.image_path.empty()) {
     mrg::writePng(options.image_path, renderFailures(grid, graph, report));

@@ -226,6 +226,7 @@ int runExpectedOnly(const ToolOptions& options, const mrg::GuidanceProblemParams
   checkOutput(options.out_path);
   const auto t_model = std::chrono::steady_clock::now();
   const mrg::GuidanceProblem problem(options.map_path, options.graph_path, problem_params);
+  for (const std::string& warning : problem.graphWarnings()) std::cerr << "evaluate: warning: " << warning << "\n";
   const mrg::Graph& graph = problem.graph();
   const mrg::GuidanceModel& model = problem.model();
   const std::vector<mrg::ProblemInstance> instances = mrg::loadInstancesCsv(options.instances_path, &graph);
@@ -316,6 +317,7 @@ int runSimulation(const ToolOptions& options, const mrg::GuidanceProblemParams& 
   const auto t0 = std::chrono::steady_clock::now();
   const auto t_model = std::chrono::steady_clock::now();
   const mrg::GuidanceProblem problem(options.map_path, options.graph_path, problem_params);
+  for (const std::string& warning : problem.graphWarnings()) std::cerr << "evaluate: warning: " << warning << "\n";
   const mrg::Graph& graph = problem.graph();
   const mrg::GuidanceModel& model = problem.model();
   std::vector<mrg::ProblemInstance> instances;

@@ -45,6 +45,7 @@ int run(const std::vector<std::string>& args) {
   command_line.parse(args);
   if (map_path.empty() || graph_path.empty()) throw UsageError("--map and --graph are required (see --help)");
   const GuidanceProblem problem(map_path, graph_path, params);
+  for (const std::string& warning : problem.graphWarnings()) std::cerr << "print_motion: warning: " << warning << "\n";
   const Graph& graph = problem.graph();
   const GuidanceModel& model = problem.model();
   if (goal != kNoVertex && !graph.contains(goal)) {

@@ -94,6 +94,7 @@ int run(const std::vector<std::string>& args) {
 
   const auto t0 = std::chrono::steady_clock::now();
   const GuidanceProblem problem(map_file, graph_file, problem_params);
+  for (const std::string& warning : problem.graphWarnings()) std::cerr << "solve_policies: warning: " << warning << "\n";
   const double model_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   options.goals = parseGoalList(goals_text, problem.graph().numVertices(), "--goals");

@@ -365,6 +365,7 @@ std::string GraphSanityReport::text(const GraphSanityParams& params) const {
   for (const SanityRule& r : rules) {
     out << (r.passed ? "PASS " : "FAIL ") << r.name << ": " << r.summary << "\n";
   }
+  for (const std::string& note : notes) out << "  note: " << note << "\n";
   for (const VertexClearanceIssue& i : clearance_issues) {
     out << "  clearance: vertex " << i.vertex << " at " << pointText(i.position) << " " << i.problem;
     if (i.problem == "below the clearance") out << " (" << fmt("%.2f", i.clearance) << " m)";

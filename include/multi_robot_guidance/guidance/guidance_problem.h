@@ -54,6 +54,9 @@ class GuidanceProblem {
   const Graph& graph() const { return model_->graph(); }
   const GuidanceModel& model() const { return *model_; }
   int maxRobots() const { return params_.max_robots; }
+  // What the graph reader changed in the file (GraphLoadReport, each naming the file and the
+  // vertex); empty for a problem built in memory. Tools print them, nodes log them.
+  const std::vector<std::string>& graphWarnings() const { return graph_warnings_; }
 
   // Graph, visibility, model fields and maxRobots (the map enters through visibility).
   uint64_t hash() const;
@@ -64,6 +67,7 @@ class GuidanceProblem {
   void buildModel(const Graph& graph);
 
   std::string map_file_, graph_file_;
+  std::vector<std::string> graph_warnings_;
   GuidanceProblemParams params_;
   OccupancyGrid grid_;
   std::unique_ptr<GuidanceModel> model_;

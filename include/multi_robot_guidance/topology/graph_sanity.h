@@ -106,6 +106,11 @@ struct GraphSanityReport {
   // Rule 5.
   double vertices_per_100m2 = 0.0;  // per served area
 
+  // Notes that are not rules: what the graph reader changed in the file (GraphLoadReport:
+  // edges listed at one end only, self-loops, duplicates), set by the caller that read it.
+  // Printed by text(); they do not make the graph fail.
+  std::vector<std::string> notes;
+
   std::vector<SanityRule> rules;  // the five rules in the order above
   bool passed() const;
   const SanityRule* rule(const std::string& name) const;  // nullptr for an unknown name
