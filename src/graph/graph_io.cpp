@@ -4,7 +4,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <charconv>
+#include <cmath>
+#include <utility>
 #include <fstream>
 #include <sstream>
 
@@ -32,9 +35,38 @@ void refuseDuplicateKeys(const YAML::Node& root, const std::string& src) {
   const std::string duplicate = duplicateYamlKeyProblem(root);
   if (!duplicate.empty()) throw GraphFormatError(src + ": " + duplicate);
 }
+
+// What addEdge silently normalises in the lists as written (ids already checked).
+void addNormalisationWarnings(const std::vector<std::vector<long>>& edges, const std::string& src,
+                              GraphLoadReport& report) {
+  auto lists = [&edges](size_t at, long id) {
+    return std::count(edges[at].begin(), edges[at].end(), id);
+  };
+  for (size_t i = 0; i < edges.size(); ++i) {
+    const std::string vertex = src + ": vertex " + std::to_string(i);
+    std::vector<long> seen;
+    for (long nb : edges[i]) {
+      if (std::find(seen.begin(), seen.end(), nb) != seen.end()) continue;
+      seen.push_back(nb);
+      const long count = lists(i, nb);
+      if (static_cast<size_t>(nb) == i) {
+        report.warnings.push_back(vertex + " lists an edge to itself (dropped)");
+        continue;
+      }
+      if (count > 1) {
+        report.warnings.push_back(vertex + " lists the edge to " + std::to_string(nb) + " " +
+                                  std::to_string(count) + " times (kept once)");
+      }
+      if (lists(static_cast<size_t>(nb), static_cast<long>(i)) == 0) {
+        report.warnings.push_back(vertex + " lists an edge to " + std::to_string(nb) + " that vertex " +
+                                  std::to_string(nb) + " does not list (kept: edges are undirected)");
+      }
+    }
+  }
+}
 }  // namespace
 
-Graph parseGraphYaml(const std::string& text, const std::string& src) {
+Graph parseGraphYaml(const std::string& text, const std::string& src, GraphLoadReport* report) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -56,6 +88,13 @@ Graph parseGraphYaml(const std::string& text, const std::string& src) {
     }
     const double x = number(entry, "x", i, src), y = number(entry, "y", i, src);
     const double size = entry["size"] ? number(entry, "size", i, src) : 0.0;
+    // NaN or infinite positions would poison every distance, angle and line of sight after.
+    for (const auto& [key, value] : {std::pair<const char*, double>{"x", x}, {"y", y}, {"size", size}}) {
+      if (!std::isfinite(value)) {
+        throw GraphFormatError(src + ": vertex " + std::to_string(i) + ": '" + key + "' is " +
+                               shortestDecimal(value) + "; coordinates and sizes must be finite");
+      }
+    }
     g.addVertex(x, y, size);
     const YAML::Node e = entry["edges"];
     if (e && !e.IsNull()) {
@@ -77,10 +116,24 @@ Graph parseGraphYaml(const std::string& text, const std::string& src) {
       g.addEdge(static_cast<VertexId>(i), static_cast<VertexId>(nb));
     }
   }
+  if (report) addNormalisationWarnings(edges, src, *report);
+  // An edge of length 0 (two vertices at one position) gives shortest paths without a strict
+  // order and a person no direction to walk; the graph builder merges such vertices.
+  for (size_t i = 0; i < g.numVertices(); ++i) {
+    for (VertexId nb : g.adjacentNodes(static_cast<VertexId>(i))) {
+      if (static_cast<size_t>(nb) > i && euclidDist(g, static_cast<VertexId>(i), nb) == 0.0) {
+        const Vertex& v = g.vertices()[i];
+        throw GraphFormatError(src + ": vertices " + std::to_string(i) + " and " + std::to_string(nb) +
+                               " are joined by an edge but lie at the same position (" +
+                               shortestDecimal(v.x) + ", " + shortestDecimal(v.y) +
+                               "); an edge must have a length");
+      }
+    }
+  }
   return g;
 }
 
-Graph loadGraphYaml(const std::string& path) {
+Graph loadGraphYaml(const std::string& path, GraphLoadReport* report) {
   std::string text;
   try {
     text = readWholeFile(path);
@@ -89,7 +142,7 @@ Graph loadGraphYaml(const std::string& path) {
                                        ? ": cannot open graph file"
                                        : ": error while reading graph file"));
   }
-  return parseGraphYaml(text, path);
+  return parseGraphYaml(text, path, report);
 }
 
 std::string graphToYaml(const Graph& g) {
