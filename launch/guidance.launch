@@ -3,10 +3,10 @@
        the value-iteration policies of the goals, guidance_controller runs episodes
        (~start_episode) from the person's locations (person_location / person_pose / tf).
        Solver parameters: config/guidance.yaml; controller: config/guidance_controller.yaml.
-       Defaults: the project's grid map and its graph (maps/grid_graph.yaml). Example:
+       Defaults: the project's grid map and its graph (maps/graphs/grid.yaml). Example:
          roslaunch multi_robot_guidance guidance.launch map:=$(rospack find multi_robot_guidance)/maps/fig1.yaml graph:=/tmp/fig1_graph.yaml -->
   <arg name="map" default="$(find multi_robot_guidance)/maps/grid.yaml" doc="map YAML (map_server format)"/>
-  <arg name="graph" default="$(find multi_robot_guidance)/maps/grid_graph.yaml"
+  <arg name="graph" default="$(find multi_robot_guidance)/maps/graphs/grid.yaml"
        doc="graph YAML of the map (build_graph --map MAP --out GRAPH)"/>
   <!-- The folder is named by the graph's whole path, so two graphs with the same file name in
        different folders do not share (and keep re-solving) one policy folder. -->

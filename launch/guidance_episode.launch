@@ -9,7 +9,7 @@
        Example:
          roslaunch multi_robot_guidance guidance_episode.launch graph:=/tmp/grid_graph.yaml goal:=24 rviz:=true -->
   <arg name="map" default="$(find multi_robot_guidance)/maps/grid.yaml" doc="map_server YAML"/>
-  <arg name="graph" default="$(find multi_robot_guidance)/maps/grid_graph.yaml"
+  <arg name="graph" default="$(find multi_robot_guidance)/maps/graphs/grid.yaml"
        doc="graph YAML of that map (from build_graph)"/>
   <arg name="policy" default="vi" doc="vi or heuristic"/>
   <arg name="model" default="exp1" doc="model preset: exp1 or exp2"/>

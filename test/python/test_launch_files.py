@@ -43,9 +43,9 @@ class LaunchFiles(unittest.TestCase):
             out = os.path.join(tmp, "grid_graph.yaml")
             subprocess.run([require_program("build_graph"), "--map", os.path.join(REPO, "maps", "grid.yaml"),
                             "--out", out], check=True, stdout=subprocess.DEVNULL)
-            self.assertTrue(filecmp.cmp(out, os.path.join(REPO, "maps", "grid_graph.yaml"), shallow=False),
-                            "maps/grid_graph.yaml is not what build_graph makes of maps/grid.yaml "
-                            "(regenerate it with build_graph --map maps/grid.yaml --out maps/grid_graph.yaml)")
+            self.assertTrue(filecmp.cmp(out, os.path.join(REPO, "maps", "graphs", "grid.yaml"), shallow=False),
+                            "maps/graphs/grid.yaml is not what build_graph makes of maps/grid.yaml "
+                            "(regenerate it with build_graph --map maps/grid.yaml --out maps/graphs/grid.yaml)")
 
 
 if __name__ == "__main__":
