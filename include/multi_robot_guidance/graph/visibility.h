@@ -61,6 +61,24 @@ bool walkLineCells(const OccupancyGrid& grid, const Point2& a, const Point2& b, 
   auto inBox = [&](int64_t x, int64_t y) {
     return x >= -margin && x < grid.width + margin && y >= -margin && y < grid.height + margin;
   };
+  // A Bresenham line stays inside its endpoints' bounding box: with both ends in the box (every
+  // line of an accepted graph) no cell needs the check, and the walk runs in int as it always
+  // did (the box is a few map sizes wide); only a line with a far-off end checks every cell.
+  if (inBox(x0, y0) && inBox(x1, y1)) {
+    int x = static_cast<int>(x0), y = static_cast<int>(y0);
+    const int ex = static_cast<int>(x1), ey = static_cast<int>(y1);
+    const int dx = ex > x ? ex - x : x - ex;
+    const int dy = -(ey > y ? ey - y : y - ey);
+    const int sx = x < ex ? 1 : -1, sy = y < ey ? 1 : -1;
+    int err = dx + dy;
+    while (true) {
+      if (!visit(x, y)) return false;
+      if (x == ex && y == ey) return true;
+      const int e2 = 2 * err;
+      if (e2 >= dy) { err += dy; x += sx; }
+      if (e2 <= dx) { err += dx; y += sy; }
+    }
+  }
   int64_t x = x0, y = y0;
   const int64_t dx = x1 > x0 ? x1 - x0 : x0 - x1;
   const int64_t dy = -(y1 > y0 ? y1 - y0 : y0 - y1);
