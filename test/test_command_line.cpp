@@ -3,7 +3,11 @@
 // a tool's errors to its exit status.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <new>
 #include <stdexcept>
 #include <string>
@@ -276,6 +280,48 @@ TEST(RunTool, MapsErrorsToExitStatuses) {
   EXPECT_EQ(out_of_memory.first, kExitFailure);
   EXPECT_EQ(out_of_memory.second.rfind("tool: out of memory", 0), 0u) << out_of_memory.second;
   EXPECT_EQ(runToolWith([](const Args&) -> int { throw 3; }), (Result{kExitFailure, "tool: unknown error\n"}));
+}
+
+// An output that is an input (the same path written another way, a symbolic or hard link, the
+// image of a map YAML) is refused naming both; distinct files, and files that do not exist yet,
+// pass.
+TEST(RefuseOverwritingInputs, SameFileByPathLinkOrImage) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("mrg_test_refuse_" + std::to_string(::getpid()));
+  fs::create_directories(dir / "sub");
+  const auto file = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  const std::string map = file("m.yaml",
+                               "image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nnegate: 0\n"
+                               "occupied_thresh: 0.65\nfree_thresh: 0.196\n");
+  file("m.pgm", "P5\n1 1\n255\n\xfe");
+  fs::create_symlink(dir / "m.yaml", dir / "link.yaml");
+  fs::create_hard_link(dir / "m.pgm", dir / "hard.pgm");
+  const std::vector<ToolFile> inputs = mapInputFiles("--map", map);
+  ASSERT_EQ(inputs.size(), 2u);
+  EXPECT_EQ(fs::path(inputs[1].path), dir / "m.pgm");
+  const auto refused = [&](const std::string& out) {
+    return usageMessage([&] { refuseOverwritingInputs({{"--out", out}}, inputs); });
+  };
+  EXPECT_EQ(refused(map), "--out " + map + " is the same file as --map " + map +
+                              ": refusing to overwrite it");
+  EXPECT_NE(refused((dir / "sub" / ".." / "m.yaml").string()).find("--map"), std::string::npos);
+  EXPECT_NE(refused((dir / "link.yaml").string()).find("--map"), std::string::npos);
+  EXPECT_NE(refused((dir / "m.pgm").string()).find("the image of --map"), std::string::npos);
+  EXPECT_NE(refused((dir / "hard.pgm").string()).find("the image of --map"), std::string::npos);
+  EXPECT_EQ(refused((dir / "graph.yaml").string()), "");
+  EXPECT_EQ(refused((dir / "missing" / "m.yaml").string()), "");
+  EXPECT_EQ(refused(""), "");
+  // Two outputs that are one file.
+  EXPECT_NE(usageMessage([&] {
+              refuseOverwritingInputs({{"--image", (dir / "a.png").string()},
+                                       {"--write-map", (dir / "sub/../a.png").string()}},
+                                      {});
+            }).find("is the same file as --image"),
+            std::string::npos);
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -386,11 +386,9 @@ OccupancyGrid loadMapImage(const std::string& image_path, const MapMetadata& met
 
 OccupancyGrid loadMap(const std::string& yaml_path) {
   const MapMetadata meta = loadMapMetadata(yaml_path);
-  fs::path image(meta.image);
-  if (image.is_relative()) image = fs::path(yaml_path).parent_path() / image;
   OccupancyGrid grid;
   try {
-    grid = loadMapImage(image.string(), meta);
+    grid = loadMapImage(mapImagePath(yaml_path, meta), meta);
   } catch (const MapLoadError& e) {
     throw MapLoadError(yaml_path + ": cannot load image '" + meta.image + "': " + e.what());
   }
@@ -399,6 +397,17 @@ OccupancyGrid loadMap(const std::string& yaml_path) {
                                    "the thresholds)");
   }
   return grid;
+}
+
+std::string mapImagePath(const std::string& yaml_path, const MapMetadata& meta) {
+  fs::path image(meta.image);
+  if (image.is_relative()) image = fs::path(yaml_path).parent_path() / image;
+  return image.string();
+}
+
+std::string savedMapImagePath(const std::string& yaml_path) {
+  const fs::path yaml(yaml_path);
+  return (yaml.parent_path() / (yaml.stem().string() + ".pgm")).string();
 }
 
 void saveMap(const OccupancyGrid& grid, const std::string& yaml_path) {
@@ -412,9 +421,8 @@ void saveMap(const OccupancyGrid& grid, const std::string& yaml_path) {
     throw MapLoadError(yaml_path + ": cannot save a grid with resolution " +
                        shortestDecimal(grid.resolution));
   }
-  const fs::path yaml(yaml_path);
-  const std::string image_name = yaml.stem().string() + ".pgm";
-  const fs::path image_path = yaml.parent_path() / image_name;
+  const fs::path image_path = savedMapImagePath(yaml_path);
+  const std::string image_name = image_path.filename().string();
 
   std::string pgm = "P5\n" + std::to_string(grid.width) + " " + std::to_string(grid.height) +
                     "\n255\n";

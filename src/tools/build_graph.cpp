@@ -84,9 +84,20 @@ ToolOptions parseToolOptions(const std::vector<mrg::ParamField>& fields,
   return options;
 }
 
-// Fails before the (possibly long) build when an output cannot be written.
+// Fails before the (possibly long) build when an output cannot be written or would replace an
+// input (the map YAML or its image).
 void checkOutputs(const ToolOptions& options) {
   namespace fs = std::filesystem;
+  std::vector<mrg::ToolFile> outputs = {{"--out", options.out_path}};
+  if (!options.images_dir.empty()) {
+    outputs.push_back({"--images", options.images_dir});
+    std::vector<std::string> names = mrg::stageImageNames();
+    names.insert(names.begin(), "00_preprocessing.png");
+    for (const std::string& name : names) {
+      outputs.push_back({"the picture", (fs::path(options.images_dir) / name).string()});
+    }
+  }
+  mrg::refuseOverwritingInputs(outputs, mrg::mapInputFiles("--map", options.map_path));
   const fs::path out(options.out_path);
   const fs::path out_dir = out.has_parent_path() ? out.parent_path() : fs::path(".");
   std::error_code ec;

@@ -69,6 +69,14 @@ ToolOptions parseToolOptions(const std::vector<mrg::ParamField>& fields,
   command_line.parse(args);
   command_line.require("--map");
   command_line.require("--graph");
+  std::vector<mrg::ToolFile> inputs = mrg::mapInputFiles("--map", options.map_path);
+  inputs.push_back({"--graph", options.graph_path});
+  std::vector<mrg::ToolFile> outputs = {{"--image", options.image_path}};
+  if (!options.write_map_path.empty()) {
+    outputs.push_back({"--write-map", options.write_map_path});
+    outputs.push_back({"the image of --write-map", mrg::savedMapImagePath(options.write_map_path)});
+  }
+  mrg::refuseOverwritingInputs(outputs, inputs);
   return options;
 }
 

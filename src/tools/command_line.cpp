@@ -1,10 +1,13 @@
 #include "command_line.h"
 
 #include <cstddef>
+#include <filesystem>
 #include <iostream>
 #include <new>
 
 #include <boost/program_options.hpp>
+
+#include "multi_robot_guidance/map/map_loader.h"
 
 namespace mrg {
 
@@ -38,6 +41,51 @@ int runTool(int argc, char** argv, const std::string& name,
   } catch (...) {
     std::cerr << name << ": unknown error\n";
     return kExitFailure;
+  }
+}
+
+std::vector<ToolFile> mapInputFiles(const std::string& option, const std::string& yaml_path) {
+  std::vector<ToolFile> files = {{option, yaml_path}};
+  if (yaml_path.empty()) return files;
+  try {
+    files.push_back({"the image of " + option, mapImagePath(yaml_path, loadMapMetadata(yaml_path))});
+  } catch (const std::exception&) {
+    // An unreadable map: loading it reports the problem.
+  }
+  return files;
+}
+
+namespace {
+
+bool sameFile(const std::string& a, const std::string& b) {
+  namespace fs = std::filesystem;
+  std::error_code ec_a, ec_b;
+  if (fs::exists(a, ec_a) && fs::exists(b, ec_b)) {
+    std::error_code ec;
+    if (fs::equivalent(a, b, ec)) return true;
+  }
+  const fs::path ca = fs::weakly_canonical(fs::absolute(a, ec_a), ec_a);
+  const fs::path cb = fs::weakly_canonical(fs::absolute(b, ec_b), ec_b);
+  return !ec_a && !ec_b && ca == cb;
+}
+
+}  // namespace
+
+void refuseOverwritingInputs(const std::vector<ToolFile>& outputs,
+                             const std::vector<ToolFile>& inputs) {
+  for (size_t i = 0; i < outputs.size(); ++i) {
+    const ToolFile& out = outputs[i];
+    if (out.path.empty()) continue;
+    const auto refuse = [&](const ToolFile& other) {
+      throw UsageError(out.what + " " + out.path + " is the same file as " + other.what + " " +
+                       other.path + ": refusing to overwrite it");
+    };
+    for (const ToolFile& in : inputs) {
+      if (!in.path.empty() && sameFile(out.path, in.path)) refuse(in);
+    }
+    for (size_t j = 0; j < i; ++j) {
+      if (!outputs[j].path.empty() && sameFile(out.path, outputs[j].path)) refuse(outputs[j]);
+    }
   }
 }
 

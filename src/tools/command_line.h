@@ -66,6 +66,26 @@ auto readOptionValue(const std::string& option, Read read) -> decltype(read()) {
 // CommandLine::params(result.fields()) (--max-robots, --gaussian-variance ...) change it.
 GuidanceProblemParams problemParamsFromPreset(const std::vector<std::string>& args);
 
+// A file a tool reads or writes, with the option (or argument) that named it, for messages:
+// {"--map", "maps/a.yaml"}, {"the image of --map", "maps/a.pgm"}.
+struct ToolFile {
+  std::string what;
+  std::string path;
+};
+
+// The map YAML given as `option` and the image it names (resolved as loadMap does), both inputs
+// that an output must not replace. Only the YAML when it cannot be read (loading the map then
+// reports why).
+std::vector<ToolFile> mapInputFiles(const std::string& option, const std::string& yaml_path);
+
+// Throws UsageError "OUTPUT_WHAT PATH is the same file as INPUT_WHAT PATH: refusing to
+// overwrite it" when an output is the same file as an input (or as another output): the same
+// path after resolving ".", ".." and links (std::filesystem::weakly_canonical), or, for files
+// that exist, the same file (std::filesystem::equivalent: hard links). Empty paths are skipped.
+// Every tool that writes files calls this before reading or writing anything.
+void refuseOverwritingInputs(const std::vector<ToolFile>& outputs,
+                             const std::vector<ToolFile>& inputs);
+
 // `text` as a whole int (std::stoi, nothing left over), else UsageError
 // "NAME: 'TEXT' is not an integer". Range checks, with the tool's own message, are the caller's.
 int parseInteger(const std::string& name, const std::string& text);

@@ -216,6 +216,24 @@ void checkOutput(const std::string& path) {
   if (fs::is_directory(out, ec)) throw mrg::FileError(path + ": is a directory");
 }
 
+// Before anything is read: no output (--out, or the files written into --out-dir) may replace an
+// input (the map YAML, its image, the graph, the instances, the plot script).
+void refuseOverwritingInputs(const ToolOptions& options) {
+  namespace fs = std::filesystem;
+  std::vector<mrg::ToolFile> inputs = mrg::mapInputFiles("--map", options.map_path);
+  inputs.push_back({"--graph", options.graph_path});
+  inputs.push_back({"--instances", options.instances_path});
+  inputs.push_back({"--plot-script", options.plot_script});
+  std::vector<mrg::ToolFile> outputs = {{"--out", options.out_path}};
+  if (!options.expected_only) {
+    outputs.push_back({"--out-dir", options.out_dir});
+    for (const char* name : {"instances.csv", "summary.csv", "summary.md", "exp1.png"}) {
+      outputs.push_back({"--out-dir's", (fs::path(options.out_dir) / name).string()});
+    }
+  }
+  mrg::refuseOverwritingInputs(outputs, inputs);
+}
+
 double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -395,6 +413,7 @@ int run(const std::vector<std::string>& args) {
     printUsage(std::cout, mrg::ModelParams{}, mrg::ValueIterationParams{}, mrg::EpisodeOptions{});
     return 0;
   }
+  refuseOverwritingInputs(options);
   if (!options.expected_only) return runSimulation(options, problem_params, vi_params, episode);
   return runExpectedOnly(options, problem_params, vi_params);
 }

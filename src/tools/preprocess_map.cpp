@@ -42,6 +42,8 @@ int run(const std::vector<std::string>& args) {
     throw mrg::UsageError("expected IN.yaml OUT.yaml, got " + std::to_string(paths.size()) +
                           " paths (see --help)");
   }
+  mrg::refuseOverwritingInputs({{"OUT.yaml", paths[1]}, {"its image", mrg::savedMapImagePath(paths[1])}},
+                               mrg::mapInputFiles("IN.yaml", paths[0]));
   const mrg::OccupancyGrid grid = mrg::loadMap(paths[0]);
   mrg::PreprocessReport report;
   const mrg::OccupancyGrid out = mrg::preprocessMap(grid, params, &report);

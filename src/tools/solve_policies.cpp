@@ -91,6 +91,14 @@ int run(const std::vector<std::string>& args) {
   }
   if (map_file.empty()) throw UsageError("--map MAP.yaml is required (see --help)");
   if (graph_file.empty()) throw UsageError("--graph GRAPH.yaml is required (see --help)");
+  std::vector<ToolFile> inputs = mapInputFiles("--map", map_file);
+  inputs.push_back({"--graph", graph_file});
+  std::vector<ToolFile> outputs = {{"--out", out_dir},
+                                   {"the index", (fs::path(out_dir) / kPolicyIndexFileName).string()}};
+  if (!options.shard.whole()) {
+    outputs.push_back({"the index part", (fs::path(out_dir) / policyIndexPartFileName(options.shard)).string()});
+  }
+  refuseOverwritingInputs(outputs, inputs);
 
   const auto t0 = std::chrono::steady_clock::now();
   const GuidanceProblem problem(map_file, graph_file, problem_params);

@@ -32,7 +32,12 @@ OccupancyGrid loadMap(const std::string& yaml_path);
 // Converts an image file with the given metadata (used by loadMap).
 OccupancyGrid loadMapImage(const std::string& image_path, const MapMetadata& meta);
 
+// The image file loadMap reads for this YAML: meta.image, relative to the YAML's folder.
+std::string mapImagePath(const std::string& yaml_path, const MapMetadata& meta);
+
 // Writes a trinary PGM (P5) + YAML pair atomically; `yaml_path`'s stem names the image.
 void saveMap(const OccupancyGrid& grid, const std::string& yaml_path);
+// The image file saveMap writes beside `yaml_path` (its stem + ".pgm").
+std::string savedMapImagePath(const std::string& yaml_path);
 
 }  // namespace mrg
