@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
+#include <thread>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +17,7 @@
 #include <vector>
 
 #include "multi_robot_guidance/map/map_loader.h"
+#include "multi_robot_guidance/util/files.h"
 #include "reference_data.h"
 
 using namespace mrg;
@@ -444,6 +449,128 @@ TEST_F(MapLoaderTest, SaveAndLoadRoundTrip) {
   EXPECT_FALSE(fs::exists(path("bad.yaml")));
   EXPECT_FALSE(fs::exists(path("bad.pgm")));
   EXPECT_THROW(saveMap(g, path("no_such_dir/x.yaml")), MapLoadError);
+}
+
+// ---- Inputs that are not what they seem: FIFOs, devices, implausible sizes -----------------
+
+// The message of the MapLoadError that loadMap(yaml) throws ("" when none). A reader that opens
+// `fifo` (and would block there for ever) is released after 2 s by a writer that opens and closes
+// it, so a loader that opens FIFOs fails this test instead of hanging it.
+static std::string loadErrorReleasingFifo(const std::string& yaml, const std::string& fifo) {
+  bool done = false;
+  std::thread writer([&] {
+    for (int i = 0; i < 200 && !__atomic_load_n(&done, __ATOMIC_SEQ_CST); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    for (int i = 0; i < 100 && !__atomic_load_n(&done, __ATOMIC_SEQ_CST); ++i) {
+      const int fd = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
+      if (fd >= 0) {
+        ::close(fd);
+        return;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+  std::string message;
+  try {
+    loadMap(yaml);
+  } catch (const MapLoadError& e) {
+    message = e.what();
+  } catch (const std::exception& e) {
+    message = std::string("not a MapLoadError: ") + e.what();
+  }
+  __atomic_store_n(&done, true, __ATOMIC_SEQ_CST);
+  writer.join();
+  return message;
+}
+
+TEST_F(MapLoaderTest, FifoAsMapOrImageIsRefusedWithoutOpeningIt) {
+  const std::string fifo = path("fifo");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string msg = loadErrorReleasingFifo(fifo, fifo);
+  EXPECT_NE(msg.find(fifo + ": map file is a FIFO (named pipe), not a regular file"), std::string::npos) << msg;
+  const std::string yaml = writeYaml("m.yaml", "fifo");
+  msg = loadErrorReleasingFifo(yaml, fifo);
+  EXPECT_NE(msg.find(fifo + ": image file is a FIFO (named pipe), not a regular file"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(yaml), std::string::npos) << msg;
+  // A link to a FIFO is a FIFO.
+  fs::create_symlink(fifo, path("link.pgm"));
+  msg = loadErrorReleasingFifo(writeYaml("l.yaml", "link.pgm"), fifo);
+  EXPECT_NE(msg.find("link.pgm: image file is a FIFO"), std::string::npos) << msg;
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(2));
+}
+
+TEST_F(MapLoaderTest, ImageLinkedToADeviceIsRefused) {
+  // Read to the end, /dev/zero would fill the memory until std::bad_alloc.
+  fs::create_symlink("/dev/zero", path("zero.pgm"));
+  expectLoadError(writeYaml("z.yaml", "zero.pgm"), path("zero.pgm"),
+                  "image file is a character device, not a regular file");
+  fs::create_symlink("/dev/zero", path("zero.png"));
+  expectLoadError(writeYaml("zp.yaml", "zero.png"), path("zero.png"), "character device");
+}
+
+// The 8-byte signature and an IHDR chunk claiming width x height (8-bit grey), with its CRC,
+// then IEND: a file of a few dozen bytes that decoders would size by its header.
+static std::string pngHeaderClaiming(uint32_t width, uint32_t height) {
+  const auto crc32 = [](const std::string& data) {
+    uint32_t crc = 0xffffffffu;
+    for (unsigned char c : data) {
+      crc ^= c;
+      for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+    }
+    return crc ^ 0xffffffffu;
+  };
+  const auto be32 = [](uint32_t v) {
+    return std::string{static_cast<char>(v >> 24), static_cast<char>(v >> 16),
+                       static_cast<char>(v >> 8), static_cast<char>(v)};
+  };
+  const auto chunk = [&](const std::string& type, const std::string& data) {
+    return be32(static_cast<uint32_t>(data.size())) + type + data + be32(crc32(type + data));
+  };
+  const std::string ihdr = be32(width) + be32(height) + std::string{8, 0, 0, 0, 0};
+  return std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", ihdr) + chunk("IEND", "");
+}
+
+TEST_F(MapLoaderTest, ImageSizeAboveTheBoundIsRefusedBeforeDecoding) {
+  write("huge.png", pngHeaderClaiming(60000, 60000));
+  expectLoadError(writeYaml("png.yaml", "huge.png"), path("huge.png"),
+                  "image of 60000 x 60000 = 3600000000 pixels is above the limit of 100000000 pixels");
+  // The same for a PGM header (and its data truncated: the bound is checked first).
+  write("huge.pgm", "P5\n20000 20000\n255\n" + std::string(100, '\xfe'));
+  expectLoadError(writeYaml("pgm.yaml", "huge.pgm"), path("huge.pgm"),
+                  "image of 20000 x 20000 = 400000000 pixels is above the limit of 100000000 pixels");
+  // Below the bound, a broken PNG is still the decoder's plain error, naming the file.
+  write("small.png", pngHeaderClaiming(4, 4));
+  expectLoadError(writeYaml("small.yaml", "small.png"), path("small.png"), "cannot decode image");
+}
+
+TEST(ReadWholeFile, RefusesWhatIsNotARegularFileAndFilesAboveTheBound) {
+  try {
+    readWholeFile("/dev/zero");
+    ADD_FAILURE() << "read /dev/zero";
+  } catch (const FileReadError& e) {
+    EXPECT_EQ(e.problem, FileReadError::Problem::NotRegularFile);
+    EXPECT_STREQ(e.what(), "/dev/zero: is a character device, not a regular file");
+  }
+  const fs::path file = fs::temp_directory_path() / ("mrg_test_read_whole_" + std::to_string(::getpid()));
+  std::ofstream(file) << std::string(1000, 'x');
+  EXPECT_EQ(readWholeFile(file.string(), 1000).size(), 1000u);
+  try {
+    readWholeFile(file.string(), 999);
+    ADD_FAILURE() << "read above the bound";
+  } catch (const FileReadError& e) {
+    EXPECT_EQ(e.problem, FileReadError::Problem::TooLarge);
+    EXPECT_EQ(e.what(), file.string() + ": is 1000 bytes, above the limit of 999 bytes");
+  }
+  fs::remove(file);
+  try {
+    readWholeFile(file.string());
+    ADD_FAILURE() << "read a missing file";
+  } catch (const FileReadError& e) {
+    EXPECT_EQ(e.problem, FileReadError::Problem::CannotOpen);
+    EXPECT_EQ(e.what(), file.string() + ": cannot open");
+  }
 }
 
 // ---- The paper's maps and two real SLAM maps, when the reference folder is present ---------

@@ -198,14 +198,20 @@ PolicyFileHeader decodeHeader(const unsigned char* p, size_t available, uint64_t
   return h;
 }
 
+// The whole file; a FIFO or a device is refused before it is opened (it would block or never
+// end), and running out of memory names the file. The header's state count bounds the size.
 std::string readPolicyBytes(const std::string& path) {
   try {
-    return readWholeFile(path);
+    return readWholeFile(path, kPolicyHeaderSize + kMaxStates * kBytesPerState);
   } catch (const FileReadError& e) {
-    throw PolicyFileError(Kind::Unreadable, path,
-                          e.problem == FileReadError::Problem::CannotOpen
-                              ? "cannot open policy file"
-                              : "error reading policy file");
+    switch (e.problem) {
+      case FileReadError::Problem::CannotOpen:
+        throw PolicyFileError(Kind::Unreadable, path, "cannot open policy file");
+      case FileReadError::Problem::ReadFailed:
+        throw PolicyFileError(Kind::Unreadable, path, "error reading policy file");
+      default:
+        throw PolicyFileError(Kind::Unreadable, path, "policy file " + e.detail);
+    }
   }
 }
 

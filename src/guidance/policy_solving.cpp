@@ -1,4 +1,5 @@
 #include "multi_robot_guidance/guidance/policy_solving.h"
+#include "multi_robot_guidance/util/files.h"
 #include "multi_robot_guidance/util/numbers.h"
 
 #include <yaml-cpp/yaml.h>
@@ -322,11 +323,15 @@ PolicyIndex parsePolicyIndexYaml(const std::string& text, const std::string& sou
 }
 
 PolicyIndex loadPolicyIndex(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw PolicyIndexError(path + ": cannot open policy index");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return parsePolicyIndexYaml(buf.str(), path);
+  std::string text;
+  try {
+    text = readWholeFile(path);
+  } catch (const FileReadError& e) {
+    throw PolicyIndexError(path + (e.problem == FileReadError::Problem::CannotOpen
+                                       ? ": cannot open policy index"
+                                       : ": policy index " + e.detail));
+  }
+  return parsePolicyIndexYaml(text, path);
 }
 
 void savePolicyIndex(const PolicyIndex& index, const std::string& path) {

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <new>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
@@ -76,22 +77,33 @@ struct RawImage {
   std::vector<uint16_t> pixels;
 };
 
-void checkReadable(const std::string& path) {
+// The whole image file: only a regular file (a FIFO would block, a device never end) of at
+// most kMaxMapImageBytes.
+std::string readImageFile(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw MapLoadError(path + ": image file does not exist");
   if (fs::is_directory(path, ec)) throw MapLoadError(path + ": image path is a directory");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw MapLoadError(path + ": cannot open image file for reading");
+  try {
+    return mrg::readWholeFile(path, kMaxMapImageBytes);
+  } catch (const FileReadError& e) {
+    switch (e.problem) {
+      case FileReadError::Problem::CannotOpen:
+        throw MapLoadError(path + ": cannot open image file for reading");
+      case FileReadError::Problem::ReadFailed:
+        throw MapLoadError(path + ": error while reading image file");
+      default:
+        throw MapLoadError(path + ": image file " + e.detail);
+    }
+  }
 }
 
-std::string readImageFile(const std::string& path) {
-  checkReadable(path);
-  try {
-    return mrg::readWholeFile(path);
-  } catch (const FileReadError& e) {
-    throw MapLoadError(path + (e.problem == FileReadError::Problem::CannotOpen
-                                   ? ": cannot open image file for reading"
-                                   : ": error while reading image file"));
+// Refuses an image of more than kMaxMapImagePixels pixels before its pixels are allocated.
+void checkPixelCount(uint64_t width, uint64_t height, const std::string& path) {
+  if (width * height > kMaxMapImagePixels) {
+    throw MapLoadError(path + ": image of " + std::to_string(width) + " x " +
+                       std::to_string(height) + " = " + std::to_string(width * height) +
+                       " pixels is above the limit of " + std::to_string(kMaxMapImagePixels) +
+                       " pixels");
   }
 }
 
@@ -137,8 +149,7 @@ class PnmHeader {
   const std::string& path_;
 };
 
-RawImage readPgm(const std::string& path) {
-  const std::string bytes = readImageFile(path);
+RawImage readPgm(const std::string& bytes, const std::string& path) {
   if (bytes.size() < 2 || bytes[0] != 'P' || (bytes[1] != '5' && bytes[1] != '2')) {
     throw MapLoadError(path + ": wrong magic number: not a PGM image (expected 'P5' or 'P2')");
   }
@@ -155,6 +166,7 @@ RawImage readPgm(const std::string& path) {
     throw MapLoadError(path + ": bad PGM header: maxval " + std::to_string(maxval) +
                        " is outside 1..65535");
   }
+  checkPixelCount(static_cast<uint64_t>(width), static_cast<uint64_t>(height), path);
   const size_t count = static_cast<size_t>(width) * static_cast<size_t>(height);
   RawImage img;
   img.width = static_cast<int>(width);
@@ -212,11 +224,33 @@ RawImage readPgm(const std::string& path) {
   return img;
 }
 
-RawImage readWithOpenCv(const std::string& path) {
-  checkReadable(path);  // cv::imread does not say why it failed
-  const cv::Mat mat = cv::imread(path, cv::IMREAD_UNCHANGED);
+// A PNG's size from its IHDR chunk (the first, at byte 16), checked before OpenCV allocates it.
+void checkPngHeader(const std::string& bytes, const std::string& path) {
+  static const char kSignature[] = "\x89PNG\r\n\x1a\n";
+  if (bytes.size() < 24 || bytes.compare(0, 8, kSignature, 8) != 0 || bytes.compare(12, 4, "IHDR") != 0) {
+    return;  // not a PNG (or a broken one: the decoder says so)
+  }
+  const auto u32 = [&](size_t at) {
+    uint64_t v = 0;
+    for (size_t i = 0; i < 4; ++i) v = (v << 8) | static_cast<unsigned char>(bytes[at + i]);
+    return v;
+  };
+  checkPixelCount(u32(16), u32(20), path);
+}
+
+RawImage readWithOpenCv(const std::string& bytes, const std::string& path) {
+  checkPngHeader(bytes, path);
+  cv::Mat mat;
+  try {
+    mat = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U,
+                               const_cast<char*>(bytes.data())),
+                       cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw MapLoadError(path + ": cannot decode image: " + e.err);
+  }
   if (mat.empty()) throw MapLoadError(path + ": cannot decode image (unsupported or corrupt file)");
   if (mat.cols <= 0 || mat.rows <= 0) throw MapLoadError(path + ": image has zero size");
+  checkPixelCount(static_cast<uint64_t>(mat.cols), static_cast<uint64_t>(mat.rows), path);
   RawImage img;
   img.width = mat.cols;
   img.height = mat.rows;
@@ -247,11 +281,8 @@ bool hasPgmName(const std::string& path) {
 
 // A file whose name does not say PGM but whose content starts like one is parsed as PGM too, so
 // truncation is always detected for PGM data.
-bool looksLikePgm(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  char magic[2] = {0, 0};
-  in.read(magic, 2);
-  return in.gcount() == 2 && magic[0] == 'P' && (magic[1] == '2' || magic[1] == '5');
+bool looksLikePgm(const std::string& bytes) {
+  return bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '2' || bytes[1] == '5');
 }
 
 void checkMetadata(const MapMetadata& meta, const std::string& src) {
@@ -328,11 +359,26 @@ MapMetadata loadMapMetadata(const std::string& yaml_path) {
   return meta;
 }
 
+namespace {
+OccupancyGrid convertImage(const std::string& image_path, const MapMetadata& meta);
+}  // namespace
+
 OccupancyGrid loadMapImage(const std::string& image_path, const MapMetadata& meta) {
   checkMetadata(meta, image_path);
-  const RawImage img = (hasPgmName(image_path) || looksLikePgm(image_path))
-                           ? readPgm(image_path)
-                           : readWithOpenCv(image_path);
+  try {
+    return convertImage(image_path, meta);
+  } catch (const std::bad_alloc&) {
+    throw MapLoadError(image_path + ": out of memory while loading the image");
+  }
+}
+
+namespace {
+
+OccupancyGrid convertImage(const std::string& image_path, const MapMetadata& meta) {
+  const std::string bytes = readImageFile(image_path);
+  const RawImage img = (hasPgmName(image_path) || looksLikePgm(bytes))
+                           ? readPgm(bytes, image_path)
+                           : readWithOpenCv(bytes, image_path);
   OccupancyGrid grid;
   grid.width = img.width;
   grid.height = img.height;
@@ -384,7 +430,18 @@ OccupancyGrid loadMapImage(const std::string& image_path, const MapMetadata& met
   return grid;
 }
 
+}  // namespace
+
 OccupancyGrid loadMap(const std::string& yaml_path) {
+  // A FIFO or a device as the YAML is refused before anything opens it.
+  std::error_code ec;
+  if (fs::exists(yaml_path, ec) && !fs::is_directory(yaml_path, ec)) {
+    try {
+      requireRegularFile(yaml_path);
+    } catch (const FileReadError& e) {
+      throw MapLoadError(yaml_path + ": map file " + e.detail);
+    }
+  }
   const MapMetadata meta = loadMapMetadata(yaml_path);
   OccupancyGrid grid;
   try {

@@ -6,10 +6,15 @@ a FIFO or a device where a file is expected, images whose size is implausible.
 Runs the built tools (devel lib folder, found through CMAKE_PREFIX_PATH as test_human_model.py
 finds print_motion); a test whose tool is not built is skipped."""
 import os
+import resource
 import shutil
+import struct
 import subprocess
 import tempfile
+import threading
+import time
 import unittest
+import zlib
 
 TIMEOUT = 60  # seconds; a tool that blocks on a FIFO would hang forever without it
 
@@ -72,9 +77,12 @@ class ToolTest(unittest.TestCase):
             self.skipTest("the C++ tool %s is not built" % name)
         return tool
 
-    def run_tool(self, name, *args):
+    def run_tool(self, name, *args, memory_limit=None):
+        def limit():
+            if memory_limit:
+                resource.setrlimit(resource.RLIMIT_AS, (memory_limit, memory_limit))
         return subprocess.run([self.tool(name)] + list(args), cwd=self.dir, capture_output=True,
-                              text=True, timeout=TIMEOUT)
+                              text=True, timeout=TIMEOUT, preexec_fn=limit)
 
     def assertRefused(self, result, *names, status=2):
         self.assertEqual(result.returncode, status, result.stdout + result.stderr)
@@ -199,6 +207,74 @@ class OutputIsAnInput(ToolTest):
         r = self.run_tool("preprocess_map", m, self.path("clean.yaml"))
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertTrue(os.path.exists(self.path("clean.pgm")))
+
+
+def png_claiming(width, height):
+    """A PNG signature and IHDR chunk (8-bit grey) claiming width x height, then IEND."""
+    def chunk(kind, data):
+        return (struct.pack(">I", len(data)) + kind + data
+                + struct.pack(">I", zlib.crc32(kind + data) & 0xffffffff))
+    ihdr = struct.pack(">IIBBBBB", width, height, 8, 0, 0, 0, 0)
+    return b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", ihdr) + chunk(b"IEND", b"")
+
+
+class NotWhatItSeems(ToolTest):
+    """A FIFO, a device or an implausible image is refused at once (exit 1), naming the file."""
+
+    def release_fifo_later(self, fifo):
+        """Opens the FIFO for writing after 10 s, so that a tool blocked on it ends (and fails
+        this test by its time and message) instead of hanging."""
+        stop = threading.Event()
+
+        def release():
+            if stop.wait(10):
+                return
+            while not stop.is_set():
+                try:
+                    os.close(os.open(fifo, os.O_WRONLY | os.O_NONBLOCK))
+                except OSError:
+                    time.sleep(0.02)
+        thread = threading.Thread(target=release, daemon=True)
+        thread.start()
+        self.addCleanup(thread.join)
+        self.addCleanup(stop.set)
+
+    def test_fifo_as_map(self):
+        fifo = self.path("map.yaml")
+        os.mkfifo(fifo)
+        self.release_fifo_later(fifo)
+        start = time.monotonic()
+        r = self.run_tool("build_graph", "--map", fifo, "--out", self.path("g.yaml"))
+        self.assertRefused(r, fifo + ": map file is a FIFO (named pipe), not a regular file", status=1)
+        self.assertLess(time.monotonic() - start, 10)
+        self.assertFalse(os.path.exists(self.path("g.yaml")))
+
+    def test_fifo_as_map_image(self):
+        fifo = self.path("map.pgm")
+        os.mkfifo(fifo)
+        self.write("map.yaml", MAP_YAML.format(image="map.pgm"))
+        self.release_fifo_later(fifo)
+        start = time.monotonic()
+        r = self.run_tool("preprocess_map", "map.yaml", "clean.yaml")
+        self.assertRefused(r, "map.pgm: image file is a FIFO", status=1)
+        self.assertLess(time.monotonic() - start, 10)
+
+    def test_image_linked_to_dev_zero(self):
+        os.symlink("/dev/zero", self.path("map.pgm"))
+        m = self.write("map.yaml", MAP_YAML.format(image="map.pgm"))
+        # The old loader read /dev/zero until std::bad_alloc: bounded here to 2 GB of address
+        # space so that it fails fast.
+        r = self.run_tool("build_graph", "--map", m, "--out", self.path("g.yaml"),
+                          memory_limit=2 << 30)
+        self.assertRefused(r, "map.pgm: image file is a character device, not a regular file",
+                           status=1)
+
+    def test_png_claiming_60000_square(self):
+        self.write("map.png", png_claiming(60000, 60000))
+        m = self.write("map.yaml", MAP_YAML.format(image="map.png"))
+        r = self.run_tool("build_graph", "--map", m, "--out", self.path("g.yaml"))
+        self.assertRefused(r, "map.png: image of 60000 x 60000 = 3600000000 pixels is above the "
+                           "limit of 100000000 pixels", status=1)
 
 
 if __name__ == "__main__":

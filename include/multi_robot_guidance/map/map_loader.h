@@ -3,6 +3,7 @@
 // occupied_thresh, free_thresh, optional mode: trinary | scale | raw) naming a PGM (P5 8/16-bit,
 // P2) or PNG image relative to the YAML. Cells map to world coordinates as map_server does:
 // image row 0 is the top of the map; `origin` is the lower-left corner of the lower-left cell.
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -13,6 +14,12 @@ namespace mrg {
 struct MapLoadError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// Bounds on a map image, checked before its pixels are read (from the PGM or PNG header):
+// 1 GiB of file and 100 M pixels (10000 x 10000 cells, 500 m square at 5 cm), far above any
+// building, so that a corrupt header or a device cannot make the loader allocate without end.
+constexpr uint64_t kMaxMapImageBytes = uint64_t(1) << 30;
+constexpr uint64_t kMaxMapImagePixels = 100000000;
 
 struct MapMetadata {
   std::string image;  // as written in the YAML
@@ -27,7 +34,8 @@ struct MapMetadata {
 // Reads and checks the YAML; throws MapLoadError naming the file and the field that is wrong.
 MapMetadata loadMapMetadata(const std::string& yaml_path);
 // Loads the whole map; throws MapLoadError naming the file and the problem (missing or
-// unreadable file, wrong or truncated image data, zero size, invalid fields, no free cell).
+// unreadable file, not a regular file, wrong or truncated image data, zero size, an image above
+// the bounds, out of memory, invalid fields, no free cell).
 OccupancyGrid loadMap(const std::string& yaml_path);
 // Converts an image file with the given metadata (used by loadMap).
 OccupancyGrid loadMapImage(const std::string& image_path, const MapMetadata& meta);
