@@ -12,6 +12,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "multi_robot_guidance/util/atomic_file.h"
@@ -106,7 +107,24 @@ void checkOutputs(const ToolOptions& options) {
   }
   if (fs::is_directory(out, ec)) throw mrg::FileError(options.out_path + ": is a directory");
   // Created now, so that a directory that cannot be made fails before the graph is written.
-  if (!options.images_dir.empty()) mrg::makeDirectories(options.images_dir);
+  if (!options.images_dir.empty()) {
+    mrg::makeDirectories(options.images_dir);
+    for (size_t i = 2; i < outputs.size(); ++i) {
+      if (fs::is_directory(outputs[i].path, ec)) throw mrg::FileError(outputs[i].path + ": is a directory");
+    }
+  }
+}
+
+// The pictures' size at --image-scale, checked once the map is loaded, before the build: a bad
+// scale for this map is a bad command line.
+void checkImageScale(const ToolOptions& options, const mrg::OccupancyGrid& map,
+                     const mrg::StageImageOptions& image_options) {
+  if (options.images_dir.empty()) return;
+  try {
+    mrg::checkStageImageSize(map, image_options, options.images_dir);
+  } catch (const mrg::FileError& e) {
+    throw mrg::UsageError("--image-scale " + std::to_string(options.image_scale) + ": " + e.what());
+  }
 }
 
 // "# description [unit]\nname: value" per field: loadable with rosparam / <rosparam>.
@@ -154,6 +172,9 @@ int run(const std::vector<std::string>& args) {
   std::cout << stamp(watch) << "map " << options.map_path << ": " << map.width << " x "
             << map.height << " cells at " << map.resolution << " m, " << map.countFree()
             << " free\n";
+  mrg::StageImageOptions image_options;
+  image_options.scale = options.image_scale;
+  checkImageScale(options, map, image_options);
   std::cout << stamp(watch) << "parameters:";
   for (const auto& f : params.builder.fields()) std::cout << " " << f.name << "=" << f.valueString();
   std::cout << "\n";
@@ -171,14 +192,18 @@ int run(const std::vector<std::string>& args) {
     for (const std::string& line : result.log) std::cout << "  " << line << "\n";
   }
 
+  // Every output is made in memory before the first is written, so that a failure in drawing
+  // the pictures leaves no graph behind.
+  std::vector<std::pair<std::string, std::string>> pictures;
+  if (!options.images_dir.empty()) {
+    pictures = mrg::encodePipelineImages(pipeline, params, options.images_dir, image_options);
+  }
   mrg::saveGraphYaml(result.graph, options.out_path);
   std::cout << stamp(watch) << "graph: " << result.graph.numVertices() << " vertices, "
             << result.graph.numEdges() << " edges -> " << options.out_path << "\n";
   if (!options.images_dir.empty()) {
-    mrg::StageImageOptions image_options;
-    image_options.scale = options.image_scale;
-    const auto paths = mrg::writePipelineImages(pipeline, params, options.images_dir, image_options);
-    std::cout << stamp(watch) << "stage images: " << paths.size() << " PNGs ("
+    for (const auto& [path, bytes] : pictures) mrg::writeFileAtomically(path, bytes, true);
+    std::cout << stamp(watch) << "stage images: " << pictures.size() << " PNGs ("
               << mrg::stageImageScale(pipeline.grid, image_options) << " px per cell) -> "
               << options.images_dir << "\n";
   }

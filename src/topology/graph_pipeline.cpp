@@ -2,6 +2,8 @@
 
 #include <filesystem>
 
+#include "multi_robot_guidance/util/atomic_file.h"
+
 namespace mrg {
 
 std::vector<ParamField> GraphPipelineParams::fields() {
@@ -31,15 +33,34 @@ GraphPipelineResult buildGraphFromMap(const OccupancyGrid& map, const GraphPipel
   return result;
 }
 
+std::vector<std::pair<std::string, std::string>> encodePipelineImages(
+    const GraphPipelineResult& result, const GraphPipelineParams& params, const std::string& dir,
+    const StageImageOptions& options) {
+  checkStageImageSize(result.grid, options, dir);
+  std::vector<std::pair<std::string, std::string>> files;
+  const auto add = [&](const std::string& name, const cv::Mat& image) {
+    const std::string path = (std::filesystem::path(dir) / name).string();
+    files.emplace_back(path, encodePng(path, image));
+  };
+  if (result.preprocessed) {
+    add("00_preprocessing.png", renderPreprocessing(result.loaded, params.preprocess, options));
+  }
+  const std::vector<std::string> names = stageImageNames();
+  const std::vector<cv::Mat> images = renderStageImages(result.grid, result.build, options);
+  for (size_t i = 0; i < images.size(); ++i) add(names[i], images[i]);
+  return files;
+}
+
 std::vector<std::string> writePipelineImages(const GraphPipelineResult& result,
                                              const GraphPipelineParams& params,
                                              const std::string& dir,
                                              const StageImageOptions& options) {
-  std::vector<std::string> paths = writeStageImages(result.grid, result.build, dir, options);
-  if (result.preprocessed) {
-    const std::string path = (std::filesystem::path(dir) / "00_preprocessing.png").string();
-    writePng(path, renderPreprocessing(result.loaded, params.preprocess, options));
-    paths.insert(paths.begin(), path);
+  const auto files = encodePipelineImages(result, params, dir, options);
+  makeDirectories(dir);
+  std::vector<std::string> paths;
+  for (const auto& [path, bytes] : files) {
+    writeFileAtomically(path, bytes, true);
+    paths.push_back(path);
   }
   return paths;
 }

@@ -217,6 +217,10 @@ cv::Mat renderGraph(const OccupancyGrid& grid, const Graph& g, const StageImageO
 }
 
 void writePng(const std::string& path, const cv::Mat& image) {
+  writeFileAtomically(path, encodePng(path, image), true);
+}
+
+std::string encodePng(const std::string& path, const cv::Mat& image) {
   std::vector<uchar> bytes;
   bool ok = false;
   try {
@@ -226,13 +230,7 @@ void writePng(const std::string& path, const cv::Mat& image) {
     throw FileError(path + ": cannot encode the image as PNG: " + e.what());
   }
   if (!ok) throw FileError(path + ": cannot encode the image as PNG");
-  writeFileAtomically(
-      path,
-      [&](std::ostream& out) {
-        out.write(reinterpret_cast<const char*>(bytes.data()),
-                  static_cast<std::streamsize>(bytes.size()));
-      },
-      true);
+  return std::string(bytes.begin(), bytes.end());
 }
 
 std::vector<std::string> stageImageNames() {
@@ -243,7 +241,38 @@ std::vector<std::string> stageImageNames() {
 std::vector<std::string> writeStageImages(const OccupancyGrid& grid, const GraphBuildResult& result,
                                           const std::string& dir,
                                           const StageImageOptions& options) {
+  checkStageImageSize(grid, options, dir);
   makeDirectories(dir);
+  const std::vector<cv::Mat> images = renderStageImages(grid, result, options);
+  const std::vector<std::string> names = stageImageNames();
+  std::vector<std::string> paths;
+  for (size_t i = 0; i < images.size(); ++i) {
+    const std::string path = (std::filesystem::path(dir) / names[i]).string();
+    writePng(path, images[i]);
+    paths.push_back(path);
+  }
+  return paths;
+}
+
+uint64_t stageImagePixels(const OccupancyGrid& grid, const StageImageOptions& options) {
+  const uint64_t scale = static_cast<uint64_t>(std::max(stageImageScale(grid, options), 1));
+  return static_cast<uint64_t>(std::max(grid.width, 0)) * scale *
+         (static_cast<uint64_t>(std::max(grid.height, 0)) * scale);
+}
+
+void checkStageImageSize(const OccupancyGrid& grid, const StageImageOptions& options,
+                         const std::string& dir) {
+  const uint64_t pixels = stageImagePixels(grid, options);
+  if (pixels <= kMaxStageImagePixels) return;
+  const uint64_t scale = static_cast<uint64_t>(stageImageScale(grid, options));
+  throw FileError(dir + ": the stage pictures would be " + std::to_string(grid.width * scale) +
+                  " x " + std::to_string(grid.height * scale) + " = " + std::to_string(pixels) +
+                  " pixels (" + std::to_string(scale) + " px per cell), above the limit of " +
+                  std::to_string(kMaxStageImagePixels) + " pixels");
+}
+
+std::vector<cv::Mat> renderStageImages(const OccupancyGrid& grid, const GraphBuildResult& result,
+                                       const StageImageOptions& options) {
   const int scale = stageImageScale(grid, options);
   const MapCanvas base = renderMap(grid, scale);
   auto fresh = [&]() {
@@ -297,15 +326,7 @@ std::vector<std::string> writeStageImages(const OccupancyGrid& grid, const Graph
     if (options.captions) drawCaption(c, countsCaption("graph", result.graph));
     images.push_back(c.image);
   }
-
-  const std::vector<std::string> names = stageImageNames();
-  std::vector<std::string> paths;
-  for (size_t i = 0; i < images.size(); ++i) {
-    const std::string path = (std::filesystem::path(dir) / names[i]).string();
-    writePng(path, images[i]);
-    paths.push_back(path);
-  }
-  return paths;
+  return images;
 }
 
 cv::Mat renderPreprocessing(const OccupancyGrid& original, const PreprocessParams& params,

@@ -277,5 +277,36 @@ class NotWhatItSeems(ToolTest):
                            "limit of 100000000 pixels", status=1)
 
 
+class BuildGraphWritesNothingOnFailure(ToolTest):
+    """What can be checked is checked before anything is written; a failure after the build
+    leaves no graph behind."""
+
+    def test_image_scale_too_large(self):
+        m = self.write_map()
+        r = self.run_tool("build_graph", "--map", m, "--out", self.path("g.yaml"), "--images",
+                          self.path("pics"), "--image-scale", "100000")
+        self.assertRefused(r, "--image-scale 100000", "4000000 x 3000000", "100000 px per cell",
+                           "above the limit of 100000000 pixels")
+        self.assertNotIn("graph:", r.stdout)  # refused before the build
+        self.assertFalse(os.path.exists(self.path("g.yaml")))
+        self.assertEqual(os.listdir(self.path("pics")) if os.path.isdir(self.path("pics")) else [], [])
+
+    def test_picture_path_is_a_directory(self):
+        m = self.write_map()
+        os.makedirs(self.path("pics/05_g2.png"))
+        r = self.run_tool("build_graph", "--map", m, "--out", self.path("g.yaml"), "--images",
+                          self.path("pics"))
+        self.assertRefused(r, "05_g2.png: is a directory", status=1)
+        self.assertFalse(os.path.exists(self.path("g.yaml")))
+
+    def test_within_the_bounds_writes_graph_and_pictures(self):
+        m = self.write_map()
+        r = self.run_tool("build_graph", "--map", m, "--out", self.path("g.yaml"), "--images",
+                          self.path("pics"), "--image-scale", "4")
+        self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+        self.assertTrue(os.path.exists(self.path("g.yaml")))
+        self.assertIn("09_graph.png", os.listdir(self.path("pics")))
+
+
 if __name__ == "__main__":
     unittest.main()

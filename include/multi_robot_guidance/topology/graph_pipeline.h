@@ -3,6 +3,7 @@
 // topological graph, then, when asked, the stage pictures. build_graph and the graph_builder
 // node both call this, so a map gives the same graph and pictures either way.
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "multi_robot_guidance/map/map_preprocessing.h"
@@ -32,8 +33,15 @@ struct GraphPipelineResult {
 GraphPipelineResult buildGraphFromMap(const OccupancyGrid& map, const GraphPipelineParams& params,
                                       const BuildProgress& progress = {});
 
-// 00_preprocessing.png (when preprocessing ran) and the nine stage pictures into `dir`; returns
-// their paths in order. Throws FileError naming the file that cannot be written.
+// 00_preprocessing.png (when preprocessing ran) and the nine stage pictures for `dir`, drawn and
+// encoded in memory and not written: (path, PNG bytes) in order. Throws FileError naming `dir`
+// when the pictures are above kMaxStageImagePixels, or the file that cannot be encoded.
+std::vector<std::pair<std::string, std::string>> encodePipelineImages(
+    const GraphPipelineResult& result, const GraphPipelineParams& params, const std::string& dir,
+    const StageImageOptions& options = {});
+
+// encodePipelineImages, then each file written atomically into `dir` (created when missing);
+// returns their paths in order. Throws FileError naming the file that cannot be written.
 std::vector<std::string> writePipelineImages(const GraphPipelineResult& result,
                                              const GraphPipelineParams& params,
                                              const std::string& dir,

@@ -7,6 +7,7 @@
 // Pixel convention: the map is drawn as map_server images are, row 0 at the top (largest y),
 // each cell a `scale` x `scale` block; cell (x, y) covers columns x*scale .. x*scale+scale-1 and
 // rows (height-1-y)*scale .. (height-y)*scale-1. A world point is drawn at the pixel holding it.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,16 @@ struct StageImageOptions {
 // The scale writeStageImages uses for this grid (options.scale when it is positive).
 int stageImageScale(const OccupancyGrid& grid, const StageImageOptions& options = {});
 
+// A bound on the pixels of one stage picture (100 M: a 10000 x 10000 cell map at 1 px per cell),
+// checked before any is drawn: a scale of 100000 would otherwise ask for terabytes.
+constexpr uint64_t kMaxStageImagePixels = 100000000;
+// The pixels of one picture of this grid at stageImageScale(grid, options).
+uint64_t stageImagePixels(const OccupancyGrid& grid, const StageImageOptions& options = {});
+// Throws FileError "DIR: the stage pictures would be W x H = P pixels (S px per cell), above the
+// limit of kMaxStageImagePixels pixels" when they are.
+void checkStageImageSize(const OccupancyGrid& grid, const StageImageOptions& options,
+                         const std::string& dir);
+
 // A rendered map and the geometry to draw world points on it.
 struct MapCanvas {
   cv::Mat image;  // CV_8UC3, (height*scale) rows x (width*scale) columns
@@ -83,10 +94,16 @@ cv::Mat renderGraph(const OccupancyGrid& grid, const Graph& g, const StageImageO
 
 // Encodes as PNG and writes it atomically; throws FileError naming the path on failure.
 void writePng(const std::string& path, const cv::Mat& image);
+// The PNG bytes of `image`; throws FileError naming `path` when it cannot be encoded.
+std::string encodePng(const std::string& path, const cv::Mat& image);
 
 // The stage file names, in order: 01_voronoi.png, 02_critical.png, 03_g0.png .. 08_g5.png,
 // 09_graph.png.
 std::vector<std::string> stageImageNames();
+
+// The nine stage pictures, in stageImageNames() order (no size check: see checkStageImageSize).
+std::vector<cv::Mat> renderStageImages(const OccupancyGrid& grid, const GraphBuildResult& result,
+                                       const StageImageOptions& options = {});
 
 // Writes the nine stage pictures into `dir` (created when missing) and returns their paths.
 // Throws FileError naming the directory or file when it cannot be written.
