@@ -94,6 +94,35 @@ TEST(GuidanceProblem, BuildsTheModelWithMaxRobotsAndHashesEveryPart) {
             std::string::npos);
 }
 
+// The state count is estimated before the model is built (as GuidanceModel lays it out), and a
+// problem above kMaxProblemStates is refused giving the states and the memory of a solve.
+TEST(GuidanceProblem, TooManyStatesAreRefusedBeforeTheModelIsBuilt) {
+  GuidanceProblemParams params;
+  params.max_robots = 3;
+  const GuidanceProblem small(gridGraph(), freeGrid(), params);
+  EXPECT_EQ(estimateNumStates(small.graph(), small.model().visibility(), 3), small.model().numStates());
+
+  // 20 x 20 vertices 1 m apart on an all-free 25 m square: every vertex sees the 399 others, so
+  // 100 robots ask for 16 (400 + 100 x 400 x sum(adj + 2) = 2320) = 1.48 G states (9 GB a solve).
+  Graph big;
+  for (int r = 0; r < 20; ++r) {
+    for (int c = 0; c < 20; ++c) big.addVertex(2 + c, 2 + r);
+  }
+  for (int r = 0; r < 20; ++r) {
+    for (int c = 0; c < 20; ++c) {
+      if (c < 19) big.addEdge(r * 20 + c, r * 20 + c + 1);
+      if (r < 19) big.addEdge(r * 20 + c, (r + 1) * 20 + c);
+    }
+  }
+  params.max_robots = 100;
+  const std::string what = message([&] { GuidanceProblem(big, freeGrid(250), params, "m.yaml", "big.yaml"); });
+  EXPECT_NE(what.find("max_robots 100 on big.yaml (400 vertices): the model would have 1484806400 "
+                      "states per goal, 8908 MB for one solve's value and action tables, above the "
+                      "limit of 200000000 states (1200 MB)"),
+            std::string::npos)
+      << what;
+}
+
 TEST(GuidanceProblem, AnIndexGivesBackItsProblemAndNamesADifference) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("mrg_problem_" + std::to_string(::getpid()));

@@ -1,5 +1,6 @@
 #include "multi_robot_guidance/guidance/guidance_problem.h"
 
+#include <algorithm>
 #include <sstream>
 #include <utility>
 
@@ -61,7 +62,36 @@ void GuidanceProblem::buildModel(const Graph& graph) {
     throw ParameterError("max_robots: must be 1.." + std::to_string(kMaxRobotsLimit) + ", got " +
                          std::to_string(params_.max_robots));
   }
-  model_ = std::make_unique<GuidanceModel>(graph, grid_, params_.model, params_.max_robots);
+  VisibilityTable visibility(graph, grid_, params_.model.visibilityOptions());
+  const uint64_t states = estimateNumStates(graph, visibility, params_.max_robots);
+  if (states > kMaxProblemStates) {
+    throw ParameterError(
+        "max_robots " + std::to_string(params_.max_robots) + " on " +
+        (graph_file_.empty() ? std::string("this graph") : graph_file_) + " (" +
+        std::to_string(graph.numVertices()) + " vertices): the model would have " +
+        std::to_string(states) + " states per goal, " +
+        std::to_string(states * kSolveBytesPerState / 1000000) +
+        " MB for one solve's value and action tables, above the limit of " +
+        std::to_string(kMaxProblemStates) + " states (" +
+        std::to_string(kMaxProblemStates * kSolveBytesPerState / 1000000) +
+        " MB); use fewer robots or a shorter visibility_range");
+  }
+  model_ = std::make_unique<GuidanceModel>(graph, std::move(visibility), params_.model,
+                                           params_.max_robots);
+}
+
+uint64_t estimateNumStates(const Graph& graph, const VisibilityTable& visibility, int max_robots) {
+  uint64_t states = 0;
+  const uint64_t m = static_cast<uint64_t>(std::max(max_robots, 0));
+  for (size_t v = 0; v < graph.numVertices(); ++v) {
+    const auto id = static_cast<VertexId>(v);
+    const uint64_t adj = graph.adjacentNodes(id).size();
+    const auto& seen = visibility.visibleNodes(id);
+    const uint64_t others = seen.size() - static_cast<uint64_t>(
+                                              std::count(seen.begin(), seen.end(), id));
+    states += 16 * (1 + m * (adj + 2) * (others + 1));
+  }
+  return states;
 }
 
 uint64_t GuidanceProblem::hash() const {

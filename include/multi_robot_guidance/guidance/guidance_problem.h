@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "multi_robot_guidance/graph/graph.h"
+#include "multi_robot_guidance/graph/visibility.h"
 #include "multi_robot_guidance/guidance/guidance_model.h"
 #include "multi_robot_guidance/map/occupancy_grid.h"
 #include "multi_robot_guidance/util/parameters.h"
@@ -38,9 +39,22 @@ struct GuidanceProblemParams {
 // (docs/scaling.md), and no building needs more guides at once.
 constexpr int kMaxRobotsLimit = 100;
 
+// Problems above this many states per goal are refused before the model is built: one solve
+// alone holds 6 bytes per state (float32 values, uint16 actions), 1.2 GB at the limit, and the
+// model's tables grow with the states too. The target building (400 vertices, 30 m, 5 robots)
+// has 1.7 M; a large graph with 100 robots and long sight could ask for billions.
+constexpr uint64_t kMaxProblemStates = 200000000;
+constexpr uint64_t kSolveBytesPerState = 6;
+
+// The state count of the model of `graph` with this visibility and maxRobots m, as
+// GuidanceModel lays it out: per node v, 16 (1 + m (|adj(v)|+2) (|visible(v) \ v|+1)).
+uint64_t estimateNumStates(const Graph& graph, const VisibilityTable& visibility, int max_robots);
+
 class GuidanceProblem {
  public:
-  // Loads the map and the graph (their readers' errors name the file) and builds the model.
+  // Loads the map and the graph (their readers' errors name the file) and builds the model;
+  // throws ParameterError, giving the state count and the memory of one solve's tables, when the
+  // model would have more than kMaxProblemStates states.
   GuidanceProblem(const std::string& map_file, const std::string& graph_file,
                   const GuidanceProblemParams& params);
   // A problem from a graph and grid in memory (tests, benchmarks); files are recorded as given.
