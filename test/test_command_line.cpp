@@ -58,6 +58,18 @@ TEST(CommandLine, LastValueWinsAndReadersRunInOrder) {
   EXPECT_EQ(seen, (Args{"3", "7"}));
 }
 
+TEST(CommandLine, ValueSpelledLikeAnOptionNameIsAValue) {
+  // "--out out" once read "out" as the option --out itself and reported "--out: missing value".
+  std::string out, map;
+  std::vector<std::string> positionals;
+  CommandLine command_line;
+  command_line.option("--out", &out).option("--map", &map).positionals(&positionals);
+  command_line.parse({"--out", "out", "--map", "map", "out"});
+  EXPECT_EQ(out, "out");
+  EXPECT_EQ(map, "map");
+  EXPECT_EQ(positionals, (Args{"out"}));
+}
+
 TEST(CommandLine, OptionValueMayLookLikeAnOption) {
   // As before in every tool: the word after "--title" is its value, whatever it is.
   std::string title;

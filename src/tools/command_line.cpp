@@ -229,7 +229,9 @@ void CommandLine::parse(const std::vector<std::string>& args) {
     } else if (it == targets.end()) {
       return {};
     } else if (!is_long) {
-      if (!it->second.spec) return {};
+      // Only "-x" is a one-letter switch: a word such as "out" (the value of "--out out") is
+      // not the option of that name.
+      if (!it->second.spec || token.size() != 2 || token[0] != '-') return {};
       found.string_key = key;  // "-x"
     } else if (!it->second.spec && it->second.is_switch && it->second.flag_value) {
       std::string text = "true";
