@@ -1,4 +1,6 @@
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <random>
@@ -270,4 +272,19 @@ TEST(GraphIo, NormalisationsAreReported) {
   GraphLoadReport clean;
   parseGraphYaml(graphToYaml(g), "clean.yaml", &clean);
   EXPECT_TRUE(clean.warnings.empty());
+}
+
+TEST(GraphIo, AFifoIsRefusedWithoutOpeningIt) {
+  // Opening a FIFO blocks until a writer comes: the reader must say what it is instead.
+  const std::string fifo = ::testing::TempDir() + "mrg_graph_fifo_" + std::to_string(::getpid());
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  try {
+    loadGraphYaml(fifo);
+    ADD_FAILURE() << "a FIFO was read as a graph";
+  } catch (const GraphFormatError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(fifo), std::string::npos) << what;
+    EXPECT_NE(what.find("FIFO"), std::string::npos) << what;
+  }
+  ::unlink(fifo.c_str());
 }

@@ -138,9 +138,10 @@ Graph loadGraphYaml(const std::string& path, GraphLoadReport* report) {
   try {
     text = readWholeFile(path);
   } catch (const FileReadError& e) {
-    throw GraphFormatError(path + (e.problem == FileReadError::Problem::CannotOpen
-                                       ? ": cannot open graph file"
-                                       : ": error while reading graph file"));
+    using Problem = FileReadError::Problem;
+    throw GraphFormatError(path + (e.problem == Problem::CannotOpen   ? ": cannot open graph file"
+                                   : e.problem == Problem::ReadFailed ? ": error while reading graph file"
+                                                                      : ": graph file " + e.detail));
   }
   return parseGraphYaml(text, path, report);
 }
