@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <vector>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -218,25 +219,26 @@ std::string readPolicyBytes(const std::string& path) {
 // The payload (every value as little-endian float bits, then every action as uint16) in pieces
 // of at most kPayloadChunk states, each handed to `use` (bytes, size): the writer hashes it once
 // and writes it once, so no copy of the whole payload (10 MB for a large building) is built.
-constexpr size_t kPayloadChunk = 16384;
+// A piece is 1 MiB of values: large enough that writing a file takes a few system calls.
+constexpr size_t kPayloadChunk = size_t(1) << 18;
 
 template <class Use>
 void forEachPayloadChunk(const ValueIterationSolution& s, Use&& use) {
-  unsigned char buf[kPayloadChunk * sizeof(float)];
   const size_t n = s.values.size();
+  std::vector<unsigned char> buf(std::min(kPayloadChunk, std::max<size_t>(n, 1)) * sizeof(float));
   for (size_t begin = 0; begin < n; begin += kPayloadChunk) {
     const size_t count = std::min(kPayloadChunk, n - begin);
     for (size_t i = 0; i < count; ++i) {
       uint32_t bits;
       std::memcpy(&bits, &s.values[begin + i], sizeof bits);
-      putU32(buf + 4 * i, bits);
+      putU32(buf.data() + 4 * i, bits);
     }
-    use(buf, 4 * count);
+    use(buf.data(), 4 * count);
   }
   for (size_t begin = 0; begin < n; begin += kPayloadChunk) {
     const size_t count = std::min(kPayloadChunk, n - begin);
-    for (size_t i = 0; i < count; ++i) putU16(buf + 2 * i, s.action_index[begin + i]);
-    use(buf, 2 * count);
+    for (size_t i = 0; i < count; ++i) putU16(buf.data() + 2 * i, s.action_index[begin + i]);
+    use(buf.data(), 2 * count);
   }
 }
 

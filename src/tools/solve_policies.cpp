@@ -51,6 +51,32 @@ int parseIntAtLeast(const std::string& flag, const std::string& text, int min) {
   return v;
 }
 
+// One progress line per goal as it finishes.
+void printGoalReport(const GoalSolveReport& r) {
+  if (r.reused) {
+    std::printf("goal %d (%zu/%zu): reused %s (%d sweeps, %.3f s when solved)\n", r.goal, r.done,
+                r.total, fs::path(r.path).filename().c_str(), r.sweeps, r.seconds);
+  } else {
+    std::printf("goal %d (%zu/%zu): %d sweeps, %.3f s%s%s\n", r.goal, r.done, r.total, r.sweeps,
+                r.seconds, r.resolve_reason.empty() ? "" : " (re-solved: ",
+                r.resolve_reason.empty() ? "" : (r.resolve_reason + ")").c_str());
+  }
+  std::fflush(stdout);
+}
+
+// The output folder and the index (part) it gets must not be the map, its image or the graph.
+void refuseOverwritingMapOrGraph(const std::string& map_file, const std::string& graph_file,
+                                 const std::string& out_dir, const Shard& shard) {
+  std::vector<ToolFile> inputs = mapInputFiles("--map", map_file);
+  inputs.push_back({"--graph", graph_file});
+  std::vector<ToolFile> outputs = {{"--out", out_dir},
+                                   {"the index", (fs::path(out_dir) / kPolicyIndexFileName).string()}};
+  if (!shard.whole()) {
+    outputs.push_back({"the index part", (fs::path(out_dir) / policyIndexPartFileName(shard)).string()});
+  }
+  refuseOverwritingInputs(outputs, inputs);
+}
+
 int run(const std::vector<std::string>& args) {
   GuidanceProblemParams problem_params = problemParamsFromPreset(args);
   ValueIterationParams solver;
@@ -91,14 +117,7 @@ int run(const std::vector<std::string>& args) {
   }
   if (map_file.empty()) throw UsageError("--map MAP.yaml is required (see --help)");
   if (graph_file.empty()) throw UsageError("--graph GRAPH.yaml is required (see --help)");
-  std::vector<ToolFile> inputs = mapInputFiles("--map", map_file);
-  inputs.push_back({"--graph", graph_file});
-  std::vector<ToolFile> outputs = {{"--out", out_dir},
-                                   {"the index", (fs::path(out_dir) / kPolicyIndexFileName).string()}};
-  if (!options.shard.whole()) {
-    outputs.push_back({"the index part", (fs::path(out_dir) / policyIndexPartFileName(options.shard)).string()});
-  }
-  refuseOverwritingInputs(outputs, inputs);
+  refuseOverwritingMapOrGraph(map_file, graph_file, out_dir, options.shard);
 
   const auto t0 = std::chrono::steady_clock::now();
   const GuidanceProblem problem(map_file, graph_file, problem_params);
@@ -118,16 +137,7 @@ int run(const std::vector<std::string>& args) {
     std::fflush(stdout);
   }
   const PolicySolveResult result = solvePolicies(problem, options, [&](const GoalSolveReport& r) {
-    if (quiet) return;
-    if (r.reused) {
-      std::printf("goal %d (%zu/%zu): reused %s (%d sweeps, %.3f s when solved)\n", r.goal, r.done,
-                  r.total, fs::path(r.path).filename().c_str(), r.sweeps, r.seconds);
-    } else {
-      std::printf("goal %d (%zu/%zu): %d sweeps, %.3f s%s%s\n", r.goal, r.done, r.total, r.sweeps,
-                  r.seconds, r.resolve_reason.empty() ? "" : " (re-solved: ",
-                  r.resolve_reason.empty() ? "" : (r.resolve_reason + ")").c_str());
-    }
-    std::fflush(stdout);
+    if (!quiet) printGoalReport(r);
   });
   if (!quiet) {
     std::printf("%zu solved, %zu reused, %.2f s on %d threads; index %s\n", result.solved,
