@@ -129,7 +129,10 @@ double nodeAngle(const Graph& g, VertexId u, VertexId v) {
 
 std::vector<double> shortestPathDistances(const Graph& g, VertexId source) {
   // Boost.Graph's Dijkstra on the adjacency lists (a std::vector of id lists is a Boost graph:
-  // vector_as_graph.hpp) with Euclidean edge lengths.
+  // vector_as_graph.hpp) with Euclidean edge lengths. Alone it is ~10% slower than the former
+  // hand-written queue (map1, from every source: 156 vs 142 us thread CPU; Boost evaluates each
+  // length twice), which no benchmark table shows (bench_graph_build CPU, bench_pipeline and
+  // bench_value_iteration unchanged within noise).
   using Lists = std::vector<std::vector<VertexId>>;
   using Edge = boost::graph_traits<Lists>::edge_descriptor;
   std::vector<double> dist(g.numVertices(), kInfinity);
