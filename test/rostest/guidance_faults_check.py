@@ -125,6 +125,11 @@ class Faults(unittest.TestCase):
         # the new controller took the state up from a location: its first answered state is at a
         # node the person stood at after the kill (the node of the kill or later)
         # (episode numbers start again at 1 in the new controller: only its states count)
+        # The person's result and the controller's last state come on different topics, in either
+        # order: wait for the state at the goal before comparing the two.
+        if result.reached_goal:
+            RECORDER.wait_for(lambda: any(s.episode == result.episode and s.at_goal
+                                          for s in RECORDER.states[states_before_kill:]), 10.0)
         with RECORDER.cv:
             states = [s for s in RECORDER.states[states_before_kill:] if s.episode == result.episode]
         answered = [s for s in states if s.locations_processed >= 1]
