@@ -109,22 +109,18 @@ class GuidanceControllerNode {
     index_file_ = waitForSolverIndex();
     index_ = mrg::loadPolicyIndex(index_file_);
     const mrg::GuidanceProblemParams solved = mrg::problemParamsFromIndex(index_, index_file_);
-    mrg::GuidanceProblemParams solved_copy = solved;
-    const std::vector<mrg::ParamField> solved_fields = solved_copy.fields();
-    const std::vector<mrg::ParamField> own_fields = own.fields();
     // A field given here must agree; so must every field of a ~model preset given here.
-    for (size_t i = 0; i < own_fields.size(); ++i) {
-      const bool given = params.has(own_fields[i].name);
-      if ((!given && !(own_preset && own_fields[i].name != "max_robots")) ||
-          own_fields[i].valueString() == solved_fields[i].valueString()) {
-        continue;
-      }
-      const std::string from = given ? "" : " (from ~model " + own.preset + ")";
+    std::set<std::string> given;
+    for (const mrg::ParamField& f : own.fields()) {
+      if (params.has(f.name)) given.insert(f.name);
+    }
+    if (const auto conflict = mrg::firstConflict(own, given, own_preset, solved)) {
+      const std::string from = conflict->from_preset ? " (from ~model " + own.preset + ")" : "";
       throw mrg_ros::paramError(
-          pnh_, given ? own_fields[i].name : "model",
-          own_fields[i].name + " is " + own_fields[i].valueString() + " here" + from +
-              ", but the policy solver (" + index_file_ + ") solved for " + own_fields[i].name +
-              " " + solved_fields[i].valueString() + "; leave it unset here or make the two agree");
+          pnh_, conflict->from_preset ? "model" : conflict->field,
+          conflict->field + " is " + conflict->given_value + " here" + from +
+              ", but the policy solver (" + index_file_ + ") solved for " + conflict->field + " " +
+              conflict->solved_value + "; leave it unset here or make the two agree");
     }
     auto problem = std::make_unique<mrg::GuidanceProblem>(
         own_map.empty() ? index_.map_file : own_map,

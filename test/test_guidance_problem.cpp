@@ -199,3 +199,25 @@ TEST(GuidanceProblem, KeepsTheGraphReadersWarnings) {
   EXPECT_TRUE(problem.graph().hasEdge(1, 0));
   std::filesystem::remove_all(dir);
 }
+
+TEST(GuidanceProblemParams, FirstConflictComparesOnlyWhatWasGiven) {
+  GuidanceProblemParams solved = GuidanceProblemParams::fromPreset("exp1");
+  solved.max_robots = 4;
+  GuidanceProblemParams given = GuidanceProblemParams::fromPreset("exp1");  // max_robots 5
+  EXPECT_FALSE(firstConflict(given, {}, false, solved).has_value()) << "nothing was given";
+  const auto robots = firstConflict(given, {"max_robots"}, false, solved);
+  ASSERT_TRUE(robots.has_value());
+  EXPECT_EQ(robots->field, "max_robots");
+  EXPECT_FALSE(robots->from_preset);
+  EXPECT_EQ(robots->given_value, "5");
+  EXPECT_EQ(robots->solved_value, "4");
+  // A given preset fixes every model field (but not max_robots): exp2 differs from exp1.
+  GuidanceProblemParams exp2 = GuidanceProblemParams::fromPreset("exp2");
+  exp2.max_robots = 4;
+  const auto preset = firstConflict(exp2, {}, true, solved);
+  ASSERT_TRUE(preset.has_value());
+  EXPECT_TRUE(preset->from_preset);
+  EXPECT_EQ(preset->field, "visibility_range");
+  given.max_robots = 4;
+  EXPECT_FALSE(firstConflict(given, {"max_robots"}, true, solved).has_value());
+}

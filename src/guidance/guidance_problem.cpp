@@ -38,6 +38,23 @@ std::string GuidanceProblemParams::modelName() const {
   return "custom";
 }
 
+std::optional<ProblemParamsConflict> firstConflict(const GuidanceProblemParams& given,
+                                                   const std::set<std::string>& given_names,
+                                                   bool preset_given,
+                                                   const GuidanceProblemParams& solved) {
+  GuidanceProblemParams a = given, b = solved;  // fields() points into the structs
+  const std::vector<ParamField> given_fields = a.fields(), solved_fields = b.fields();
+  for (size_t i = 0; i < given_fields.size(); ++i) {
+    const bool named = given_names.count(given_fields[i].name) > 0;
+    const bool by_preset = preset_given && given_fields[i].name != "max_robots";
+    if (!named && !by_preset) continue;
+    if (given_fields[i].valueString() == solved_fields[i].valueString()) continue;
+    return ProblemParamsConflict{given_fields[i].name, !named, given_fields[i].valueString(),
+                                 solved_fields[i].valueString()};
+  }
+  return std::nullopt;
+}
+
 GuidanceProblem::GuidanceProblem(const std::string& map_file, const std::string& graph_file,
                                  const GuidanceProblemParams& params)
     : map_file_(map_file), graph_file_(graph_file), params_(params) {

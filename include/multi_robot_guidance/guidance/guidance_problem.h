@@ -6,6 +6,8 @@
 // were given different problems find out at start-up, not when the first episode loads a policy.
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -34,6 +36,21 @@ struct GuidanceProblemParams {
   // "exp1" / "exp2" when the model fields equal that preset's, else "custom".
   std::string modelName() const;
 };
+
+// A field on which a problem stated by hand (a node's own parameters) disagrees with the one a
+// policy was solved for.
+struct ProblemParamsConflict {
+  std::string field;         // e.g. "max_robots"
+  bool from_preset = false;  // the value came from the preset, not from the field itself
+  std::string given_value, solved_value;
+};
+// The first field, in fields() order, of `given` that differs from `solved` among those named in
+// `given_names` and, when `preset_given`, every model field (a preset fixes them all); nullopt
+// when they agree. Fields neither named nor fixed by a given preset are not compared.
+std::optional<ProblemParamsConflict> firstConflict(const GuidanceProblemParams& given,
+                                                   const std::set<std::string>& given_names,
+                                                   bool preset_given,
+                                                   const GuidanceProblemParams& solved);
 
 // maxRobots above this is refused: the state count grows with m and the tables with it
 // (docs/scaling.md), and no building needs more guides at once.
