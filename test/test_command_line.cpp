@@ -165,16 +165,27 @@ TEST(CommandLine, IntegersMustBeWhole) {
             "--goal: '99999999999' is not an integer");
 }
 
-TEST(CommandLine, ParameterFlagsOfEveryKind) {
-  // The spellings applyFlags reads (test_parameters), read by CommandLine.
+// One field of each kind, for the parameter-flag tests.
+struct ExampleFlags {
   double range = 30.0, share = 0.9;
   int robots = 5;
   bool attracts = false;
-  const std::vector<ParamField> fields = {
-      ParamField::realField("visibility_range", "m", "range", &range, 0.0),
-      ParamField::realField("gaussian_share", "", "share", &share, 0.0, 1.0),
-      ParamField::integerField("max_robots", "robots", &robots, 1, 100),
-      ParamField::flagField("goal_attracts", "flag", &attracts)};
+  std::vector<ParamField> fields() {
+    return {ParamField::realField("visibility_range", "m", "range", &range, 0.0),
+            ParamField::realField("gaussian_share", "", "share", &share, 0.0, 1.0),
+            ParamField::integerField("max_robots", "robots", &robots, 1, 100),
+            ParamField::flagField("goal_attracts", "flag", &attracts)};
+  }
+};
+
+TEST(CommandLine, ParameterFlagsOfEveryKind) {
+  // The spellings applyFlags reads (test_parameters), read by CommandLine.
+  ExampleFlags flags;
+  double& range = flags.range;
+  double& share = flags.share;
+  int& robots = flags.robots;
+  bool& attracts = flags.attracts;
+  const std::vector<ParamField> fields = flags.fields();
   std::string map;
   std::vector<std::string> paths;
   CommandLine command_line;
@@ -210,14 +221,12 @@ TEST(CommandLine, ParameterFlagsOfEveryKind) {
 }
 
 TEST(CommandLine, BadParameterValuesNameTheParameter) {
-  double range = 30.0, share = 0.9;
-  int robots = 5;
-  bool attracts = false;
-  const std::vector<ParamField> fields = {
-      ParamField::realField("visibility_range", "m", "range", &range, 0.0),
-      ParamField::realField("gaussian_share", "", "share", &share, 0.0, 1.0),
-      ParamField::integerField("max_robots", "robots", &robots, 1, 100),
-      ParamField::flagField("goal_attracts", "flag", &attracts)};
+  ExampleFlags flags;
+  double& range = flags.range;
+  double& share = flags.share;
+  int& robots = flags.robots;
+  bool& attracts = flags.attracts;
+  const std::vector<ParamField> fields = flags.fields();
   CommandLine command_line;
   command_line.params(fields);
   // UsageErrors (exit status 2 in runTool) that are ParameterErrors with ParamField::set's message.
