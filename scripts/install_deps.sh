@@ -19,6 +19,14 @@ PACKAGES=(
   libopencv-dev libboost-dev libboost-program-options-dev libyaml-cpp-dev libgtest-dev
   libbenchmark-dev
   python3-numpy python3-scipy python3-matplotlib python3-yaml python3-distributed python3-dask
+  # fleet guidance: robots driven through move_base actions
+  libactionlib-dev python3-actionlib ros-actionlib-msgs libactionlib-msgs-dev python3-actionlib-msgs
+  ros-move-base-msgs libmove-base-msgs-dev python3-move-base-msgs
+  # fuzzing of the readers (make fuzz): libFuzzer with AddressSanitizer and UBSan
+  clang libfuzzer-14-dev
+  # the browser study: web server, 3-D page, database, headless browser tests
+  python3-tornado libjs-three sqlite3 postgresql python3-psycopg2
+  chromium chromium-driver python3-selenium
 )
 
 missing=()
