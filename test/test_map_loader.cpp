@@ -262,6 +262,26 @@ TEST_F(MapLoaderTest, TrinaryP5ConventionsAndWorldCoordinates) {
   EXPECT_FALSE(g.inBounds(g.worldToCell(0.99, 2.05)));
 }
 
+// The distance to the map's rectangle, which guidance_controller compares with ~pose_margin to
+// refuse a person pose far outside the map (1e12, 1e12 was mapped to the nearest vertex).
+TEST(OccupancyGridExtent, DistanceOutsideIsZeroInsideAndGrowsAwayFromTheEdge) {
+  OccupancyGrid g;
+  g.width = 30;  // 3 m x 2 m at 0.1 m from (1, 2)
+  g.height = 20;
+  g.resolution = 0.1;
+  g.origin_x = 1.0;
+  g.origin_y = 2.0;
+  EXPECT_EQ(g.distanceOutside({1.0, 2.0}), 0.0);
+  EXPECT_EQ(g.distanceOutside({2.5, 3.0}), 0.0);
+  EXPECT_EQ(g.distanceOutside({4.0, 4.0}), 0.0);
+  EXPECT_NEAR(g.distanceOutside({0.5, 3.0}), 0.5, 1e-12);
+  EXPECT_NEAR(g.distanceOutside({2.0, 5.0}), 1.0, 1e-12);
+  EXPECT_NEAR(g.distanceOutside({7.0, 8.0}), 5.0, 1e-12);  // 3 m right, 4 m above the corner
+  EXPECT_GT(g.distanceOutside({1e12, 1e12}), 1e11);
+  EXPECT_TRUE(std::isinf(g.distanceOutside({NAN, 3.0})));
+  EXPECT_TRUE(std::isinf(g.distanceOutside({2.0, -INFINITY})));
+}
+
 TEST_F(MapLoaderTest, ThresholdsAreStrictLikeMapServer) {
   // p = (255 - v) / 255: v = 205 gives p = 0.19608 (> 0.196, unknown), v = 206 gives 0.1922
   // (free); occupied needs p > 0.65: v = 89 gives 0.6510 (occupied), v = 90 gives 0.6471.

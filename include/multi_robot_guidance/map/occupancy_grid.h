@@ -55,6 +55,9 @@ struct OccupancyGrid {
 
   double widthMetres() const { return width * resolution; }
   double heightMetres() const { return height * resolution; }
+  // How far (metres) a world point lies outside the map's rectangle: 0 inside or on its edge,
+  // infinity for a non-finite point.
+  double distanceOutside(const Point2& p) const;
   size_t countFree() const;
 };
 
