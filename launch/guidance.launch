@@ -3,6 +3,9 @@
        the value-iteration policies of the goals, guidance_controller runs episodes
        (~start_episode) from the person's locations (person_location / person_pose / tf).
        Solver parameters: config/guidance.yaml; controller: config/guidance_controller.yaml.
+       Only the controller is required (its end ends the launch: nothing guides then);
+       map_publisher (not needed once the others run) and policy_solver (reuses its files when
+       it comes back) respawn.
        Defaults: the project's grid map and its graph (maps/graphs/grid.yaml). Example:
          roslaunch multi_robot_guidance guidance.launch map:=$(rospack find multi_robot_guidance)/maps/fig1.yaml graph:=/tmp/fig1_graph.yaml -->
   <arg name="map" default="$(find multi_robot_guidance)/maps/grid.yaml" doc="map YAML (map_server format)"/>
@@ -22,12 +25,14 @@
   <arg name="frame_id" default="map" doc="map frame"/>
   <arg name="rviz" default="false" doc="start rviz with rviz/guidance.rviz"/>
 
-  <node pkg="multi_robot_guidance" type="map_publisher" name="map_publisher" output="screen" required="true">
+  <node pkg="multi_robot_guidance" type="map_publisher" name="map_publisher" output="screen"
+        respawn="true" respawn_delay="1">
     <param name="map_file" value="$(arg map)"/>
     <param name="frame_id" value="$(arg frame_id)"/>
   </node>
 
-  <node pkg="multi_robot_guidance" type="policy_solver" name="policy_solver" output="screen" required="true">
+  <node pkg="multi_robot_guidance" type="policy_solver" name="policy_solver" output="screen"
+        respawn="true" respawn_delay="2">
     <rosparam command="load" file="$(find multi_robot_guidance)/config/guidance.yaml"/>
     <param name="map_file" value="$(arg map)"/>
     <param name="graph_file" value="$(arg graph)"/>

@@ -24,7 +24,9 @@
   <arg name="auto_start" default="true" doc="start the episode at once"/>
   <arg name="rviz" default="false" doc="start rviz with rviz/guidance.rviz"/>
 
-  <node pkg="multi_robot_guidance" type="map_publisher" name="map_publisher" required="true">
+  <!-- map_publisher is not needed once the others run: it respawns, it does not end the launch -->
+  <node pkg="multi_robot_guidance" type="map_publisher" name="map_publisher" respawn="true"
+        respawn_delay="1">
     <param name="map_file" value="$(arg map)"/>
   </node>
   <node pkg="multi_robot_guidance" type="policy_solver" name="policy_solver" output="screen">
