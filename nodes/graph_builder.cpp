@@ -27,7 +27,7 @@ class GraphBuilderNode {
 
   // Reads the parameters, sets up topics and the service, and builds from ~map_file when set.
   // Returns false (after ROS_FATAL) when the node cannot start.
-  bool start() {
+  bool start(mrg_ros::OwnParams& own) {
     std::vector<mrg::ParamField> fields = parameterFields();
     try {
       mrg_ros::NodeParams params(private_nh_);
@@ -43,7 +43,14 @@ class GraphBuilderNode {
       ROS_FATAL("%s", e.what());
       return false;
     }
-    // Publish the values in use, so `rosparam get` (and tests) see the defaults too.
+    // Publish the values in use, so `rosparam get` (and tests) see the defaults too; those it
+    // was not given go when the node ends (a later start must not take them as given).
+    for (const mrg::ParamField& f : fields) {
+      if (!private_nh_.hasParam(f.name)) own.addStatus(f.name);
+    }
+    for (const char* name : {"frame_id", "publish_voronoi", "publish_critical_lines"}) {
+      if (!private_nh_.hasParam(name)) own.addStatus(name);
+    }
     mrg_ros::writeParams(private_nh_, fields);
     private_nh_.setParam("frame_id", marker_options_.frame_id);
     private_nh_.setParam("publish_voronoi", marker_options_.voronoi);
@@ -180,9 +187,11 @@ int main(int argc, char** argv) {
                                 "pictures.")) {
     return 0;
   }
+  const std::vector<std::string> command_line = mrg_ros::OwnParams::fromCommandLine(argc, argv);
   ros::init(argc, argv, "graph_builder");
+  mrg_ros::OwnParams own(ros::NodeHandle("~"), command_line, {});
   GraphBuilderNode node;
-  if (!node.start()) return 1;
+  if (!node.start(own)) return 1;
   ros::spin();
   return 0;
 }

@@ -4,12 +4,19 @@
 // (RobotPlacement), the state after each location (GuidanceState, latched) and rviz markers.
 // Value-iteration policies come from the policy_solver's files; parameters, topics and
 // services are documented in docs/nodes.md.
+//
+// Threads: ~start_episode runs on a callback queue of its own (one AsyncSpinner thread), so that
+// loading a policy, which may wait minutes for the solver, never delays a location: locations,
+// poses, tf and ~stop_episode are handled by ros::spin on the global queue meanwhile. mutex_
+// guards the episode (tracker and counters); a policy is loaded before it is taken.
 #include <cmath>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 
 #include <geometry_msgs/PoseStamped.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_geometry_msgs/tf2_geometry_msgs.h>
@@ -53,6 +60,7 @@ class GuidanceControllerNode {
       person_frame_ = params.string("person_frame", "person");
       const double tf_rate = params.number("tf_rate", 10.0, 0.1, 1000.0);
       policy_timeout_ = params.number("policy_timeout", 120.0, 0.0, 1e6);
+      pose_margin_ = params.number("pose_margin", 2.0, 0.0, 1e6);
       problem_ = loadProblem(params);
       for (const std::string& warning : problem_->graphWarnings()) {
         ROS_WARN("guidance_controller: %s", warning.c_str());
@@ -71,7 +79,15 @@ class GuidanceControllerNode {
       location_sub_ = nh_.subscribe("person_location", 50, &GuidanceControllerNode::onLocation, this,
                                     no_delay);
       pose_sub_ = nh_.subscribe("person_pose", 10, &GuidanceControllerNode::onPose, this, no_delay);
-      start_srv_ = pnh_.advertiseService("start_episode", &GuidanceControllerNode::onStartEpisode, this);
+      // On its own queue and thread: see the threads note at the top.
+      ros::AdvertiseServiceOptions start_options;
+      start_options.init<multi_robot_guidance::StartEpisode>(
+          "start_episode", [this](multi_robot_guidance::StartEpisode::Request& req,
+                                  multi_robot_guidance::StartEpisode::Response& res) {
+            return onStartEpisode(req, res);
+          });
+      start_options.callback_queue = &start_queue_;
+      start_srv_ = pnh_.advertiseService(start_options);
       stop_srv_ = pnh_.advertiseService("stop_episode", &GuidanceControllerNode::onStopEpisode, this);
       if (use_tf_) {
         tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
@@ -83,6 +99,8 @@ class GuidanceControllerNode {
       return false;
     }
     publishState();
+    start_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &start_queue_);
+    start_spinner_->start();
     return true;
   }
 
@@ -160,6 +178,7 @@ class GuidanceControllerNode {
   }
 
   // ---- policies ------------------------------------------------------------------------------
+  // Called on the ~start_episode thread only (policies_ needs no lock).
   std::shared_ptr<const mrg::Policy> policyFor(mrg::VertexId goal) {
     auto it = policies_.find(goal);
     if (it != policies_.end()) return it->second;
@@ -167,11 +186,24 @@ class GuidanceControllerNode {
     if (policy_kind_ == "heuristic") {
       policy = std::make_shared<mrg::HeuristicPolicy>(problem_->model(), goal);
     } else {
-      const std::string file = policyFile(goal);
-      // The file must be the one the solver's index describes: a file for another graph, map,
-      // model or solver setting is refused, not used.
-      auto solution = std::make_shared<const mrg::ValueIterationSolution>(
-          mrg::loadPolicyFile(file, mrg::expectationFromIndex(index_, goal)));
+      // The file named by the solver's ~policy_files/goal_<id>; when there is none, or it cannot
+      // be used (deleted, corrupted, or for another problem), the solver is asked for the goal
+      // with get_policy: it checks the file and re-solves the goal when the file is not intact.
+      const std::string param = ros::names::append(solver_ns_, mrg_ros::policyFileParamName(goal));
+      std::string file;
+      std::shared_ptr<const mrg::ValueIterationSolution> solution;
+      if (nh_.getParam(param, file) && !file.empty()) {
+        try {
+          solution = loadSolution(goal, file);
+        } catch (const std::exception& e) {
+          ROS_WARN("guidance_controller: the policy file of goal %d (%s) cannot be used: %s; "
+                   "asking the policy solver for it", goal, param.c_str(), e.what());
+        }
+      }
+      if (!solution) {
+        file = askSolver(goal, param);
+        solution = loadSolution(goal, file);
+      }
       policy = std::make_shared<mrg::ValueIterationPolicy>(problem_->model(), solution);
       ROS_INFO("guidance_controller: loaded the policy of goal %d from %s", goal, file.c_str());
     }
@@ -179,14 +211,19 @@ class GuidanceControllerNode {
     return policy;
   }
 
-  // The file named by the solver's ~policy_files/goal_<id>, else asked for with get_policy.
-  std::string policyFile(mrg::VertexId goal) {
-    const std::string param = ros::names::append(solver_ns_, mrg_ros::policyFileParamName(goal));
-    std::string file;
-    if (nh_.getParam(param, file) && !file.empty()) return file;
+  // The file must be the one the solver's index describes: a file for another graph, map,
+  // model or solver setting is refused, not used.
+  std::shared_ptr<const mrg::ValueIterationSolution> loadSolution(mrg::VertexId goal,
+                                                                   const std::string& file) const {
+    return std::make_shared<const mrg::ValueIterationSolution>(
+        mrg::loadPolicyFile(file, mrg::expectationFromIndex(index_, goal)));
+  }
+
+  // The file the solver's get_policy gives for `goal` (solving it there when it must).
+  std::string askSolver(mrg::VertexId goal, const std::string& param) {
     const std::string service = ros::names::append(solver_ns_, "get_policy");
     if (!ros::service::waitForService(service, ros::Duration(policy_timeout_))) {
-      throw std::runtime_error("no parameter " + param + " and the service " + service +
+      throw std::runtime_error("no usable file in " + param + " and the service " + service +
                                " is not available");
     }
     multi_robot_guidance::GetPolicy srv;
@@ -217,8 +254,15 @@ class GuidanceControllerNode {
         throw std::invalid_argument("robots must be in 1.." + std::to_string(problem_->maxRobots()) +
                                     " (max_robots of the problem), got " + std::to_string(req.robots));
       }
-      // Everything that can fail comes before the running episode is stopped.
+      if (req.start_node == req.goal) {
+        // The rule evaluate's instances follow too (docs/nodes.md#guidance_controller).
+        throw std::invalid_argument("start_node " + std::to_string(req.start_node) +
+                                    " is the goal: the person is there already (start != goal)");
+      }
+      // Everything that can fail comes before the running episode is stopped. The policy may
+      // take long (the solver may solve it now): locations are answered meanwhile.
       auto policy = policyFor(req.goal);
+      std::lock_guard<std::mutex> lock(mutex_);
       // Robots of an unfinished episode are released under that episode's number.
       publishEvents(tracker_->stop());
       ++episode_;
@@ -246,6 +290,7 @@ class GuidanceControllerNode {
   }
 
   bool onStopEpisode(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    std::lock_guard<std::mutex> lock(mutex_);
     const bool was_active = tracker_->episodeActive();
     publishEvents(tracker_->stop());
     publishState();
@@ -256,6 +301,7 @@ class GuidanceControllerNode {
 
   // ---- locations -----------------------------------------------------------------------------
   void onLocation(const multi_robot_guidance::PersonLocation::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
     location_seq_ = msg->seq_in_episode;
     // A default-constructed pose has an all-zero quaternion: then the message carries only the
     // node, and the person is drawn at it.
@@ -284,6 +330,7 @@ class GuidanceControllerNode {
         return;
       }
     }
+    std::lock_guard<std::mutex> lock(mutex_);
     handlePose(pose.pose, "person_pose");
   }
 
@@ -301,6 +348,7 @@ class GuidanceControllerNode {
     pose.position.y = t.transform.translation.y;
     pose.position.z = t.transform.translation.z;
     pose.orientation = t.transform.rotation;
+    std::lock_guard<std::mutex> lock(mutex_);
     handlePose(pose, "tf " + person_frame_);
   }
 
@@ -312,6 +360,7 @@ class GuidanceControllerNode {
       return;
     }
     const mrg::Point2 p = mrg_ros::toPoint(pose);
+    if (outsideMap(p, source)) return;
     person_position_ = p;
     const mrg::VertexId node =
         mrg::locateVertex(problem_->graph(), problem_->grid(), p,
@@ -323,6 +372,17 @@ class GuidanceControllerNode {
     last_pose_node_ = node;
     location_seq_ = pose_location_count_++;
     handleLocation(node, mrg_ros::directionFromPose(pose), source);
+  }
+
+  // A pose farther than ~pose_margin outside the map's rectangle is refused (with a throttled
+  // warning): mapped to the nearest vertex it would move the person anywhere.
+  bool outsideMap(const mrg::Point2& p, const std::string& source) const {
+    const double outside = problem_->grid().distanceOutside(p);
+    if (outside <= pose_margin_) return false;
+    ROS_WARN_THROTTLE(5.0, "guidance_controller: %s: position (%g, %g) is %g m outside the map "
+                      "(more than ~pose_margin %g m); ignored", source.c_str(), p.x, p.y, outside,
+                      pose_margin_);
+    return true;
   }
 
   void handleLocation(mrg::VertexId node, std::optional<mrg::DirectionBin> dir,
@@ -381,6 +441,10 @@ class GuidanceControllerNode {
   std::string policy_kind_, solver_ns_, frame_id_, person_frame_, index_file_;
   bool use_tf_ = false;
   double policy_timeout_ = 120.0;
+  double pose_margin_ = 2.0;
+  std::mutex mutex_;  // the episode: tracker_, the counters, person_position_, the publishers' order
+  ros::CallbackQueue start_queue_;
+  std::unique_ptr<ros::AsyncSpinner> start_spinner_;
   std::unique_ptr<mrg::GuidanceProblem> problem_;
   mrg::PolicyIndex index_;  // the solver's (value-iteration policy only)
   std::unique_ptr<mrg::GuidanceTracker> tracker_;
@@ -409,7 +473,9 @@ int main(int argc, char** argv) {
                                 "out.")) {
     return 0;
   }
+  const std::vector<std::string> command_line = mrg_ros::OwnParams::fromCommandLine(argc, argv);
   ros::init(argc, argv, "guidance_controller");
+  mrg_ros::OwnParams own(ros::NodeHandle("~"), command_line, {});
   GuidanceControllerNode node{ros::NodeHandle(), ros::NodeHandle("~")};
   if (!node.start()) return 1;
   ros::spin();

@@ -26,7 +26,9 @@ int main(int argc, char** argv) {
                                 "latched map and map_metadata, the static_map service.", "[MAP.yaml]")) {
     return 0;
   }
+  const std::vector<std::string> command_line = mrg_ros::OwnParams::fromCommandLine(argc, argv);
   ros::init(argc, argv, "map_publisher");
+  mrg_ros::OwnParams own(ros::NodeHandle("~"), command_line, {});
   ros::NodeHandle nh;
   ros::NodeHandle pnh("~");
 

@@ -2,9 +2,15 @@
 // start-up, publishes where the files are as parameters, and solves missing goals on demand.
 // A thin layer over the core's solvePolicies (policy_solving.h); parameters, topics and
 // outputs are documented in docs/nodes.md.
+//
+// Threads: get_policy runs on a MultiThreadedSpinner, so a goal solved on demand (seconds to
+// minutes) does not hold up the answer for another goal. mutex_ guards the index; the solve
+// itself runs outside it, and a second request for a goal being solved waits for that solve.
+#include <condition_variable>
 #include <filesystem>
 #include <memory>
 #include <mutex>
+#include <set>
 
 #include <ros/ros.h>
 
@@ -25,9 +31,6 @@ class PolicySolverNode {
 
   // Returns false (after logging why) when the node cannot run.
   bool start() {
-    // Status left by an earlier run on the same master must not tell a controller that this
-    // run is ready (or where its files are) before it is.
-    for (const char* status : {"ready", "index_file", "policy_files"}) pnh_.deleteParam(status);
     try {
       mrg_ros::NodeParams params(pnh_);
       const std::string map_file = params.requiredString("map_file");
@@ -88,7 +91,6 @@ class PolicySolverNode {
 
   bool getPolicy(multi_robot_guidance::GetPolicy::Request& req,
                  multi_robot_guidance::GetPolicy::Response& res) {
-    std::lock_guard<std::mutex> lock(mutex_);
     const mrg::GuidanceModel& model = problem_->model();
     if (!model.graph().contains(req.goal)) {
       res.success = false;
@@ -97,34 +99,61 @@ class PolicySolverNode {
       ROS_WARN("policy_solver: get_policy: %s", res.message.c_str());
       return true;
     }
+    // One solve per goal at a time: a request for a goal being solved waits for that solve
+    // (and then finds its file).
+    std::unique_lock<std::mutex> lock(mutex_);
+    solved_cv_.wait(lock, [&] { return solving_.count(req.goal) == 0; });
+    solving_.insert(req.goal);
+    const mrg::PolicyIndexEntry* indexed = index_.find(req.goal);
+    const std::string indexed_file = indexed ? indexed->file : "";
+    lock.unlock();
     try {
-      if (const mrg::PolicyIndexEntry* entry = index_.find(req.goal)) {
-        const std::string path = (fs::path(options_.out_dir) / entry->file).string();
-        if (fs::exists(path)) {
+      std::string damage;  // why the indexed file cannot be used (empty: none indexed)
+      if (!indexed_file.empty()) {
+        // Checked before it is named: a deleted or corrupted file (or one for another problem)
+        // is solved again instead of being handed out for ever.
+        const std::string path = (fs::path(options_.out_dir) / indexed_file).string();
+        try {
+          mrg::loadPolicyFile(path, mrg::PolicyFileExpectation::forModel(model, req.goal,
+                                                                          options_.solver));
           res.success = true;
           res.policy_file = path;
           res.message = "precomputed";
-          return true;
+        } catch (const mrg::PolicyFileError& e) {
+          damage = e.what();
+          ROS_WARN("policy_solver: get_policy goal %d: the indexed file cannot be used (%s); "
+                   "solving the goal again", req.goal, damage.c_str());
         }
       }
-      // Not precomputed (or deleted since): solve it now and add it to the index.
-      mrg::PolicyIndexEntry entry;
-      const mrg::GoalSolveReport report = mrg::solveOrReusePolicy(
-          model, req.goal, options_.out_dir, options_.solver, options_.reuse, &entry);
-      mrg::addIndexEntry(index_, entry);
-      if (!index_path_.empty()) mrg::savePolicyIndex(index_, index_path_);
-      publishEntry(entry);
-      res.success = true;
-      res.policy_file = report.path;
-      res.message = report.reused ? "reused " + report.path
-                                  : "solved on demand: " + std::to_string(report.sweeps) +
-                                        " sweeps, " + std::to_string(report.seconds) + " s";
-      ROS_INFO("policy_solver: goal %d: %s", req.goal, res.message.c_str());
+      if (!res.success) {
+        // Not precomputed (or damaged since): solve it now and add it to the index.
+        mrg::PolicyIndexEntry entry;
+        const mrg::GoalSolveReport report =
+            mrg::solveOrReusePolicy(model, req.goal, options_.out_dir, options_.solver,
+                                    options_.reuse && damage.empty(), &entry);
+        {
+          std::lock_guard<std::mutex> index_lock(mutex_);
+          mrg::addIndexEntry(index_, entry);
+          if (!index_path_.empty()) mrg::savePolicyIndex(index_, index_path_);
+        }
+        publishEntry(entry);
+        res.success = true;
+        res.policy_file = report.path;
+        res.message = report.reused ? "reused " + report.path
+                                    : std::string(damage.empty() ? "solved on demand"
+                                                                 : "solved again") +
+                                          ": " + std::to_string(report.sweeps) + " sweeps, " +
+                                          std::to_string(report.seconds) + " s";
+        ROS_INFO("policy_solver: goal %d: %s", req.goal, res.message.c_str());
+      }
     } catch (const std::exception& e) {
       res.success = false;
       res.message = e.what();
       ROS_ERROR("policy_solver: get_policy goal %d: %s", req.goal, e.what());
     }
+    lock.lock();
+    solving_.erase(req.goal);
+    solved_cv_.notify_all();
     return true;
   }
 
@@ -134,7 +163,9 @@ class PolicySolverNode {
   mrg::PolicyIndex index_;
   std::string index_path_;
   ros::ServiceServer service_;
-  std::mutex mutex_;
+  std::mutex mutex_;  // index_, solving_
+  std::condition_variable solved_cv_;
+  std::set<mrg::VertexId> solving_;  // goals a get_policy call is solving now
 };
 
 }  // namespace
@@ -146,9 +177,16 @@ int main(int argc, char** argv) {
                                 "server, and solves a missing goal on demand (~get_policy).")) {
     return 0;
   }
+  const std::vector<std::string> command_line = mrg_ros::OwnParams::fromCommandLine(argc, argv);
   ros::init(argc, argv, "policy_solver");
+  // Status left by an earlier run on the same master must not tell a controller that this run
+  // is ready (or where its files are) before it is; this run's goes when it ends.
+  mrg_ros::OwnParams own(ros::NodeHandle("~"), command_line,
+                         {"ready", "index_file", "policy_files"});
   PolicySolverNode node(ros::NodeHandle("~"));
   if (!node.start()) return 1;
-  ros::spin();
+  // Threads for get_policy: one may solve a goal while the others answer (see the top).
+  ros::MultiThreadedSpinner spinner(4);
+  spinner.spin();
   return 0;
 }

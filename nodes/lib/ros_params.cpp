@@ -89,6 +89,32 @@ mrg::ParameterError paramError(const ros::NodeHandle& nh, const std::string& nam
   return mrg::ParameterError("ROS parameter " + nh.resolveName(name) + ": " + what);
 }
 
+std::vector<std::string> OwnParams::fromCommandLine(int argc, char** argv) {
+  std::vector<std::string> names;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const size_t assign = arg.find(":=");
+    // "_name:=value" is a private parameter; "__name:=" and "name:=" are ROS remappings.
+    if (assign == std::string::npos || arg.size() < 2 || arg[0] != '_' || arg[1] == '_') continue;
+    names.push_back(arg.substr(1, assign - 1));
+  }
+  return names;
+}
+
+OwnParams::OwnParams(ros::NodeHandle pnh, std::vector<std::string> command_line,
+                     std::vector<std::string> status)
+    : pnh_(std::move(pnh)), command_line_(std::move(command_line)), status_(std::move(status)) {
+  for (const std::string& name : status_) pnh_.deleteParam(name);
+}
+
+OwnParams::~OwnParams() {
+  for (const auto* names : {&status_, &command_line_}) {
+    for (const std::string& name : *names) pnh_.deleteParam(name);
+  }
+}
+
+void OwnParams::addStatus(const std::string& name) { status_.push_back(name); }
+
 void NodeParams::fields(const std::vector<mrg::ParamField>& fields) {
   for (const mrg::ParamField& field : fields) {
     known_.insert(field.name);

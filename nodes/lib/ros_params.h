@@ -64,4 +64,31 @@ class NodeParams {
 mrg::ParameterError paramError(const ros::NodeHandle& nh, const std::string& name,
                                const std::string& what);
 
+// The private parameters a node leaves on the parameter server: the status parameters it sets
+// itself (~ready, ~index_file ...) and those given on its command line (`_name:=value`, which
+// ros::init puts there). Neither may outlive the node, or a later start on the same master reads
+// them as if they were meant for it. The status ones are deleted when the node starts (what an
+// earlier run left) and both when it ends (this object's destructor, after ros::spin returns or
+// on a failed start). Parameters set by a launch file are not touched: a respawned node needs
+// them again. A node killed by SIGKILL cannot clean up; its next start deletes its stale status.
+class OwnParams {
+ public:
+  // The `_name:=value` names of `argv` (without the "_"), read before ros::init takes them out.
+  static std::vector<std::string> fromCommandLine(int argc, char** argv);
+
+  // Deletes every `status` name now (a name stands for everything below it too).
+  OwnParams(ros::NodeHandle pnh, std::vector<std::string> command_line,
+            std::vector<std::string> status);
+  ~OwnParams();
+  OwnParams(const OwnParams&) = delete;
+  OwnParams& operator=(const OwnParams&) = delete;
+
+  // Also delete `name` when the node ends (a value the node sets that it was not given).
+  void addStatus(const std::string& name);
+
+ private:
+  ros::NodeHandle pnh_;
+  std::vector<std::string> command_line_, status_;
+};
+
 }  // namespace mrg_ros

@@ -19,7 +19,9 @@ returns; the person then walks in a thread of its own:
      speed 0 = at once) and go to 1.
 
 Topics: publishes person_location (PersonLocation), ~walked_distance (std_msgs/Float64, latched,
-after every step), ~episode_result (EpisodeResult, latched), ~graph_markers
+after every step), ~episode_result (EpisodeResult, latched), ~controller_episode (std_msgs/UInt32,
+latched: the controller episode the person walks in now, new after a re-attach, so a watcher
+follows it), ~graph_markers
 (visualization_msgs/MarkerArray, latched: the graph walked on); subscribes robot_placements
 (RobotPlacement), guidance_controller/guidance_state (GuidanceState). Services: ~start_episode
 (StartSimulatedEpisode). Client: guidance_controller/start_episode (StartEpisode). tf: map ->
@@ -58,7 +60,7 @@ import threading
 import rospy
 import tf2_ros
 from geometry_msgs.msg import Pose, TransformStamped
-from std_msgs.msg import ColorRGBA, Float64
+from std_msgs.msg import ColorRGBA, Float64, UInt32
 from geometry_msgs.msg import Point
 from visualization_msgs.msg import Marker, MarkerArray
 
@@ -135,6 +137,7 @@ class SimulatedHuman:
         self.location_pub = rospy.Publisher("person_location", PersonLocation, queue_size=100)
         self.distance_pub = rospy.Publisher("~walked_distance", Float64, queue_size=10, latch=True)
         self.result_pub = rospy.Publisher("~episode_result", EpisodeResult, queue_size=10, latch=True)
+        self.episode_pub = rospy.Publisher("~controller_episode", UInt32, queue_size=10, latch=True)
         # tcp_nodelay: every step is a small message and a wait for the answer; without it
         # Nagle's algorithm adds tens of milliseconds per step
         rospy.Subscriber("robot_placements", RobotPlacement, self.on_placement, queue_size=1000,
@@ -271,6 +274,7 @@ class SimulatedHuman:
             return StartSimulatedEpisodeResponse(False, "controller start_episode failed: %s" % e, 0)
         if not response.success:
             return StartSimulatedEpisodeResponse(False, "controller refused: %s" % response.message, 0)
+        self.episode_pub.publish(UInt32(response.episode))
         rng = hm.make_rng("%d:%d" % (self.seed, self.episodes_started))
         self.episodes_started += 1
         self.worker = threading.Thread(target=self.walk_episode, daemon=True,
@@ -413,6 +417,7 @@ class SimulatedHuman:
             raise Abandoned("the controller refused to re-attach: %s" % response.message)
         rospy.loginfo("simulated_human: episode %d continues as controller episode %d", episode,
                       response.episode)
+        self.episode_pub.publish(UInt32(response.episode))
         return response.episode
 
     def walk_episode(self, episode, req, rng):
@@ -494,6 +499,22 @@ def unknown_private_params(names, node_name, known=KNOWN_PARAMS):
                   if n.startswith(prefix) and n[len(prefix):].split("/")[0] not in known)
 
 
+def command_line_params(argv):
+    """The private parameter names given as `_name:=value` in `argv` (without the "_")."""
+    return [a[1:a.index(":=")] for a in argv[1:]
+            if ":=" in a and a.startswith("_") and not a.startswith("__")]
+
+
+def delete_params(names):
+    """Deletes the private parameters `names` (those of the command line) when the node ends,
+    so that a later start on the same master does not take them as given (docs/nodes.md)."""
+    for name in names:
+        try:
+            rospy.delete_param("~" + name)
+        except (KeyError, OSError, rospy.ROSException):
+            pass
+
+
 def main():
     if "--help" in sys.argv[1:] or "-h" in sys.argv[1:]:
         print("usage: rosrun multi_robot_guidance simulated_human [_PARAM:=VALUE ...] [__name:=NAME]\n"
@@ -502,7 +523,9 @@ def main():
               "_name:=value; one the node does not read is named in a warning.\n"
               "Topics, services and every parameter with its default: docs/nodes.md#simulated_human")
         return
+    given = command_line_params(sys.argv)
     rospy.init_node("simulated_human")
+    rospy.on_shutdown(lambda: delete_params(given))
     try:
         SimulatedHuman()
     except hm.ModelError as e:
