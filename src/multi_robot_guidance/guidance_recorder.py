@@ -5,6 +5,7 @@ needs rospy and an initialised node."""
 import threading
 
 import rospy
+from std_msgs.msg import UInt32
 
 from multi_robot_guidance import human_model as hm
 from multi_robot_guidance.msg import EpisodeResult, GuidanceState, PersonLocation, RobotPlacement
@@ -20,12 +21,19 @@ class GuidanceRecorder:
         self.placements = []  # RobotPlacement
         self.states = []      # GuidanceState
         self.results = []     # EpisodeResult
+        # the person's ~controller_episode: the controller episode it walks in, a new one after
+        # each re-attach to a restarted controller (an episode's placements and states come
+        # under each of these numbers)
+        self.controller_episodes = []  # int
         rospy.Subscriber("person_location", PersonLocation, self._add(self.locations), queue_size=1000)
         rospy.Subscriber("robot_placements", RobotPlacement, self._add(self.placements), queue_size=1000)
         rospy.Subscriber(controller_ns + "/guidance_state", GuidanceState, self._add(self.states),
                          queue_size=1000)
         rospy.Subscriber(person_ns + "/episode_result", EpisodeResult, self._add(self.results),
                          queue_size=100)
+        add_episode = self._add(self.controller_episodes)
+        rospy.Subscriber(person_ns + "/controller_episode", UInt32,
+                         lambda msg: add_episode(msg.data), queue_size=100)
         self.start_service = person_ns + "/start_episode"
         self.start = rospy.ServiceProxy(self.start_service, StartSimulatedEpisode)
 

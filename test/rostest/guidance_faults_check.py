@@ -8,11 +8,14 @@
     appears, with ~policy_files/goal_<id>), and the episode runs to its end.
   - test_c_controller_restart: the controller is killed in the middle of an episode (it respawns);
     the person re-attaches, the new controller takes the state up from the next location (the
-    node the person stands at) and the episode runs to its end.
+    node the person stands at) and the episode runs to its end. The episode is started and
+    watched by watch_guidance.py, which follows it to the new controller episode: it prints
+    every placement of both controllers' episodes (before, none after the restart).
 Parameters: ~graph_file, ~map_file, ~precomputed_goal, ~on_demand_goal, ~instance ([start, dir,
 goal, robots] for the restart), ~distance_cap (300).
 """
 import os
+import subprocess
 import unittest
 
 import rosnode
@@ -20,10 +23,11 @@ import rospy
 import rostest
 from rosgraph_msgs.msg import Log
 
-from multi_robot_guidance.msg import PersonLocation
+from multi_robot_guidance.msg import PersonLocation, RobotPlacement
 from multi_robot_guidance.srv import StartEpisode
 
 from multi_robot_guidance.guidance_recorder import GuidanceRecorder, load_model
+from multi_robot_guidance.programs import require_program
 
 LOGS = []
 
@@ -106,8 +110,14 @@ class Faults(unittest.TestCase):
         with RECORDER.cv:
             first_result = len(RECORDER.results)
             first_location = len(RECORDER.locations)
-        response = RECORDER.start(start_node=start, start_dir=direction, goal=goal, robots=robots)
-        self.assertTrue(response.success, response.message)
+            first_announced = len(RECORDER.controller_episodes)
+        watch = subprocess.Popen([require_program("watch_guidance.py"), "--start", str(start),
+                                  "--dir", str(direction), "--goal", str(goal), "--robots",
+                                  str(robots), "--timeout", "90"],
+                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        started = RECORDER.wait_for(lambda: RECORDER.controller_episodes[first_announced:], 30.0)
+        self.assertTrue(started, "watch_guidance.py started no episode")
+        first_episode = started[0]
         # let the person walk three steps, then kill the controller (roslaunch respawns it)
         walked = RECORDER.wait_for(lambda: len(RECORDER.locations) - first_location >= 4, 30.0)
         self.assertTrue(walked, "the person did not walk")
@@ -116,11 +126,12 @@ class Faults(unittest.TestCase):
         killed = rosnode.kill_nodes(["/guidance_controller"])
         self.assertEqual(killed[0], ["/guidance_controller"], "could not kill the controller")
         with RECORDER.cv:
+            placements_at_kill = len(RECORDER.placements)
             node_at_kill = RECORDER.locations[-1].node
             kill_location = len(RECORDER.locations) - 1  # the location being answered
         result = RECORDER.wait_for(lambda: next((r for r in RECORDER.results[first_result:]), None), 90.0)
         self.ended_properly(result)
-        self.assertNotEqual(result.episode, response.episode,
+        self.assertNotEqual(result.episode, first_episode,
                             "the episode should have continued under a new controller episode")
         # the new controller took the state up from a location: its first answered state is at a
         # node the person stood at after the kill (the node of the kill or later)
@@ -146,9 +157,28 @@ class Faults(unittest.TestCase):
                          "the new controller did not start where the person stood")
         self.assertEqual(answered[0].goal, goal)
         self.assertTrue(result.reached_goal == answered[-1].at_goal)
+        # watch_guidance.py showed the placements of both controllers' episodes
+        try:
+            watched, _ = watch.communicate(timeout=30)
+        finally:
+            if watch.poll() is None:
+                watch.kill()
+        # (its placements after the restart come under the new number; the new controller
+        # places the robot not placed before the kill soon after the person re-attached, long
+        # before the end, so the watch has it before the result makes it exit)
+        with RECORDER.cv:
+            placed_after = [p for p in RECORDER.placements[placements_at_kill:]
+                            if p.episode == result.episode and p.event == RobotPlacement.PLACED]
+        self.assertTrue(placed_after, "the new controller placed no robot: nothing to watch")
+        placed = "robot %d placed at node %d" % (placed_after[0].robot_id, placed_after[0].node)
+        self.assertIn(placed, watched, "watch_guidance.py did not show the new controller's "
+                      "placement")
+        announced = "continues as controller episode %d" % result.episode
+        self.assertIn(announced, watched)
+        self.assertIn(placed, watched.split(announced, 1)[1], watched)
         rospy.loginfo("guidance_faults_check: controller killed with the person at %d; episode %d "
                       "continued as %d from node %d and ended after %.1f m (%s)", node_at_kill,
-                      response.episode, result.episode, answered[0].cur_node, result.distance,
+                      first_episode, result.episode, answered[0].cur_node, result.distance,
                       "goal" if result.reached_goal else "cap")
 
 
