@@ -18,3 +18,6 @@ person_frame: person
 tf_rate: 10.0
 # s to wait for the solver to become ready (<ns>/ready) and for its get_policy
 policy_timeout: 120.0
+# m: a pose (person_pose, tf) farther than this outside the map's rectangle is refused with a
+# warning (not mapped to the nearest vertex)
+pose_margin: 2.0

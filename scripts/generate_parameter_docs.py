@@ -75,7 +75,8 @@ CONFIGS = [
         "parameters: it takes them from the policy solver's index, and refuses to start when one",
         "given to it disagrees. ~policy and ~policy_solver_ns are set by the launch file.",
     ], [
-        ("node", "guidance_controller", ["frame_id", "use_tf", "person_frame", "tf_rate", "policy_timeout"]),
+        ("node", "guidance_controller", ["frame_id", "use_tf", "person_frame", "tf_rate", "policy_timeout",
+                                         "pose_margin"]),
     ]),
 ]
 
