@@ -444,7 +444,6 @@ class GuidanceControllerNode {
   double pose_margin_ = 2.0;
   std::mutex mutex_;  // the episode: tracker_, the counters, person_position_, the publishers' order
   ros::CallbackQueue start_queue_;
-  std::unique_ptr<ros::AsyncSpinner> start_spinner_;
   std::unique_ptr<mrg::GuidanceProblem> problem_;
   mrg::PolicyIndex index_;  // the solver's (value-iteration policy only)
   std::unique_ptr<mrg::GuidanceTracker> tracker_;
@@ -462,6 +461,8 @@ class GuidanceControllerNode {
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   ros::Timer tf_timer_;
+  // Last, so that its thread is stopped before anything it uses goes.
+  std::unique_ptr<ros::AsyncSpinner> start_spinner_;
 };
 
 }  // namespace
