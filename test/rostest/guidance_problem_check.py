@@ -4,7 +4,8 @@
     reports the solver's max_robots (4) and refuses an episode with 5 robots.
   - test_b_refuses_a_disagreeing_max_robots / test_c_... model field / test_c2_... preset: a
     controller given ~max_robots 3 (or ~gaussian_variance 0.1, or ~model exp2) exits with status
-    1 before it offers any service, and its message names the parameter and both values.
+    1 before it offers any service, and its message names the parameter and both values; it
+    leaves none of its command-line parameters on the server.
   - test_d_warns_about_an_unknown_parameter: ~max_robot (misspelt) is named in a warning.
 Each controller runs as a child process under its own name, so its output can be read."""
 import os
@@ -52,6 +53,10 @@ class ControllerProblem(unittest.TestCase):
         self.assertEqual(proc.returncode, 1, output)
         for word in words:
             self.assertIn(word, output)
+        # the refused `_name:=value` parameters went with the node: a later start under the
+        # same name without them is not refused for them
+        left = [p for p in rospy.get_param_names() if p.startswith("/%s/" % name)]
+        self.assertEqual(left, [], "the refused controller left its parameters")
         return output
 
     def test_a_takes_the_problem_from_the_index(self):
