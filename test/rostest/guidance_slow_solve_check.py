@@ -72,8 +72,7 @@ class SlowSolve(unittest.TestCase):
             outcome["seconds"] = time.monotonic() - t0
         worker = threading.Thread(target=slow_start)
         worker.start()
-        # the controller has asked the solver once the solver is busy: wait for its log? No: the
-        # stream simply runs for as long as the start_episode call takes.
+        # the stream runs for as long as the start_episode call takes
         latencies, arrivals, unanswered = [], [], 0
         other_answer = {}
 
