@@ -40,8 +40,13 @@ void printUsage(std::ostream& out, mrg::GraphBuilderParams builder, mrg::Preproc
          "  --images DIR        also write the stage pictures 01_voronoi.png .. 09_graph.png\n"
          "  --image-scale N     pixels per map cell in the pictures (default 0: automatic, the\n"
          "                      longer side at least 1000 px)\n"
-         "  --print-params      print the parameters (after the flags given) as ROS parameter\n"
-         "                      YAML, as in config/graph_builder.yaml, and exit\n"
+         "  --preset NAME       parameter preset, set before --config and the flags: paper (the\n"
+         "                      default: the paper's algorithm) or slam (a SLAM-made map: safe\n"
+         "                      preprocessing, the SLAM fixes, every free part covered)\n"
+         "  --config FILE       parameter file (name: value per line, as --print-params writes;\n"
+         "                      'preset: NAME' in it when no --preset is given), before the flags\n"
+         "  --print-params      print the parameters (after the preset, file and flags given) as\n"
+         "                      ROS parameter YAML, as in config/graph_builder.yaml, and exit\n"
          "  --help              this text\n"
          "\n"
          "Graph building parameters (defaults in parentheses):\n"
@@ -51,6 +56,7 @@ void printUsage(std::ostream& out, mrg::GraphBuilderParams builder, mrg::Preproc
 }
 
 struct ToolOptions {
+  std::string preset;  // "preset NAME[ + FILE]"
   bool print_params = false;
   std::string map_path;
   std::string out_path;
@@ -63,6 +69,7 @@ ToolOptions parseToolOptions(const std::vector<mrg::ParamField>& fields,
                              const std::vector<std::string>& args) {
   ToolOptions options;
   mrg::CommandLine command_line;
+  options.preset = mrg::applyGraphPresetAndConfig(args, fields, command_line);
   command_line.params(fields)
       .flag("--print-params", &options.print_params)
       .option("--map", &options.map_path)
@@ -162,6 +169,7 @@ int run(const std::vector<std::string>& args) {
   const std::vector<mrg::ParamField> fields = params.fields();
   const ToolOptions options = parseToolOptions(fields, args);
   if (options.print_params) {
+    std::cout << "# " << options.preset << "\n";
     printParamsYaml(std::cout, fields);
     return 0;
   }
@@ -175,7 +183,7 @@ int run(const std::vector<std::string>& args) {
   mrg::StageImageOptions image_options;
   image_options.scale = options.image_scale;
   checkImageScale(options, map, image_options);
-  std::cout << stamp(watch) << "parameters:";
+  std::cout << stamp(watch) << "parameters (" << options.preset << "):";
   for (const auto& f : params.builder.fields()) std::cout << " " << f.name << "=" << f.valueString();
   std::cout << "\n";
   std::vector<std::string> builder_lines;

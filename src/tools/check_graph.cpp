@@ -42,6 +42,10 @@ void printUsage(std::ostream& out, mrg::GraphSanityParams sanity, mrg::Preproces
          "                  (blocked edges and bad vertices magenta, close pairs orange)\n"
          "  --write-map FILE  also write the map as checked (after preprocessing) as a\n"
          "                  map_server YAML + PGM pair, for the tools that follow (visibility)\n"
+         "  --preset NAME   the preset the graph was built with (paper, the default, or slam):\n"
+         "                  its preprocessing and min_part_area, before --config and the flags\n"
+         "  --config FILE   the parameter file the graph was built with (build_graph --config;\n"
+         "                  its sanity, preprocessing and shared fields apply, the rest is skipped)\n"
          "  --help          this text\n"
          "\n"
          "Sanity rules (default in brackets):\n"
@@ -51,6 +55,7 @@ void printUsage(std::ostream& out, mrg::GraphSanityParams sanity, mrg::Preproces
 }
 
 struct ToolOptions {
+  std::string preset;  // "preset NAME[ + FILE]"
   std::string map_path;
   std::string graph_path;
   std::string image_path;
@@ -62,6 +67,7 @@ ToolOptions parseToolOptions(const std::vector<mrg::ParamField>& fields,
                              const std::vector<std::string>& args) {
   ToolOptions options;
   mrg::CommandLine command_line;
+  options.preset = mrg::applyGraphPresetAndConfig(args, fields, command_line);
   command_line.params(fields)
       .option("--map", &options.map_path)
       .option("--graph", &options.graph_path)
@@ -123,7 +129,7 @@ int run(const std::vector<std::string>& args) {
 
   mrg::OccupancyGrid grid = mrg::loadMap(options.map_path);
   std::cout << "map " << options.map_path << ": " << grid.width << " x " << grid.height << " cells at "
-            << grid.resolution << " m\n";
+            << grid.resolution << " m (" << options.preset << ")\n";
   if (preprocess_params.enabled()) {
     mrg::PreprocessReport pre;
     grid = mrg::preprocessMap(grid, preprocess_params, &pre);

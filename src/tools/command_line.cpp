@@ -8,6 +8,7 @@
 #include <boost/program_options.hpp>
 
 #include "multi_robot_guidance/map/map_loader.h"
+#include "multi_robot_guidance/topology/graph_presets.h"
 
 namespace mrg {
 
@@ -329,6 +330,22 @@ void CommandLine::require(const std::string& name, const std::string& context) c
 GuidanceProblemParams problemParamsFromPreset(const std::vector<std::string>& args) {
   const std::string preset = peekOption(args, "--model", "exp1");
   return readOptionValue("--model", [&] { return GuidanceProblemParams::fromPreset(preset); });
+}
+
+std::string applyGraphPresetAndConfig(const std::vector<std::string>& args,
+                                      const std::vector<ParamField>& fields, CommandLine& command_line) {
+  const std::string preset = peekOption(args, "--preset", "");
+  const std::string config = peekOption(args, "--config", "");
+  if (!preset.empty()) readOptionValue("--preset", [&] { return graphPreset(preset); });
+  std::string used;
+  if (config.empty()) {
+    used = applyGraphPresetAndFile(preset, nullptr, fields);
+  } else {
+    const ParameterFile file = readParameterFile(config);
+    used = applyGraphPresetAndFile(preset, &file, fields) + " + " + config;
+  }
+  command_line.option("--preset", [](const std::string&) {}).option("--config", [](const std::string&) {});
+  return "preset " + used;
 }
 
 }  // namespace mrg

@@ -90,6 +90,18 @@ void refuseOverwritingInputs(const std::vector<ToolFile>& outputs,
 // "NAME: 'TEXT' is not an integer". Range checks, with the tool's own message, are the caller's.
 int parseInteger(const std::string& name, const std::string& text);
 
+class CommandLine;
+
+// The graph tools' --preset NAME and --config FILE (build_graph, check_graph): the preset
+// (default: the file's `preset:`, else paper) and then the file's values are set on `fields`
+// before `command_line` reads the parameter flags, which therefore win; both options are
+// registered on `command_line` so that its parse() accepts them. An unknown preset name is a
+// UsageError; a file that cannot be read or holds an unknown name or a bad value is the
+// FileError / ParameterError naming it. Returns "preset NAME" or "preset NAME + FILE" for the
+// log.
+std::string applyGraphPresetAndConfig(const std::vector<std::string>& args,
+                                      const std::vector<ParamField>& fields, CommandLine& command_line);
+
 class CommandLine {
  public:
   using Reader = std::function<void(const std::string& value)>;

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "multi_robot_guidance/map/free_parts.h"
 #include "multi_robot_guidance/topology/voronoi.h"
 
 namespace mrg {
@@ -139,6 +140,12 @@ std::vector<ParamField> GraphSanityParams::fields() {
       ParamField::realField("list_dropped_min_area", "m^2",
                             "free parts without a vertex smaller than this are only counted",
                             &list_dropped_min_area, 0.0, 1e300),
+      ParamField::realField("min_part_area", "m^2",
+                            "every free part at least this large must hold a vertex (inf: the largest)",
+                            &min_part_area, 0.0, 1e300),
+      ParamField::realField("exterior_border_share", "",
+                            "a free part holding this share of the map border's cells is the outside of a plan (above 1: none)",
+                            &exterior_border_share, 0.001, 2.0),
   };
 }
 
@@ -243,12 +250,28 @@ void freeComponents(const OccupancyGrid& grid, const Graph& graph, const std::ve
                     const GraphSanityParams& params, GraphSanityReport& report) {
   const double cell_area = grid.resolution * grid.resolution;
   const Components comp = labelComponents(grid, clearance, params.min_clearance);
+  const FreeParts parts = findFreeParts(grid, params.exterior_border_share);
   std::vector<int> vertices_in(comp.cells.size(), 0);
+  std::vector<std::vector<int>> graph_components(comp.cells.size());
+  std::vector<int> component_of(graph.numVertices(), -1);
+  const auto components = graph.connectedComponents();
+  for (size_t c = 0; c < components.size(); ++c) {
+    for (VertexId v : components[c]) component_of[static_cast<size_t>(v)] = static_cast<int>(c);
+  }
   const int search_radius = std::max(1, static_cast<int>(std::ceil(1.0 / grid.resolution)));
   for (size_t v = 0; v < graph.numVertices(); ++v) {
     const int id = componentOfVertex(grid, comp, grid.worldToCell(graph.position(static_cast<VertexId>(v))),
                                      search_radius);
-    if (id >= 0) ++vertices_in[static_cast<size_t>(id)];
+    if (id < 0) continue;
+    ++vertices_in[static_cast<size_t>(id)];
+    std::vector<int>& in = graph_components[static_cast<size_t>(id)];
+    if (std::find(in.begin(), in.end(), component_of[v]) == in.end()) in.push_back(component_of[v]);
+  }
+  std::vector<int> first_cell(comp.cells.size(), -1);
+  for (size_t i = 0; i < comp.label.size(); ++i) {
+    if (comp.label[i] >= 0 && first_cell[static_cast<size_t>(comp.label[i])] < 0) {
+      first_cell[static_cast<size_t>(comp.label[i])] = static_cast<int>(i);
+    }
   }
   for (size_t i = 0; i < comp.cells.size(); ++i) {
     FreeComponent fc;
@@ -257,8 +280,14 @@ void freeComponents(const OccupancyGrid& grid, const Graph& graph, const std::ve
     const double cy = comp.sum_y[i] / static_cast<double>(comp.cells[i]);
     fc.centroid = Point2{grid.origin_x + (cx + 0.5) * grid.resolution, grid.origin_y + (cy + 0.5) * grid.resolution};
     fc.vertices = vertices_in[i];
+    fc.graph_components = graph_components[i];
+    std::sort(fc.graph_components.begin(), fc.graph_components.end());
+    const int part = parts.label[static_cast<size_t>(first_cell[i])];
+    fc.exterior = part >= 0 && parts.parts[static_cast<size_t>(part)].exterior;
     if (fc.vertices > 0) {
       report.served_area += fc.area;
+    } else if (fc.exterior) {
+      report.exterior_area += fc.area;
     } else {
       report.dropped_area += fc.area;
       ++report.dropped_components;
@@ -270,19 +299,126 @@ void freeComponents(const OccupancyGrid& grid, const Graph& graph, const std::ve
   report.free_area = static_cast<double>(grid.countFree()) * cell_area;
 }
 
-// Rule 3: one connected graph; the free space it does not reach is reported alongside.
+// Rule 3: one connected graph (with min_part_area finite, one component per free part); the free
+// space it does not reach is reported alongside.
 void connectedRule(const OccupancyGrid& grid, const Graph& graph, const std::vector<float>& clearance,
                    const GraphSanityParams& params, GraphSanityReport& report) {
   for (const auto& component : graph.connectedComponents()) report.component_sizes.push_back(component.size());
   freeComponents(grid, graph, clearance, params, report);
   SanityRule r;
   r.name = "connected";
-  r.passed = report.component_sizes.size() == 1;
+  const bool per_part = std::isfinite(params.min_part_area);
+  size_t split_parts = 0;
+  for (const FreeComponent& c : report.free_components) split_parts += c.graph_components.size() > 1 ? 1 : 0;
+  r.passed = per_part ? split_parts == 0 : report.component_sizes.size() == 1;
   r.summary = std::to_string(report.component_sizes.size()) + " connected component" +
-              (report.component_sizes.size() == 1 ? "" : "s") + "; free area at the clearance: " +
-              fmt("%.1f", report.served_area) + " m^2 served, " + fmt("%.1f", report.dropped_area) +
-              " m^2 in " + std::to_string(report.dropped_components) + " parts without a vertex";
+              (report.component_sizes.size() == 1 ? "" : "s") +
+              (per_part ? " (one per free part wanted; " + std::to_string(split_parts) + " parts hold several)"
+                        : std::string()) +
+              "; free area at the clearance: " + fmt("%.1f", report.served_area) + " m^2 served, " +
+              fmt("%.1f", report.dropped_area) + " m^2 in " + std::to_string(report.dropped_components) +
+              " parts without a vertex" +
+              (report.exterior_area > 0 ? ", " + fmt("%.1f", report.exterior_area) + " m^2 outside the building"
+                                        : std::string());
   report.rules.push_back(r);
+}
+
+// Rule 6: every free part of min_part_area (the largest with infinity) holds a vertex, the
+// outside of a floor plan excepted.
+void coveredRule(const GraphSanityParams& params, GraphSanityReport& report) {
+  const FreeComponent* largest = nullptr;
+  size_t wanted = 0;
+  for (const FreeComponent& c : report.free_components) {  // largest first
+    if (c.exterior) continue;
+    const bool needs = largest == nullptr || c.area >= params.min_part_area;
+    if (largest == nullptr) largest = &c;
+    if (!needs) continue;
+    ++wanted;
+    if (c.vertices == 0) report.uncovered_parts.push_back(c);
+  }
+  SanityRule r;
+  r.name = "covered";
+  r.passed = report.uncovered_parts.empty();
+  r.summary = std::to_string(wanted - report.uncovered_parts.size()) + "/" + std::to_string(wanted) +
+              " free parts " +
+              (std::isfinite(params.min_part_area) ? "of >= " + fmt("%.1f", params.min_part_area) + " m^2"
+                                                   : std::string("(the largest)")) +
+              " hold a vertex";
+  report.rules.push_back(r);
+}
+
+// Two segments cross at a point inside both (touching or collinear overlaps do not count).
+bool segmentsCross(const Point2& a, const Point2& b, const Point2& c, const Point2& d) {
+  const auto orient = [](const Point2& p, const Point2& q, const Point2& r) {
+    return (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x);
+  };
+  const double d1 = orient(c, d, a), d2 = orient(c, d, b), d3 = orient(a, b, c), d4 = orient(a, b, d);
+  return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
+}
+
+// The largest clique (Bron-Kerbosch with pivoting; graphs of a few hundred sparse vertices).
+void growClique(const Graph& g, std::vector<VertexId> r, std::vector<VertexId> p, std::vector<VertexId> x,
+                size_t& best) {
+  if (p.empty() && x.empty()) {
+    best = std::max(best, r.size());
+    return;
+  }
+  if (r.size() + p.size() <= best) return;
+  VertexId pivot = !p.empty() ? p.front() : x.front();
+  size_t pivot_degree = 0;
+  for (const auto* set : {&p, &x}) {
+    for (VertexId u : *set) {
+      size_t k = 0;
+      for (VertexId v : p) k += g.hasEdge(u, v) ? 1 : 0;
+      if (k > pivot_degree) {
+        pivot_degree = k;
+        pivot = u;
+      }
+    }
+  }
+  const std::vector<VertexId> candidates = p;
+  for (VertexId v : candidates) {
+    if (g.hasEdge(pivot, v)) continue;
+    std::vector<VertexId> np, nx;
+    for (VertexId u : p) if (g.hasEdge(u, v)) np.push_back(u);
+    for (VertexId u : x) if (g.hasEdge(u, v)) nx.push_back(u);
+    r.push_back(v);
+    growClique(g, r, np, nx, best);
+    r.pop_back();
+    p.erase(std::find(p.begin(), p.end(), v));
+    x.push_back(v);
+  }
+}
+
+// The shape of the graph in open halls (no rule): degree, crossing edges, the largest clique.
+void measureShape(const Graph& graph, GraphSanityReport& report) {
+  const size_t n = graph.numVertices();
+  std::vector<std::pair<VertexId, VertexId>> edges;
+  for (size_t u = 0; u < n; ++u) {
+    const auto& adjacent = graph.adjacentNodes(static_cast<VertexId>(u));
+    if (adjacent.size() > report.max_degree) {
+      report.max_degree = adjacent.size();
+      report.max_degree_vertex = static_cast<VertexId>(u);
+    }
+    for (VertexId v : adjacent) {
+      if (static_cast<size_t>(v) > u) edges.emplace_back(static_cast<VertexId>(u), v);
+    }
+  }
+  std::vector<char> crosses(edges.size(), 0);
+  for (size_t i = 0; i < edges.size(); ++i) {
+    for (size_t j = i + 1; j < edges.size(); ++j) {
+      const auto [a, b] = edges[i];
+      const auto [c, d] = edges[j];
+      if (a == c || a == d || b == c || b == d) continue;
+      if (segmentsCross(graph.position(a), graph.position(b), graph.position(c), graph.position(d))) {
+        crosses[i] = crosses[j] = 1;
+      }
+    }
+  }
+  for (char c : crosses) report.crossing_edges += c ? 1 : 0;
+  std::vector<VertexId> all;
+  for (size_t v = 0; v < n; ++v) all.push_back(static_cast<VertexId>(v));
+  growClique(graph, {}, all, {}, report.largest_clique);
 }
 
 // Rule 4: no two vertices that see each other closer than merge_distance (pairs with a wall
@@ -355,6 +491,8 @@ GraphSanityReport checkGraphSanity(const OccupancyGrid& grid, const Graph& graph
   connectedRule(grid, graph, clearance, params, report);
   separationRule(grid, graph, params, report);
   proportionRule(graph.numVertices(), params, report);
+  coveredRule(params, report);
+  measureShape(graph, report);
   return report;
 }
 
@@ -365,6 +503,8 @@ std::string GraphSanityReport::text(const GraphSanityParams& params) const {
   for (const SanityRule& r : rules) {
     out << (r.passed ? "PASS " : "FAIL ") << r.name << ": " << r.summary << "\n";
   }
+  out << "shape: highest degree " << max_degree << " (vertex " << max_degree_vertex << "), " << crossing_edges
+      << " of " << num_edges << " edges cross another edge, largest clique " << largest_clique << " vertices\n";
   for (const std::string& note : notes) out << "  note: " << note << "\n";
   for (const VertexClearanceIssue& i : clearance_issues) {
     out << "  clearance: vertex " << i.vertex << " at " << pointText(i.position) << " " << i.problem;
@@ -382,8 +522,12 @@ std::string GraphSanityReport::text(const GraphSanityParams& params) const {
   }
   int unlisted = 0;
   double unlisted_area = 0.0;
+  for (const FreeComponent& c : uncovered_parts) {
+    out << "  covered: free part of " << fmt("%.1f", c.area) << " m^2 around " << pointText(c.centroid)
+        << " has no vertex\n";
+  }
   for (const FreeComponent& c : free_components) {
-    if (c.vertices > 0) continue;
+    if (c.vertices > 0 || c.exterior) continue;
     if (c.area < params.list_dropped_min_area) {
       ++unlisted;
       unlisted_area += c.area;

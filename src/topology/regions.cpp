@@ -1,6 +1,8 @@
 // Critical lines, regions and G0 (docs/graph_generation.md, steps 5 and 6).
 #include "multi_robot_guidance/topology/regions.h"
 
+#include "multi_robot_guidance/map/free_parts.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -172,7 +174,7 @@ Regions findRegions(const OccupancyGrid& grid, const PlacementMask& walkable,
   return r;
 }
 
-RegionGraph buildRegionGraph(const OccupancyGrid& grid, const Regions& regions) {
+RegionGraph buildRegionGraph(const OccupancyGrid& grid, const Regions& regions, const PartOptions& options) {
   const double cell_area = grid.resolution * grid.resolution;
   const std::vector<Point2> centre = regionCentres(grid, regions);
   RegionGraph g0;
@@ -184,15 +186,55 @@ RegionGraph buildRegionGraph(const OccupancyGrid& grid, const Regions& regions) 
   for (const Door& d : regions.doors) all.addEdge(d.region_a, d.region_b);
   g0.vertex_of_region.assign(static_cast<size_t>(regions.count), kNoVertex);
   if (regions.count == 0) return g0;
-  // As the authors did: regions no door joins to the largest set (closed box interiors, SLAM
-  // pockets) cannot be guided to.
+  // As the authors did, regions no door joins to the largest set (closed box interiors, SLAM
+  // pockets) get no vertex, unless their set is at least min_part_area (a wing the map does not
+  // join to the rest); the exterior of a floor plan never does.
   const auto components = all.connectedComponents();
-  for (size_t c = 1; c < components.size(); ++c) {
-    g0.dropped_regions += components[c].size();
-    for (VertexId v : components[c]) g0.dropped_area += all.vertex(v).size;
+  std::vector<char> exterior(components.size(), 0);
+  if (options.exterior_border_share <= 1.0) {
+    const FreeParts parts = findFreeParts(grid, options.exterior_border_share);
+    std::vector<int> part_of_region(static_cast<size_t>(regions.count), -1);
+    for (size_t i = 0; i < regions.region_of_cell.size(); ++i) {
+      const int k = regions.region_of_cell[i];
+      if (k >= 0 && part_of_region[static_cast<size_t>(k)] < 0) part_of_region[static_cast<size_t>(k)] = parts.label[i];
+    }
+    for (size_t c = 0; c < components.size(); ++c) {
+      const int part = part_of_region[static_cast<size_t>(components[c].front())];
+      exterior[c] = part >= 0 && parts.parts[static_cast<size_t>(part)].exterior ? 1 : 0;
+    }
   }
-  g0.dropped_parts = components.size() - 1;
-  g0.vertex_of_region = all.keepVertices(components[0]);
+  const auto area = [&](size_t c) {
+    double sum = 0.0;
+    for (VertexId v : components[c]) sum += all.vertex(v).size;
+    return sum;
+  };
+  // The largest set that is not exterior (the largest of all when every set is).
+  size_t largest = 0;
+  while (largest < components.size() && exterior[largest]) ++largest;
+  if (largest == components.size()) {
+    largest = 0;
+    exterior[0] = 0;
+  }
+  std::vector<VertexId> keep;
+  for (size_t c = 0; c < components.size(); ++c) {
+    const bool kept = c == largest || (!exterior[c] && area(c) >= options.min_part_area);
+    if (kept) {
+      keep.insert(keep.end(), components[c].begin(), components[c].end());
+      ++g0.kept_parts;
+      continue;
+    }
+    g0.dropped_regions += components[c].size();
+    g0.dropped_area += area(c);
+    ++g0.dropped_parts;
+    if (exterior[c]) {
+      ++g0.exterior_parts;
+      g0.exterior_area += area(c);
+    }
+  }
+  // One set keeps the order connectedComponents gives it (the authors' graphs are reproduced
+  // vertex by vertex); several keep region id order.
+  if (g0.kept_parts > 1) std::sort(keep.begin(), keep.end());
+  g0.vertex_of_region = all.keepVertices(keep);
   return g0;
 }
 

@@ -51,7 +51,8 @@ void checkInputs(const OccupancyGrid& grid, const GraphBuilderParams& params) {
   GraphBuilderParams copy = params;
   for (const ParamField& f : copy.fields()) {
     const double value = f.number();
-    if (!(value >= f.min && value <= f.max)) {
+    const bool unbounded_infinity = f.kind == ParamField::Kind::Real && value == kInfinity && f.max >= 1e300;
+    if (!(value >= f.min && value <= f.max) && !unbounded_infinity) {
       std::ostringstream msg;
       msg << "graph builder: parameter '" << f.name << "' = " << value << " is outside [" << f.min
           << ", " << f.max << "]";
@@ -90,8 +91,15 @@ DistanceField obstacleDistances(const OccupancyGrid& grid, const GraphBuilderPar
 
 std::string droppedNote(const RegionGraph& g0) {
   if (g0.dropped_parts == 0) return std::string();
-  return " (dropped " + std::to_string(g0.dropped_regions) + " regions, " + metres(g0.dropped_area) + " m^2, in " +
-         std::to_string(g0.dropped_parts) + " parts not connected to the largest)";
+  std::string note = " (dropped " + std::to_string(g0.dropped_regions) + " regions, " + metres(g0.dropped_area) +
+                     " m^2, in " + std::to_string(g0.dropped_parts) + " parts not connected to the largest";
+  if (g0.kept_parts > 1) note += " and under min_part_area";
+  if (g0.exterior_parts > 0) {
+    note += "; " + std::to_string(g0.exterior_parts) + " of them, " + metres(g0.exterior_area) +
+            " m^2, outside the building";
+  }
+  if (g0.kept_parts > 1) note += "; " + std::to_string(g0.kept_parts) + " parts kept";
+  return note + ")";
 }
 
 // Passes 1 to 5 (and after pass 5 the SLAM repair when asked), each into result.stages.
@@ -124,20 +132,70 @@ void refine(const OccupancyGrid& grid, const GraphBuilderParams& params, const R
   note(countsLine("G5", stages[5]) + " (" + repair_log + ")");
 }
 
-// The result: G5's largest connected component (a part the passes cut off cannot be reached).
-void keepLargestComponent(GraphBuildResult& result, const BuildLog& note) {
+// The G0 part (connected set of regions kept) of each G5 vertex: that of the region under it,
+// -1 when it stands on no region's cell (a critical line, a nudged point).
+std::vector<int> partOfVertices(const OccupancyGrid& grid, const GraphBuildResult& result,
+                                const std::vector<VertexId>& g0_vertex_of_region) {
+  std::vector<int> part_of_g0(result.stages[0].numVertices(), -1);
+  const auto g0_parts = result.stages[0].connectedComponents();
+  for (size_t c = 0; c < g0_parts.size(); ++c) {
+    for (VertexId v : g0_parts[c]) part_of_g0[static_cast<size_t>(v)] = static_cast<int>(c);
+  }
+  const Graph& g5 = result.stages[5];
+  std::vector<int> part(g5.numVertices(), -1);
+  for (size_t v = 0; v < g5.numVertices(); ++v) {
+    const Cell c = grid.worldToCell(g5.position(static_cast<VertexId>(v)));
+    if (!grid.inBounds(c)) continue;
+    const int region = result.region_of_cell[static_cast<size_t>(grid.index(c.x, c.y))];
+    if (region < 0) continue;
+    const VertexId g0_vertex = g0_vertex_of_region[static_cast<size_t>(region)];
+    if (g0_vertex != kNoVertex) part[v] = part_of_g0[static_cast<size_t>(g0_vertex)];
+  }
+  return part;
+}
+
+// The result: G5's largest connected component (a part the passes cut off cannot be reached),
+// and with several parts kept in G0 (min_part_area), the largest component in each of them.
+void keepParts(const OccupancyGrid& grid, const RegionGraph& g0, GraphBuildResult& result,
+               const BuildLog& note) {
   result.graph = result.stages[5];
   const auto components = result.graph.connectedComponents();
-  if (components.size() > 1) {
-    size_t dropped_vertices = 0;
-    for (size_t c = 1; c < components.size(); ++c) dropped_vertices += components[c].size();
-    result.graph.keepVertices(components[0]);
-    note("graph: " + std::to_string(result.graph.numVertices()) + " vertices, " +
-         std::to_string(result.graph.numEdges()) + " edges (dropped " + std::to_string(dropped_vertices) +
-         " vertices in " + std::to_string(components.size() - 1) + " parts not connected to the largest)");
-  } else {
+  if (components.size() <= 1) {
     note(countsLine("graph", result.graph) + " (connected)");
+    return;
   }
+  std::vector<VertexId> keep = components[0];
+  size_t kept = 1;
+  if (g0.kept_parts > 1) {
+    const std::vector<int> part = partOfVertices(grid, result, g0.vertex_of_region);
+    const auto partOf = [&](const std::vector<VertexId>& component) {
+      for (VertexId v : component) {
+        if (part[static_cast<size_t>(v)] >= 0) return part[static_cast<size_t>(v)];
+      }
+      return -1;
+    };
+    std::vector<char> served(g0.kept_parts, 0);
+    const int first = partOf(components[0]);
+    if (first >= 0) served[static_cast<size_t>(first)] = 1;
+    for (size_t c = 1; c < components.size(); ++c) {
+      const int p = partOf(components[c]);
+      if (p < 0 || static_cast<size_t>(p) >= served.size() || served[static_cast<size_t>(p)]) continue;
+      served[static_cast<size_t>(p)] = 1;
+      keep.insert(keep.end(), components[c].begin(), components[c].end());
+      ++kept;
+    }
+    std::sort(keep.begin(), keep.end());
+  }
+  const size_t dropped_vertices = result.graph.numVertices() - keep.size();
+  result.graph.keepVertices(keep);
+  std::string line = "graph: " + std::to_string(result.graph.numVertices()) + " vertices, " +
+                     std::to_string(result.graph.numEdges()) + " edges";
+  if (kept > 1) line += " in " + std::to_string(kept) + " parts";
+  if (kept < components.size()) {
+    line += " (dropped " + std::to_string(dropped_vertices) + " vertices in " + std::to_string(components.size() - kept) +
+            (kept > 1 ? " pieces the passes cut off their part)" : " parts not connected to the largest)");
+  }
+  note(line);
 }
 
 }  // namespace
@@ -192,6 +250,12 @@ std::vector<ParamField> GraphBuilderParams::fields() {
       ParamField::realField("repair_detour_factor", "",
                             "a blocked edge is dropped when the graph joins its ends within this times their free path",
                             &repair_detour_factor, 1.0, 1000.0),
+      ParamField::realField("min_part_area", "m^2",
+                            "besides the largest, every free part at least this large gets vertices (inf: the largest alone)",
+                            &min_part_area, 0.0, 1e300),
+      ParamField::realField("exterior_border_share", "",
+                            "a free part holding this share of the map border's cells is the outside of a plan (above 1: none)",
+                            &exterior_border_share, 0.001, 2.0),
       ParamField::integerField("threads", "worker threads for the distance transform and Voronoi scan (0: one per core)",
                                &threads, 0.0, 256.0),
   };
@@ -216,6 +280,13 @@ CriticalPointOptions criticalPointOptions(const GraphBuilderParams& params) {
 RegionOptions regionOptions(const GraphBuilderParams& params) {
   RegionOptions options;
   options.min_clearance = params.min_clearance;
+  return options;
+}
+
+PartOptions partOptions(const GraphBuilderParams& params) {
+  PartOptions options;
+  options.min_part_area = params.min_part_area;
+  options.exterior_border_share = params.exterior_border_share;
   return options;
 }
 
@@ -261,7 +332,7 @@ GraphBuildResult buildTopologicalGraph(const OccupancyGrid& grid, const GraphBui
        std::to_string(regions.doors.size()) + " critical lines between two regions)");
   note("regions: " + std::to_string(regions.count));
 
-  RegionGraph g0 = buildRegionGraph(grid, regions);
+  RegionGraph g0 = buildRegionGraph(grid, regions, partOptions(params));
   result.region_of_cell = std::move(regions.region_of_cell);
   result.stages[0] = std::move(g0.graph);
   if (result.stages[0].numVertices() == 0) {
@@ -271,7 +342,7 @@ GraphBuildResult buildTopologicalGraph(const OccupancyGrid& grid, const GraphBui
   note(countsLine("G0", result.stages[0]) + droppedNote(g0));
 
   refine(grid, params, g0, regions.doors, walkable, result, note);
-  keepLargestComponent(result, note);
+  keepParts(grid, g0, result, note);
   return result;
 }
 

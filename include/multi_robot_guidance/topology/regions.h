@@ -8,6 +8,7 @@
 #include "multi_robot_guidance/map/occupancy_grid.h"
 #include "multi_robot_guidance/topology/topology_types.h"
 #include "multi_robot_guidance/topology/voronoi.h"
+#include "multi_robot_guidance/util/numbers.h"
 
 namespace mrg {
 
@@ -35,18 +36,35 @@ struct Regions {
 Regions findRegions(const OccupancyGrid& grid, const PlacementMask& walkable,
                     const std::vector<CriticalPoint>& critical);
 
+// Which connected sets of regions G0 keeps (the free parts a person can be guided in).
+struct PartOptions {
+  // Besides the largest set, every set of at least this area (m^2) is kept; infinity keeps the
+  // largest alone, as the authors did.
+  double min_part_area = kInfinity;
+  // A set in the free part holding at least this share of the map's border cells is the outside
+  // of a floor plan (free_parts.h) and is not kept (above 1: no part is); when every set is
+  // outside, the largest is kept all the same.
+  double exterior_border_share = 0.25;
+};
+
 struct RegionGraph {
-  // G0: a vertex per region of the largest connected set of regions, in region id order, at the
+  // G0: a vertex per region of the kept connected sets of regions (PartOptions), in region id
+  // order, at the
   // region's centroid (at its cell nearest the centroid when the centroid is outside the region),
   // size = its area in m^2; an edge per door.
   Graph graph;
   std::vector<VertexId> vertex_of_region;  // kNoVertex for the regions left out
-  // What was left out: regions not connected to the largest set, their area, in how many parts.
+  // What was left out: regions of the sets not kept, their area, in how many parts; of them, the
+  // exterior parts and their area.
   size_t dropped_regions = 0;
   double dropped_area = 0.0;  // m^2
   size_t dropped_parts = 0;
+  size_t exterior_parts = 0;
+  double exterior_area = 0.0;  // m^2
+  size_t kept_parts = 0;       // connected sets of regions with vertices
 };
 
-RegionGraph buildRegionGraph(const OccupancyGrid& grid, const Regions& regions);
+RegionGraph buildRegionGraph(const OccupancyGrid& grid, const Regions& regions,
+                             const PartOptions& options = {});
 
 }  // namespace mrg

@@ -1,7 +1,8 @@
 #pragma once
 // Topological map generation (the paper's section of that name): occupancy grid -> Voronoi
 // diagram -> critical points and lines -> regions -> G0 -> five refinement passes -> G5, then
-// the largest connected component. Every stage is kept so tools can draw and count them.
+// the largest connected component (and that of every other free part kept, min_part_area).
+// Every stage is kept so tools can draw and count them.
 //
 // The stages are in their own headers, each including only those before it: voronoi.h,
 // critical_points.h, regions.h (regions and G0), refinement.h (passes 1-5), slam_repair.h
@@ -62,6 +63,12 @@ struct GraphBuilderParams {
   // otherwise replaced by a chain along that free path whose links are lines of sight.
   bool repair_blocked_edges = false;
   double repair_detour_factor = 1.5;
+  // Free parts (PartOptions, regions.h): besides the largest connected set of regions, every set
+  // of at least min_part_area m^2 gets vertices (infinity: the largest alone, as the authors);
+  // the free part holding exterior_border_share of the map border's cells is the outside of a
+  // floor plan and gets none (map/free_parts.h).
+  double min_part_area = kInfinity;
+  double exterior_border_share = 0.25;
   // Worker threads for the distance transform and the Voronoi scan (0: one per core, at most
   // 8); the result does not depend on it.
   int threads = 0;
@@ -74,6 +81,7 @@ struct GraphBuilderParams {
 VoronoiOptions voronoiOptions(const GraphBuilderParams& params);
 CriticalPointOptions criticalPointOptions(const GraphBuilderParams& params);
 RegionOptions regionOptions(const GraphBuilderParams& params);
+PartOptions partOptions(const GraphBuilderParams& params);
 RefinementOptions refinementOptions(const GraphBuilderParams& params);
 SlamRepairOptions slamRepairOptions(const GraphBuilderParams& params);
 
@@ -81,13 +89,16 @@ struct GraphBuildResult {
   std::vector<VoronoiPoint> voronoi;
   std::vector<CriticalPoint> critical_points;
   // Per grid index: region id, or -1 (obstacle, critical line, or within min_clearance of an
-  // obstacle). Regions not connected to the largest part are numbered too but have no vertex.
+  // obstacle). Regions of the parts not kept are numbered too but have no vertex.
   std::vector<int> region_of_cell;
   int num_regions = 0;
-  // G0 .. G5 as the passes left them. G0 has a vertex per region of the largest connected set
-  // of regions, in region id order; G1's critical-point vertices have size 0.
+  // G0 .. G5 as the passes left them. G0 has a vertex per region of the kept connected sets of
+  // regions (the largest, and those of min_part_area), in region id order; G1's critical-point
+  // vertices have size 0.
   std::array<Graph, 6> stages;
-  Graph graph;                      // the largest connected component of G5: the result
+  // The result: the largest connected component of G5 in each kept part (one component per
+  // part: guidance works within a component).
+  Graph graph;
   // One line per stage: "G3: 49 vertices, 122 edges" and what was dropped and why.
   std::vector<std::string> log;
 };
