@@ -59,6 +59,20 @@ EXPECTED = {
 }
 
 
+# Floor plans as a CAD export shows them, drawn for the builder's free-part rules: a white
+# outside up to the image border and parts the plan does not join, so neither connected nor
+# walled all round. name -> (width, height, free area in m^2, tolerance).
+PLANS = {
+    # 40 m x 26 m, less the main building's walls (outline 22 m, 0.3 m; a wall at y = 12 and one
+    # at x = 13 above it, each with a 1.4 m door; a 3 m closet of 0.2 m walls) and the wing's
+    # (outline 10 m x 12 m, 0.3 m; a wall at x = 33 with a 1.4 m door).
+    "wings": (800, 520,
+              40 * 26 - (22 * 22 - 21.4 ** 2) - (21.4 * 0.3 - 1.4 * 0.3) - (11.55 * 0.3 - 1.4 * 0.3)
+              - (3 * 3 - 2.6 * 2.6) - (10 * 12 - 9.4 * 11.4) - (11.4 * 0.3 - 1.4 * 0.3),
+              0.01),
+}
+
+
 def load_pixels(yaml_path):
     with open(yaml_path, "r", encoding="utf-8") as handle:
         meta = yaml.safe_load(handle)
@@ -82,7 +96,7 @@ class DrawnMaps(unittest.TestCase):
                               capture_output=True, text=True)
 
     def test_regenerated_maps_are_byte_identical(self):
-        for name in EXPECTED:
+        for name in list(EXPECTED) + list(PLANS):
             with self.subTest(map=name):
                 out = os.path.join(self.tmp, name + ".yaml")
                 result = self.draw(os.path.join(MAPS, "descriptions", name + ".txt"), out)
@@ -107,6 +121,17 @@ class DrawnMaps(unittest.TestCase):
                 # The outer walls are closed: every border pixel is a wall.
                 self.assertTrue((pixels[0] == 0).all() and (pixels[-1] == 0).all())
                 self.assertTrue((pixels[:, 0] == 0).all() and (pixels[:, -1] == 0).all())
+
+    def test_plans_have_the_expected_free_area_and_a_white_outside(self):
+        for name, (width, height, area, tolerance) in PLANS.items():
+            with self.subTest(map=name):
+                _, pixels = load_pixels(os.path.join(MAPS, name + ".yaml"))
+                self.assertEqual(pixels.shape, (height, width))
+                free = pixels == 254
+                self.assertAlmostEqual(free.sum() * CELL_AREA, area, delta=tolerance)
+                labels, _ = ndimage.label(free)
+                border = np.concatenate([labels[0], labels[-1], labels[:, 0], labels[:, -1]])
+                self.assertTrue((border == border[0]).all() and border[0] > 0, "one free outside all round")
 
     def test_grid_corridors_are_2_2_m_wide(self):
         _, pixels = load_pixels(os.path.join(MAPS, "grid.yaml"))
