@@ -2,13 +2,18 @@
 # lists (print_parameters) and the node parameter tables of docs/nodes.md: edit those,
 # not this file.
 #
-# graph_builder parameters at their defaults (the paper's values where it gives them);
-# launch/graph_builder.launch loads this file (its config argument). The graph building
-# and preprocessing part is also `build_graph --print-params`; the same names are
-# build_graph's flags (--min-clearance ...). ~map_file, ~graph_file and ~images_dir are set
-# by the launch file. For SLAM maps see config/real_maps.yaml.
+# graph_builder parameters (launch/graph_builder.launch loads this file: its config
+# argument). ~preset decides the graph building and preprocessing values (paper: the
+# paper's, slam: for a SLAM-made map; docs/real_maps.md); they are listed below, commented
+# out, at paper's values. A parameter file of your own holds `preset:` and the fields to
+# change, in this format (name: value), and is read alike by build_graph --config FILE,
+# check_graph --config FILE, scripts/real_map_pipeline.sh --config FILE and this node
+# (graph_builder.launch config:=FILE). ~map_file, ~graph_file and ~images_dir are set by
+# the launch file.
 
 # graph_builder
+# graph preset the parameters below start from: paper or slam (docs/real_maps.md)
+preset: paper
 # frame of the published markers
 frame_id: map
 # add the voronoi (POINTS) marker namespace
@@ -16,51 +21,56 @@ publish_voronoi: true
 # add the critical_lines (LINE_LIST) marker namespace
 publish_critical_lines: true
 
-# Graph building (GraphBuilderParams)
+# Graph building (GraphBuilderParams; the preset's values unless set)
 # Voronoi points and regions keep further than this from any obstacle [m]
-min_clearance: 0.3
+# min_clearance: 0.3
 # neighbourhood of a critical point: no Voronoi point in it has lower clearance [m]
-critical_epsilon: 0.25
+# critical_epsilon: 0.25
 # pass 1 splits a vertex whose region is larger into its critical points [m^2]
-split_region_size: 15
+# split_region_size: 15
 # pass 3 merges vertices closer than this [m]
-vertex_merge_distance: 2
+# vertex_merge_distance: 2
 # pass 4 moves a vertex within this distance to see more vertices [m]
-nudge_epsilon: 0.25
+# nudge_epsilon: 0.25
 # pass 5 drops edge uv when another path is at most this times euclidDist(u, v)
-edge_merge_factor: 1.05
+# edge_merge_factor: 1.05
 # pass 4 tie-breaking among equally good points
-seed: 0
+# seed: 0
 # unknown cells block line of sight (passes 2 and 4)
-unknown_blocks_sight: true
+# unknown_blocks_sight: true
 # two nearest obstacles are on different walls when they span at least this angle [rad]
-voronoi_basis_angle: 1.7453292519943295
+# voronoi_basis_angle: 1.7453292519943295
 # a critical point's clearance is below this share of its neighbours' mean
-critical_clearance_ratio: 0.999
+# critical_clearance_ratio: 0.999
 # a critical point's two basis points lie pi +- this apart [rad]
-critical_opposite_tolerance: 0.2617993877991494
+# critical_opposite_tolerance: 0.2617993877991494
 # pass 1 splits only regions with at least this many neighbours
-split_min_neighbours: 3
+# split_min_neighbours: 3
 # pass 3 merges close vertices only when an edge joins them
-merge_along_edges_only: true
+# merge_along_edges_only: true
 # pass 3 repeats the merge until no close vertices are left to merge (SLAM maps)
-merge_repeat: false
+# merge_repeat: false
 # pass 4 does not move a vertex nearer than vertex_merge_distance to a vertex it sees (SLAM maps)
-nudge_keep_separation: false
+# nudge_keep_separation: false
 # after pass 5 drop or reroute (via free-path bends) edges that are not a line of sight (SLAM maps)
-repair_blocked_edges: false
+# repair_blocked_edges: false
 # a blocked edge is dropped when the graph joins its ends within this times their free path
-repair_detour_factor: 1.5
+# repair_detour_factor: 1.5
+# besides the largest, every free part at least this large gets vertices (inf: the largest alone)
+# [m^2]
+# min_part_area: inf
+# a free part holding this share of the map border's cells is the outside of a plan (above 1: none)
+# exterior_border_share: 0.25
 # worker threads for the distance transform and Voronoi scan (0: one per core)
-threads: 0
+# threads: 0
 
 # Map preprocessing (PreprocessParams; 0 / false: off)
 # occupied specks smaller than this with only free cells around become free (0: off) [m^2]
-min_obstacle_area: 0
+# min_obstacle_area: 0
 # free components smaller than this become occupied (0: off) [m^2]
-min_free_area: 0
+# min_free_area: 0
 # free passages narrower than this between occupied cells are closed (wall gaps; keep it below door
 # widths; 0: off) [m]
-close_gap_width: 0
+# close_gap_width: 0
 # treat unknown cells as free space before the other steps
-unknown_is_free: false
+# unknown_is_free: false

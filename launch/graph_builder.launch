@@ -7,7 +7,8 @@
   <arg name="graph_file" default="" doc="graph YAML written after each build (empty: not written; ~write_graph still needs it)"/>
   <arg name="images_dir" default="" doc="directory for the stage pictures 01_voronoi.png .. 09_graph.png (empty: none)"/>
   <arg name="config" default="$(find multi_robot_guidance)/config/graph_builder.yaml"
-       doc="graph building and preprocessing parameters"/>
+       doc="parameter file (name: value; the format of build_graph --config): preset and fields"/>
+  <arg name="preset" default="" doc="graph preset (paper, slam) over the config file's; empty: the file's"/>
   <arg name="rviz" default="false" doc="start rviz with rviz/graph.rviz"/>
 
   <include file="$(find multi_robot_guidance)/launch/map_publisher.launch">
@@ -16,6 +17,7 @@
 
   <node pkg="multi_robot_guidance" type="graph_builder" name="graph_builder" output="screen">
     <rosparam command="load" file="$(arg config)"/>
+    <param if="$(eval preset != '')" name="preset" value="$(arg preset)"/>
     <param name="graph_file" value="$(arg graph_file)"/>
     <param name="images_dir" value="$(arg images_dir)"/>
   </node>

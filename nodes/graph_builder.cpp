@@ -17,6 +17,7 @@
 #include "lib/ros_params.h"
 #include "multi_robot_guidance/graph/graph_io.h"
 #include "multi_robot_guidance/topology/graph_pipeline.h"
+#include "multi_robot_guidance/topology/graph_presets.h"
 #include "multi_robot_guidance/map/map_loader.h"
 
 namespace {
@@ -31,7 +32,18 @@ class GraphBuilderNode {
     std::vector<mrg::ParamField> fields = parameterFields();
     try {
       mrg_ros::NodeParams params(private_nh_);
+      // The preset first, then the fields set on the server (a parameter file loaded with
+      // rosparam, or single <param>s) change it field by field, as build_graph's --preset,
+      // --config and flags do.
+      preset_ = params.string("preset", "paper");
+      try {
+        mrg::applyGraphPreset(mrg::graphPreset(preset_), fields);
+      } catch (const mrg::ParameterError& e) {
+        throw mrg_ros::paramError(params.handle(), "preset", e.what());
+      }
       params.fields(fields);
+      // The sanity rules' names may be in the same parameter file (check_graph reads them).
+      for (const std::string& name : mrg::graphParameterNames()) params.known(name);
       map_file_ = params.string("map_file", "");
       graph_file_ = params.string("graph_file", "");
       images_dir_ = params.string("images_dir", "");
@@ -45,10 +57,12 @@ class GraphBuilderNode {
     }
     // Publish the values in use, so `rosparam get` (and tests) see the defaults too.
     mrg_ros::writeParams(private_nh_, fields);
+    private_nh_.setParam("preset", preset_);
     private_nh_.setParam("frame_id", marker_options_.frame_id);
     private_nh_.setParam("publish_voronoi", marker_options_.voronoi);
     private_nh_.setParam("publish_critical_lines", marker_options_.critical_lines);
-    ROS_INFO_STREAM("graph_builder parameters:\n" << mrg_ros::describeParams(fields));
+    ROS_INFO_STREAM("graph_builder parameters (preset " << preset_ << " and the values given):\n"
+                    << mrg_ros::describeParams(fields));
 
     markers_pub_ = private_nh_.advertise<visualization_msgs::MarkerArray>("graph_markers", 1, true);
     write_service_ = private_nh_.advertiseService("write_graph", &GraphBuilderNode::writeGraph, this);
@@ -162,6 +176,7 @@ class GraphBuilderNode {
   ros::NodeHandle private_nh_;
   mrg::GraphPipelineParams pipeline_params_;
   mrg_ros::GraphMarkerOptions marker_options_;
+  std::string preset_;
   std::string map_file_, graph_file_, images_dir_;
   ros::Publisher markers_pub_;
   ros::Subscriber map_sub_;

@@ -217,6 +217,10 @@ class GuidanceControllerNode {
         throw std::invalid_argument("robots must be in 1.." + std::to_string(problem_->maxRobots()) +
                                     " (max_robots of the problem), got " + std::to_string(req.robots));
       }
+      if (req.start_node != mrg::kNoVertex) {  // guidance works within one part of the graph
+        const std::string unreachable = mrg::unreachableReason(problem_->graph(), req.start_node, req.goal);
+        if (!unreachable.empty()) throw std::invalid_argument(unreachable);
+      }
       // Everything that can fail comes before the running episode is stopped.
       auto policy = policyFor(req.goal);
       // Robots of an unfinished episode are released under that episode's number.

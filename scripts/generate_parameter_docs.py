@@ -10,7 +10,6 @@ Runs the print_parameters tool (every parameter struct's fields as JSON) and rew
   (b) config/graph_builder.yaml and config/guidance.yaml (CONFIGS below): the struct fields at
       their defaults plus the nodes' own parameters, whose defaults and meanings are read from
       the parameter tables of docs/nodes.md (`| `~name` | type | `default` | meaning |`).
-config/real_maps.yaml (per-map overrides) is hand-written and left alone.
 
 Every file is written to a temporary file beside it and renamed, and only when it changes.
 --check writes nothing and exits 1 naming each file that differs from what it would write
@@ -46,15 +45,18 @@ NODES_DOC = "docs/nodes.md"
 #   ("commented", STRUCT, comment)          every field, commented out (the preset decides them)
 CONFIGS = [
     ("config/graph_builder.yaml", [
-        "graph_builder parameters at their defaults (the paper's values where it gives them);",
-        "launch/graph_builder.launch loads this file (its config argument). The graph building",
-        "and preprocessing part is also `build_graph --print-params`; the same names are",
-        "build_graph's flags (--min-clearance ...). ~map_file, ~graph_file and ~images_dir are set",
-        "by the launch file. For SLAM maps see config/real_maps.yaml.",
+        "graph_builder parameters (launch/graph_builder.launch loads this file: its config",
+        "argument). ~preset decides the graph building and preprocessing values (paper: the",
+        "paper's, slam: for a SLAM-made map; docs/real_maps.md); they are listed below, commented",
+        "out, at paper's values. A parameter file of your own holds `preset:` and the fields to",
+        "change, in this format (name: value), and is read alike by build_graph --config FILE,",
+        "check_graph --config FILE, scripts/real_map_pipeline.sh --config FILE and this node",
+        "(graph_builder.launch config:=FILE). ~map_file, ~graph_file and ~images_dir are set by",
+        "the launch file.",
     ], [
-        ("node", "graph_builder", ["frame_id", "publish_voronoi", "publish_critical_lines"]),
-        ("struct", "GraphBuilderParams", "Graph building (GraphBuilderParams)"),
-        ("struct", "PreprocessParams", "Map preprocessing (PreprocessParams; 0 / false: off)"),
+        ("node", "graph_builder", ["preset", "frame_id", "publish_voronoi", "publish_critical_lines"]),
+        ("commented", "GraphBuilderParams", "Graph building (GraphBuilderParams; the preset's values unless set)"),
+        ("commented", "PreprocessParams", "Map preprocessing (PreprocessParams; 0 / false: off)"),
     ]),
     ("config/guidance.yaml", [
         "policy_solver parameters at their defaults (launch/guidance.launch loads this file into",

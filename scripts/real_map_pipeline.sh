@@ -4,7 +4,9 @@
 # and simulated guidance episodes (evaluate, the paper's Experiment 1 protocol).
 #
 # Usage: scripts/real_map_pipeline.sh MAP.yaml OUT_DIR [options]
-#   --params NAME     entry of config/real_maps.yaml to use (default: the map file's stem)
+#   --preset NAME     graph preset (default slam: a SLAM-made map; paper: the paper's algorithm)
+#   --config FILE     parameter file (name: value, as build_graph --print-params writes; with
+#                     'preset: NAME' in it unless --preset is given), for build_graph and check_graph
 #   --model NAME      exp1 (default) or exp2 (30 m range, no placement at the current node)
 #   --robots R        maxRobots of the policies; episodes run with 1..R robots (default 5)
 #   --episodes N      random problem instances for evaluate (default 50)
@@ -14,6 +16,7 @@
 #                     cluster of N workers instead of one solve_policies run
 #   --bin-dir DIR     folder of the built tools (default: found from CMAKE_PREFIX_PATH or build/)
 #
+# Any map works: no entry per map is needed. The summary is titled by the map file's stem.
 # The map is read where it is (reference maps are never copied into the repository). Writes into
 # OUT_DIR: graph.yaml, stages/*.png, check.txt + check.png (sanity report; a failed rule is
 # reported, not fatal), map_checked.yaml/.pgm (the preprocessed map the graph was built on, used
@@ -23,12 +26,14 @@ set -euo pipefail
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
 repo=$(cd "$(dirname "$0")/.." && pwd)
 
-usage() { sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'; }
 if [ $# -lt 2 ] || [ "${1:-}" = "--help" ] || [ "${1:-}" = "-h" ]; then usage; [ $# -ge 1 ] && [ "$1" != "--help" ] && [ "$1" != "-h" ] && exit 2; [ $# -lt 1 ] && exit 2; exit 0; fi
 map=$1
 out=$2
 shift 2
-params_name=$(basename "$map" .yaml)
+map_name=$(basename "$map" .yaml)
+preset=""
+config=""
 model=exp1
 robots=5
 episodes=50
@@ -38,7 +43,8 @@ dask_workers=0
 bin_dir=""
 while [ $# -gt 0 ]; do
   case "$1" in
-    --params) params_name=$2; shift 2 ;;
+    --preset) preset=$2; shift 2 ;;
+    --config) config=$2; shift 2 ;;
     --model) model=$2; shift 2 ;;
     --robots) robots=$2; shift 2 ;;
     --episodes) episodes=$2; shift 2 ;;
@@ -73,29 +79,13 @@ for tool in build_graph check_graph solve_policies evaluate; do
   [ -n "$bin" ] && [ -x "$bin/$tool" ] || { echo "real_map_pipeline: $tool not found (build first, or give --bin-dir)" >&2; exit 1; }
 done
 
-# Parameters of the map from config/real_maps.yaml, as flags: preprocess, graph builder, sanity.
-flags() {
-  /usr/bin/python3 - "$repo/config/real_maps.yaml" "$params_name" "$1" <<'PY'
-import sys, yaml
-path, name, section = sys.argv[1:]
-with open(path, encoding="utf-8") as handle:
-    config = yaml.safe_load(handle) or {}
-if name not in config:
-    sys.exit(f"real_map_pipeline: {path} has no entry '{name}' (give --params NAME)")
-values = (config[name] or {}).get(section) or {}
-out = []
-for key, value in values.items():
-    flag = "--" + key.replace("_", "-")
-    if isinstance(value, bool):
-        out.append(flag if value else "--no-" + key.replace("_", "-"))
-    else:
-        out += [flag, str(value)]
-print(" ".join(out))
-PY
-}
-pre=$(flags preprocess)
-builder=$(flags graph_builder)
-sanity=$(flags sanity)
+# The graph parameters: the preset (slam unless --preset or the file's preset: say otherwise),
+# then the parameter file; build_graph and check_graph read both the same way.
+[ -z "$config" ] || [ -f "$config" ] || { echo "real_map_pipeline: --config $config does not exist" >&2; exit 1; }
+[ -n "$preset" ] || [ -n "$config" ] || preset=slam
+params=()
+[ -z "$preset" ] || params+=(--preset "$preset")
+[ -z "$config" ] || params+=(--config "$config")
 
 mkdir -p "$out"
 log="$out/pipeline.log"
@@ -103,16 +93,14 @@ log="$out/pipeline.log"
 step() { echo "== $*" | tee -a "$log"; }
 t0=$(date +%s.%N)
 
-step "1. graph: build_graph $pre $builder"
-# shellcheck disable=SC2086
-"$bin/build_graph" --map "$map" --out "$out/graph.yaml" --images "$out/stages" $pre $builder >> "$log"
+step "1. graph: build_graph ${params[*]}"
+"$bin/build_graph" --map "$map" --out "$out/graph.yaml" --images "$out/stages" "${params[@]}" >> "$log"
 grep -E "G[0-5]:|graph:" "$log" | tail -7
 
-step "2. sanity: check_graph $pre $sanity"
+step "2. sanity: check_graph ${params[*]}"
 set +e
-# shellcheck disable=SC2086
 "$bin/check_graph" --map "$map" --graph "$out/graph.yaml" --image "$out/check.png" \
-  --write-map "$out/map_checked.yaml" $pre $sanity > "$out/check.txt"
+  --write-map "$out/map_checked.yaml" "${params[@]}" > "$out/check.txt"
 sanity_status=$?
 set -e
 [ "$sanity_status" -le 1 ] || { echo "real_map_pipeline: check_graph failed (status $sanity_status)" >&2; exit 1; }
@@ -140,6 +128,6 @@ echo "$(ls "$out/policies" | grep -c '\.policy$') policy files in $out/policies"
 step "4. episodes: evaluate, $episodes instances, robots 1..$robots, seed $seed"
 "$bin/evaluate" --map "$out/map_checked.yaml" --graph "$out/graph.yaml" --num-instances "$episodes" \
   --seed "$seed" --robots "1..$robots" --max-robots "$robots" --model "$model" --threads "$threads" \
-  --out-dir "$out/episodes" --title "$params_name ($model)" --no-plot >> "$log"
+  --out-dir "$out/episodes" --title "$map_name ($model)" --no-plot >> "$log"
 cat "$out/episodes/summary.md" | tee -a "$log"
 echo "real_map_pipeline: done in $(echo "$(date +%s.%N) - $t0" | bc -l | xargs printf '%.1f') s; sanity $( [ "$sanity_status" -eq 0 ] && echo 'all rules pass' || echo 'some rules FAIL (see check.txt)' )" | tee -a "$log"

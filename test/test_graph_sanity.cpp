@@ -7,12 +7,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <string>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
 
+#include "multi_robot_guidance/topology/graph_pipeline.h"
+#include "multi_robot_guidance/topology/graph_presets.h"
 #include "multi_robot_guidance/topology/graph_sanity.h"
 #include "multi_robot_guidance/map/map_loader.h"
 #include "multi_robot_guidance/map/map_preprocessing.h"
@@ -126,7 +126,7 @@ TEST(GraphSanity, CleanGraphPassesEveryRule) {
   const OccupancyGrid grid = building();
   const GraphSanityReport r = checkGraphSanity(grid, cleanGraph());
   EXPECT_TRUE(r.passed()) << r.text({});
-  ASSERT_EQ(r.rules.size(), 5u);
+  ASSERT_EQ(r.rules.size(), 6u);
   for (const char* name : {"clearance", "line_of_sight", "connected", "separation", "proportion"}) {
     ASSERT_NE(r.rule(name), nullptr) << name;
     EXPECT_TRUE(r.rule(name)->passed) << name;
@@ -306,54 +306,27 @@ namespace {
 
 const std::string kSourceDir = MRG_SOURCE_DIR;
 
-// Sets each `key: value` of `node` on the field of that name; fails the test for unknown keys.
-void applyParams(const YAML::Node& node, const std::vector<ParamField>& fields, const std::string& where) {
-  if (!node || node.IsNull()) return;
-  ASSERT_TRUE(node.IsMap()) << where << ": expected a map of parameters";
-  for (const auto& kv : node) {
-    const std::string name = kv.first.as<std::string>();
-    const auto f = std::find_if(fields.begin(), fields.end(), [&](const ParamField& p) { return p.name == name; });
-    ASSERT_NE(f, fields.end()) << where << ": unknown parameter '" << name << "'";
-    f->set(kv.second.as<std::string>());
-  }
-}
-
-// Builds the graph of `map_path` with the parameters of config/real_maps.yaml entry `stem` and
-// checks that exactly the rules listed under known_failures fail.
+// Builds the graph of a SLAM-made map with the slam preset (graph_presets.h), as
+// `build_graph --preset slam` and scripts/real_map_pipeline.sh do, and checks that every rule
+// passes: the preset is what a user gives a map the project has never seen.
 void checkBuiltGraph(const std::string& map_path, const std::string& stem) {
-  const YAML::Node config = YAML::LoadFile(kSourceDir + "/config/real_maps.yaml");
-  const YAML::Node entry = config[stem];
-  ASSERT_TRUE(entry && entry.IsMap()) << "config/real_maps.yaml has no entry '" << stem
-                                      << "': add its preprocessing parameters";
-  PreprocessParams pre;
-  GraphBuilderParams builder;
+  GraphPipelineParams params;
   GraphSanityParams sanity;
-  applyParams(entry["preprocess"], pre.fields(), stem + ".preprocess");
-  applyParams(entry["graph_builder"], builder.fields(), stem + ".graph_builder");
-  applyParams(entry["sanity"], sanity.fields(), stem + ".sanity");
-  builder.threads = 2;
-  std::map<std::string, std::string> known;
-  if (entry["known_failures"]) {
-    for (const auto& kv : entry["known_failures"]) known[kv.first.as<std::string>()] = kv.second.as<std::string>();
-  }
-  OccupancyGrid grid = loadMap(map_path);
-  if (pre.enabled()) grid = preprocessMap(grid, pre);
-  const GraphBuildResult built = buildTopologicalGraph(grid, builder);
-  const GraphSanityReport report = checkGraphSanity(grid, built.graph, sanity);
+  std::vector<ParamField> fields = params.fields();
+  for (const ParamField& f : sanity.fields()) fields.push_back(f);
+  applyGraphPreset(graphPreset("slam"), fields);
+  params.builder.threads = 2;
+  const GraphPipelineResult built = buildGraphFromMap(loadMap(map_path), params);
+  const GraphSanityReport report = checkGraphSanity(built.grid, built.build.graph, sanity);
   const std::string text = report.text(sanity);
-  for (const char* name : {"clearance", "line_of_sight", "connected", "separation", "proportion"}) {
+  for (const char* name : {"clearance", "line_of_sight", "connected", "separation", "proportion", "covered"}) {
     const SanityRule* rule = report.rule(name);
     ASSERT_NE(rule, nullptr);
-    if (known.count(name)) {
-      EXPECT_FALSE(rule->passed) << stem << ": rule '" << name << "' now passes (" << rule->summary
-                                 << "): remove it from known_failures in config/real_maps.yaml";
-    } else {
-      EXPECT_TRUE(rule->passed) << stem << ": " << rule->summary << "\n" << text;
-    }
+    EXPECT_TRUE(rule->passed) << stem << ": " << rule->summary << "\n" << text;
   }
-  for (const auto& kv : known) {
-    EXPECT_NE(report.rule(kv.first), nullptr) << stem << ": known_failures names no rule '" << kv.first << "'";
-  }
+  // What the issue asks of a new map: every vertex free, >= 95 % lines of sight.
+  EXPECT_TRUE(report.clearance_issues.empty()) << text;
+  EXPECT_GE(report.line_of_sight_share, 0.95) << text;
   const std::string summary = text.substr(0, text.find("\n  "));
   std::printf("%s: %s%s", stem.c_str(), summary.c_str(), summary.back() == '\n' ? "" : "\n");
 }

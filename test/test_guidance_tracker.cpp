@@ -255,3 +255,34 @@ TEST_F(GuidanceTrackerTest, NoEpisodeMeansIgnoredWithWarning) {
 }
 
 }  // namespace
+
+// A graph of two parts (a wing the map does not join): guidance works within one. A start in
+// the other part is refused with a message saying so; a first location there is ignored, and the
+// episode starts at the first location in the goal's part.
+TEST(GuidanceTrackerParts, StartAndGoalInDifferentPartsAreRefused) {
+  Fixture f;
+  const VertexId wing_a = f.graph.addVertex(11, 1);  // 6
+  const VertexId wing_b = f.graph.addVertex(11, 5);  // 7
+  f.graph.addEdge(wing_a, wing_b);
+  const GuidanceModel model(f.graph, f.grid, ModelParams{}, 2);
+  GuidanceTracker tracker(model);
+  const auto policy = std::make_shared<ScriptedPolicy>(4, [](const State&) { return wait(); });
+  try {
+    tracker.start(policy, 1, wing_a, 0);
+    ADD_FAILURE() << "a start in the other part was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "GuidanceTracker::start: start node 6 and goal node 4 are in different parts of the graph "
+                 "(connected components of 2 and 6 vertices, of 2): guidance works within one part");
+  }
+  EXPECT_EQ(unreachableReason(f.graph, 0, 4), "");
+  tracker.start(policy, 1, kNoVertex, 0);
+  const TrackerUpdate away = tracker.observe(wing_b, 0);
+  EXPECT_TRUE(away.ignored);
+  EXPECT_NE(away.warning.find("start node 7 and goal node 4 are in different parts"), std::string::npos) << away.warning;
+  EXPECT_FALSE(tracker.hasState());
+  const TrackerUpdate here = tracker.observe(0, 0);
+  EXPECT_FALSE(here.ignored);
+  EXPECT_TRUE(tracker.hasState());
+  EXPECT_EQ(tracker.state().cur_node, 0);
+}

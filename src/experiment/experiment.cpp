@@ -357,7 +357,8 @@ InstanceRuns runInstance(const GuidanceModel& model, const ProblemInstance& inst
   // checked before) but through edges of length 0, and the ratio is undefined: a distinct error.
   if (std::isinf(runs.path_distance) || std::isnan(runs.path_distance)) {
     throw std::invalid_argument("runExperiment1: instance " + std::to_string(inst.id) +
-                                ": the goal cannot be reached from the start");
+                                ": the goal cannot be reached from the start (" +
+                                unreachableReason(model.graph(), inst.start_node, inst.goal_node) + ")");
   }
   if (!(runs.path_distance > 0.0)) {
     throw std::invalid_argument("runExperiment1: instance " + std::to_string(inst.id) + ": start " +

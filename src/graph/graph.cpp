@@ -123,6 +123,24 @@ double nodeAngle(const Graph& g, VertexId u, VertexId v) {
   return std::atan2(b.y - a.y, b.x - a.x);
 }
 
+std::string unreachableReason(const Graph& g, VertexId start, VertexId goal) {
+  const auto components = g.connectedComponents();
+  size_t start_size = 0, goal_size = 0;
+  bool together = false;
+  for (const auto& c : components) {
+    const bool has_start = std::binary_search(c.begin(), c.end(), start);
+    const bool has_goal = std::binary_search(c.begin(), c.end(), goal);
+    together |= has_start && has_goal;
+    if (has_start) start_size = c.size();
+    if (has_goal) goal_size = c.size();
+  }
+  if (together) return "";
+  return "start node " + std::to_string(start) + " and goal node " + std::to_string(goal) +
+         " are in different parts of the graph (connected components of " + std::to_string(start_size) +
+         " and " + std::to_string(goal_size) + " vertices, of " + std::to_string(components.size()) +
+         "): guidance works within one part";
+}
+
 std::vector<double> shortestPathDistances(const Graph& g, VertexId source) {
   // Boost.Graph's Dijkstra on the adjacency lists (a std::vector of id lists is a Boost graph:
   // vector_as_graph.hpp) with Euclidean edge lengths. Alone it is ~10% slower than the former

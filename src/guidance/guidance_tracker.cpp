@@ -33,6 +33,10 @@ TrackerUpdate GuidanceTracker::start(std::shared_ptr<const Policy> policy, int r
     throw std::invalid_argument("GuidanceTracker::start: direction bin " + std::to_string(dir) +
                                 " is not in 0..15");
   }
+  if (start != kNoVertex) {
+    const std::string unreachable = unreachableReason(model_.graph(), start, policy->goal());
+    if (!unreachable.empty()) throw std::invalid_argument("GuidanceTracker::start: " + unreachable);
+  }
   TrackerUpdate update;
   releaseAll(update);
   policy_ = std::move(policy);
@@ -69,6 +73,13 @@ TrackerUpdate GuidanceTracker::observe(VertexId node, DirectionBin dir) {
     return update;
   }
   if (!has_state_) {
+    const std::string unreachable = unreachableReason(model_.graph(), node, goal());
+    if (!unreachable.empty()) {
+      // A first location in another wing than the goal cannot start the episode.
+      update.ignored = true;
+      update.warning = unreachable + "; location ignored, the episode waits for one in the goal's part";
+      return update;
+    }
     if (dir < 0 || dir >= kNumDirections) dir = pending_dir_;
     state_ = model_.startState(node, dir, robots_);
     has_state_ = true;

@@ -335,7 +335,8 @@ std::vector<std::vector<double>> expectedDistances(const GuidanceModel& model,
       if (std::isinf(to_goal[static_cast<size_t>(queries[qi].start)])) {
         throw UnreachableGoalError(qi, "expectedDistances: query " + std::to_string(qi) + ": goal node " +
                                            std::to_string(goal) + " cannot be reached from start node " +
-                                           std::to_string(queries[qi].start) +
+                                           std::to_string(queries[qi].start) + ": " +
+                                           unreachableReason(model.graph(), queries[qi].start, goal) +
                                            " (its value would be the floor, not an expected distance)");
       }
     }

@@ -234,7 +234,8 @@ std::map<mrg::VertexId, std::vector<double>> distancesToGoals(const mrg::Graph& 
       throw mrg::InstanceFormatError(source + ": instance " + std::to_string(inst.id) + " (start_node " +
                                      std::to_string(inst.start_node) + ", goal_node " +
                                      std::to_string(inst.goal_node) +
-                                     "): the goal cannot be reached from the start in the graph");
+                                     "): the goal cannot be reached from the start in the graph (" +
+                                     mrg::unreachableReason(graph, inst.start_node, inst.goal_node) + ")");
     }
   }
   return distances;

@@ -12,8 +12,6 @@ config/*.yaml holds only parameters its node knows, of the right kind and inside
    where unbounded above; the node table's string / int / double / bool) within the bounds.
    A key is checked against the union of the nodes that load the file (guidance.yaml feeds
    both policy_solver and guidance_controller).
-3. config/real_maps.yaml: per map, `preprocess`, `graph_builder` and `sanity` hold fields of
-   PreprocessParams, GraphBuilderParams and GraphSanityParams.
 
 print_parameters is found as the generator finds it ($MRG_PRINT_PARAMETERS, PATH, the devel
 space on CMAKE_PREFIX_PATH that ctest's env.sh sets, build*/devel of the checkout); without it
@@ -167,8 +165,6 @@ class ParameterDocsTest(unittest.TestCase):
         for path in sorted(glob.glob(os.path.join(REPO, "config", "*.yaml"))):
             rel = os.path.relpath(path, REPO)
             values = yaml.safe_load(read(rel))
-            if rel == "config/real_maps.yaml":
-                continue  # per-map overrides, test_real_maps_config
             if rel not in loads:
                 problems.append("%s is loaded by no launch file" % rel)
                 continue
@@ -177,16 +173,6 @@ class ParameterDocsTest(unittest.TestCase):
         self.assertEqual(loads.get("config/guidance.yaml"), {"policy_solver"})
         self.assertEqual(loads.get("config/guidance_controller.yaml"), {"guidance_controller"})
         self.assertIn("graph_builder", loads.get("config/graph_builder.yaml", set()))
-
-    def test_real_maps_config(self):
-        sections = {"preprocess": "PreprocessParams", "graph_builder": "GraphBuilderParams",
-                    "sanity": "GraphSanityParams"}
-        problems = []
-        for map_name, entry in yaml.safe_load(read("config/real_maps.yaml")).items():
-            for section, struct in sections.items():
-                problems += struct_problems(entry.get(section), gen.default_fields(self.structs, struct),
-                                            "config/real_maps.yaml: %s.%s" % (map_name, section))
-        self.assertEqual(problems, [], "\n".join(problems))
 
     def test_the_check_catches_bad_values(self):
         nodes = {"policy_solver", "guidance_controller"}

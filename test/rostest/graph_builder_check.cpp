@@ -7,7 +7,7 @@
 // Private parameters: ~map_file (the map map_publisher serves), ~graph_file (the builder's
 // ~graph_file), ~builder_ns (default /graph_builder), ~build_graph (the CLI; default: beside this
 // executable in the devel space), ~timeout (s, default 45), ~config_file
-// (config/graph_builder.yaml, checked to hold every parameter at its default).
+// (config/graph_builder.yaml, checked to leave every field to ~preset paper).
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -218,21 +218,29 @@ TEST(GraphBuilder, WriteGraphServiceRewritesTheFile) {
   expectSameGraph(before, mrg::loadGraphYaml(graph_file), "service vs first write");
 }
 
-TEST(GraphBuilder, ConfigFileHoldsEveryParameterAtItsDefault) {
+// The defaults file leaves the graph building and preprocessing fields to ~preset (paper): each
+// is there commented out at its default, none is set (a set field would override any preset).
+TEST(GraphBuilder, ConfigFileLeavesTheFieldsToThePreset) {
   const std::string config = privateString("config_file", "");
   ASSERT_FALSE(config.empty()) << "~config_file not set";
   const YAML::Node root = YAML::LoadFile(config);
-  mrg::GraphBuilderParams builder, builder_defaults;
-  mrg::PreprocessParams preprocess, preprocess_defaults;
+  ASSERT_TRUE(root["preset"]) << config << " lacks preset";
+  EXPECT_EQ(root["preset"].Scalar(), "paper");
+  std::string text;
+  {
+    std::ifstream in(config);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    text = ss.str();
+  }
+  mrg::GraphBuilderParams builder;
+  mrg::PreprocessParams preprocess;
   std::vector<mrg::ParamField> fields = builder.fields();
   for (const auto& f : preprocess.fields()) fields.push_back(f);
-  std::vector<mrg::ParamField> defaults = builder_defaults.fields();
-  for (const auto& f : preprocess_defaults.fields()) defaults.push_back(f);
-  ASSERT_EQ(fields.size(), defaults.size());
-  for (size_t i = 0; i < fields.size(); ++i) {
-    ASSERT_TRUE(root[fields[i].name]) << config << " lacks " << fields[i].name;
-    fields[i].set(root[fields[i].name].Scalar());
-    EXPECT_EQ(fields[i].number(), defaults[i].number()) << config << ": " << fields[i].name;
+  for (const mrg::ParamField& f : fields) {
+    EXPECT_FALSE(root[f.name]) << config << " sets " << f.name << ", which would override ~preset";
+    EXPECT_NE(text.find("\n# " + f.name + ": " + f.valueString() + "\n"), std::string::npos)
+        << config << " lacks the commented default of " << f.name;
   }
   for (const char* name : {"frame_id", "publish_voronoi", "publish_critical_lines"}) {
     EXPECT_TRUE(root[name]) << config << " lacks " << name;

@@ -68,6 +68,11 @@ double nodeAngle(const Graph& g, VertexId u, VertexId v);
 // Dijkstra (Boost.Graph) over Euclidean edge lengths from `source`; kInfinity where unreachable.
 std::vector<double> shortestPathDistances(const Graph& g, VertexId source);
 double pathDist(const Graph& g, VertexId u, VertexId v);
+// "" when `goal` can be reached from `start`; else why not, for the refusals of guidance (which
+// works within one connected part of a graph: a building's wings the map does not join):
+// "start node S and goal node G are in different parts of the graph (connected components of
+// A and B vertices, of C): guidance works within one part".
+std::string unreachableReason(const Graph& g, VertexId start, VertexId goal);
 // Vertices of a shortest path u .. v (inclusive); empty when unreachable. Ties between equal
 // paths go to the lower predecessor id, so the result is deterministic.
 std::vector<VertexId> shortestPath(const Graph& g, VertexId u, VertexId v);
