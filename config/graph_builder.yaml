@@ -61,6 +61,9 @@ publish_critical_lines: true
 # min_part_area: inf
 # a free part holding this share of the map border's cells is the outside of a plan (above 1: none)
 # exterior_border_share: 0.25
+# after pass 5 an edge crossing another is dropped when a path at most this times its length joins
+# its ends (0: off)
+# crossing_edge_factor: 0
 # worker threads for the distance transform and Voronoi scan (0: one per core)
 # threads: 0
 

@@ -17,6 +17,7 @@
 #include "multi_robot_guidance/topology/graph_pipeline.h"
 #include "multi_robot_guidance/topology/graph_presets.h"
 #include "multi_robot_guidance/topology/graph_sanity.h"
+#include "multi_robot_guidance/topology/refinement.h"
 #include "multi_robot_guidance/util/atomic_file.h"
 #include "multi_robot_guidance/util/parameter_file.h"
 
@@ -249,4 +250,25 @@ TEST(GraphSanity, ShapeCountsCrossingEdgesDegreeAndCliques) {
   EXPECT_EQ(r.max_degree_vertex, 2);
   EXPECT_EQ(r.crossing_edges, 2u);  // the diagonals; sides meet only at their ends
   EXPECT_EQ(r.largest_clique, 4u);
+}
+
+TEST(GraphPresets, CrossingEdgesGoWhereADetourIsLeft) {
+  Graph g;  // a 2 m square with both diagonals: they cross; around two sides is 1.41 x a diagonal
+  g.addVertex(1, 1);
+  g.addVertex(3, 1);
+  g.addVertex(3, 3);
+  g.addVertex(1, 3);
+  for (VertexId a = 0; a < 4; ++a)
+    for (VertexId b = a + 1; b < 4; ++b) g.addEdge(a, b);
+  EXPECT_TRUE(edgesCross(g, 0, 2, 1, 3));
+  EXPECT_FALSE(edgesCross(g, 0, 1, 1, 2));  // sharing an end is no crossing
+  int removed = -1;
+  const Graph kept = removeCrossingEdges(g, 1.3, &removed);
+  EXPECT_EQ(removed, 0);
+  EXPECT_EQ(kept.numEdges(), 6u);
+  const Graph thinned = removeCrossingEdges(g, 1.5, &removed);
+  EXPECT_EQ(removed, 1);  // the first diagonal; the other then crosses nothing
+  EXPECT_EQ(thinned.numEdges(), 5u);
+  EXPECT_FALSE(thinned.hasEdge(0, 2));
+  EXPECT_TRUE(thinned.hasEdge(1, 3));
 }

@@ -123,6 +123,16 @@ double nodeAngle(const Graph& g, VertexId u, VertexId v) {
   return std::atan2(b.y - a.y, b.x - a.x);
 }
 
+bool edgesCross(const Graph& g, VertexId a, VertexId b, VertexId c, VertexId d) {
+  if (a == c || a == d || b == c || b == d) return false;
+  const Vertex &pa = g.vertex(a), &pb = g.vertex(b), &pc = g.vertex(c), &pd = g.vertex(d);
+  const auto orient = [](const Vertex& p, const Vertex& q, const Vertex& r) {
+    return (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x);
+  };
+  const double d1 = orient(pc, pd, pa), d2 = orient(pc, pd, pb), d3 = orient(pa, pb, pc), d4 = orient(pa, pb, pd);
+  return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
+}
+
 std::string unreachableReason(const Graph& g, VertexId start, VertexId goal) {
   const auto components = g.connectedComponents();
   size_t start_size = 0, goal_size = 0;

@@ -199,10 +199,17 @@ std::vector<int> gapCells(const OccupancyGrid& g, double width_cells) {
 void closeWallGaps(OccupancyGrid& out, const PreprocessParams& params, PreprocessReport& rep) {
   // Decided on the map before closing, so that the result does not depend on scan order.
   const std::vector<int> closed = gapCells(out, params.close_gap_width / out.resolution);
+  const size_t free_before = out.countFree();
   for (int c : closed) out.data[static_cast<size_t>(c)] = kCellOccupied;
   rep.gap_cells_closed = static_cast<int>(closed.size());
+  // The share of the free space filled: a width that closes aisles or room interiors shows here
+  // (docs/real_maps.md, "Tuning a SLAM map").
+  char share[64];
+  std::snprintf(share, sizeof(share), "%.1f", free_before > 0 ? 100.0 * static_cast<double>(closed.size()) /
+                                                                     static_cast<double>(free_before)
+                                                               : 0.0);
   rep.log.push_back("close_gap_width " + shortestDecimal(params.close_gap_width) + " m: " +
-                    areaText(closed.size(), out.resolution) + " closed");
+                    areaText(closed.size(), out.resolution) + " closed (" + share + " % of the free space)");
 }
 
 // Step 3, obstacle specks: small occupied components with free cells all around (speckle in

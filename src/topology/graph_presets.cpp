@@ -19,10 +19,11 @@ const std::vector<GraphPreset>& graphPresets() {
         {"merge_repeat", "false"},
         {"nudge_keep_separation", "false"},
         {"repair_blocked_edges", "false"},
-        {"min_part_area", "inf"}}},
+        {"min_part_area", "inf"},
+        {"crossing_edge_factor", "0"}}},
       {"slam",
        "a SLAM-made map never seen before: safe preprocessing, the builder's SLAM fixes, every free "
-       "part of 40 m^2 covered",
+       "part of 40 m^2 covered, no crossing edges in open halls",
        {{"min_obstacle_area", "0.1"},
         {"min_free_area", "2"},
         {"close_gap_width", "0.3"},
@@ -30,7 +31,8 @@ const std::vector<GraphPreset>& graphPresets() {
         {"merge_repeat", "true"},
         {"nudge_keep_separation", "true"},
         {"repair_blocked_edges", "true"},
-        {"min_part_area", "40"}}},
+        {"min_part_area", "40"},
+        {"crossing_edge_factor", "1.4"}}},
   };
   return presets;
 }

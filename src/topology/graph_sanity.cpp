@@ -347,15 +347,6 @@ void coveredRule(const GraphSanityParams& params, GraphSanityReport& report) {
   report.rules.push_back(r);
 }
 
-// Two segments cross at a point inside both (touching or collinear overlaps do not count).
-bool segmentsCross(const Point2& a, const Point2& b, const Point2& c, const Point2& d) {
-  const auto orient = [](const Point2& p, const Point2& q, const Point2& r) {
-    return (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x);
-  };
-  const double d1 = orient(c, d, a), d2 = orient(c, d, b), d3 = orient(a, b, c), d4 = orient(a, b, d);
-  return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
-}
-
 // The largest clique (Bron-Kerbosch with pivoting; graphs of a few hundred sparse vertices).
 void growClique(const Graph& g, std::vector<VertexId> r, std::vector<VertexId> p, std::vector<VertexId> x,
                 size_t& best) {
@@ -407,10 +398,7 @@ void measureShape(const Graph& graph, GraphSanityReport& report) {
   std::vector<char> crosses(edges.size(), 0);
   for (size_t i = 0; i < edges.size(); ++i) {
     for (size_t j = i + 1; j < edges.size(); ++j) {
-      const auto [a, b] = edges[i];
-      const auto [c, d] = edges[j];
-      if (a == c || a == d || b == c || b == d) continue;
-      if (segmentsCross(graph.position(a), graph.position(b), graph.position(c), graph.position(d))) {
+      if (edgesCross(graph, edges[i].first, edges[i].second, edges[j].first, edges[j].second)) {
         crosses[i] = crosses[j] = 1;
       }
     }

@@ -298,4 +298,40 @@ Graph removeRedundantEdges(const Graph& g, double factor) {
   return out;
 }
 
+Graph removeCrossingEdges(const Graph& g, double factor, int* removed) {
+  Graph out = g;
+  std::vector<std::pair<VertexId, VertexId>> edges;
+  for (size_t u = 0; u < g.numVertices(); ++u) {
+    for (VertexId v : g.adjacentNodes(static_cast<VertexId>(u))) {
+      if (static_cast<size_t>(v) > u) edges.emplace_back(static_cast<VertexId>(u), v);
+    }
+  }
+  // Longest first (ties in id order): a long diagonal across a hall goes before the short edges
+  // around it.
+  std::stable_sort(edges.begin(), edges.end(), [&](const auto& a, const auto& b) {
+    return euclidDist(g, a.first, a.second) > euclidDist(g, b.first, b.second);
+  });
+  int count = 0;
+  for (const auto& [u, v] : edges) {
+    bool crosses = false;
+    for (size_t a = 0; a < out.numVertices() && !crosses; ++a) {
+      for (VertexId b : out.adjacentNodes(static_cast<VertexId>(a))) {
+        if (static_cast<size_t>(b) > a && edgesCross(out, u, v, static_cast<VertexId>(a), b)) {
+          crosses = true;
+          break;
+        }
+      }
+    }
+    if (!crosses) continue;
+    out.removeEdge(u, v);
+    if (pathDist(out, u, v) > factor * euclidDist(out, u, v)) {
+      out.addEdge(u, v);
+    } else {
+      ++count;
+    }
+  }
+  if (removed) *removed = count;
+  return out;
+}
+
 }  // namespace mrg

@@ -123,13 +123,20 @@ void refine(const OccupancyGrid& grid, const GraphBuilderParams& params, const R
                             options.nudge_min_separation);
   note(countsLine("G4", stages[4]));
   stages[5] = removeRedundantEdges(stages[4], options.edge_merge_factor);
-  if (!params.repair_blocked_edges) {
-    note(countsLine("G5", stages[5]));
-    return;
+  std::vector<std::string> notes;
+  if (params.repair_blocked_edges) {
+    std::string repair_log;
+    stages[5] = repairSlamGraph(stages[5], grid, walkable, slamRepairOptions(params), &repair_log);
+    notes.push_back(repair_log);
   }
-  std::string repair_log;
-  stages[5] = repairSlamGraph(stages[5], grid, walkable, slamRepairOptions(params), &repair_log);
-  note(countsLine("G5", stages[5]) + " (" + repair_log + ")");
+  if (params.crossing_edge_factor > 0.0) {
+    int removed = 0;
+    stages[5] = removeCrossingEdges(stages[5], params.crossing_edge_factor, &removed);
+    notes.push_back(std::to_string(removed) + " crossing edges removed");
+  }
+  std::string line = countsLine("G5", stages[5]);
+  for (size_t i = 0; i < notes.size(); ++i) line += (i == 0 ? " (" : "; ") + notes[i];
+  note(line + (notes.empty() ? "" : ")"));
 }
 
 // The G0 part (connected set of regions kept) of each G5 vertex: that of the region under it,
@@ -256,6 +263,9 @@ std::vector<ParamField> GraphBuilderParams::fields() {
       ParamField::realField("exterior_border_share", "",
                             "a free part holding this share of the map border's cells is the outside of a plan (above 1: none)",
                             &exterior_border_share, 0.001, 2.0),
+      ParamField::realField("crossing_edge_factor", "",
+                            "after pass 5 an edge crossing another is dropped when a path at most this times its length joins its ends (0: off)",
+                            &crossing_edge_factor, 0.0, 1000.0),
       ParamField::integerField("threads", "worker threads for the distance transform and Voronoi scan (0: one per core)",
                                &threads, 0.0, 256.0),
   };

@@ -65,6 +65,11 @@ double euclidDist(const Graph& g, VertexId u, VertexId v);
 // Angle of the direction u -> v: atan2(v.y - u.y, v.x - u.x) (the paper writes arctan).
 double nodeAngle(const Graph& g, VertexId u, VertexId v);
 
+// Whether segments a-b and c-d (vertex positions) cross at a point inside both: false when they
+// share an end, touch or overlap collinearly. Crossing edges are what makes an open hall's
+// graph unreadable (graph_sanity.h counts them; the builder's crossing pass removes them).
+bool edgesCross(const Graph& g, VertexId a, VertexId b, VertexId c, VertexId d);
+
 // Dijkstra (Boost.Graph) over Euclidean edge lengths from `source`; kInfinity where unreachable.
 std::vector<double> shortestPathDistances(const Graph& g, VertexId source);
 double pathDist(const Graph& g, VertexId u, VertexId v);

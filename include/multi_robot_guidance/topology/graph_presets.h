@@ -9,7 +9,8 @@
 //          node, so that a graph built before presets existed is built again byte for byte.
 //   slam   for a SLAM-made map the project has never seen: preprocessing that is safe on an
 //          unknown map, the builder's fixes for SLAM maps (merge any close pair, repeat, keep
-//          separation, repair blocked edges) and every free part of min_part_area covered.
+//          separation, repair blocked edges), every free part of min_part_area covered and the
+//          crossing edges of open halls removed where a short detour is left.
 //
 // docs/real_maps.md ("Presets") gives the values, why each is safe, and the measurements.
 #include <string>

@@ -62,4 +62,9 @@ Graph nudgeVertices(const Graph& g, const OccupancyGrid& grid, double epsilon, i
 // pathDist(u, v) without it <= factor * euclidDist(u, v).
 Graph removeRedundantEdges(const Graph& g, double factor);
 
+// Open halls (after pass 5, off in the paper's algorithm): longest first, an edge that crosses
+// another edge is removed when the rest of the graph still joins its ends within
+// factor * euclidDist(u, v); `removed` gets the count.
+Graph removeCrossingEdges(const Graph& g, double factor, int* removed = nullptr);
+
 }  // namespace mrg

@@ -69,6 +69,9 @@ struct GraphBuilderParams {
   // floor plan and gets none (map/free_parts.h).
   double min_part_area = kInfinity;
   double exterior_border_share = 0.25;
+  // Open halls, after pass 5 and the repair: an edge crossing another one is removed when the
+  // graph joins its ends within this factor of its length (removeCrossingEdges; 0: off).
+  double crossing_edge_factor = 0.0;
   // Worker threads for the distance transform and the Voronoi scan (0: one per core, at most
   // 8); the result does not depend on it.
   int threads = 0;
