@@ -181,6 +181,13 @@ TEST(GraphBuilder, WrittenGraphEqualsTheCliOutputForTheSameMapAndParameters) {
   mrg_ros::NodeParams(builder_nh).fields(fields);
   // The .test file sets a non-default value; it must have reached the node and come back.
   EXPECT_DOUBLE_EQ(builder.vertex_merge_distance, 1.9);
+  // ~preset slam set the SLAM fixes first (the single parameter above changed one field after).
+  std::string preset;
+  EXPECT_TRUE(builder_nh.getParam("preset", preset));
+  EXPECT_EQ(preset, "slam");
+  EXPECT_TRUE(builder.repair_blocked_edges);
+  EXPECT_FALSE(builder.merge_along_edges_only);
+  EXPECT_DOUBLE_EQ(builder.min_part_area, 40.0);
 
   const std::string cli_out = graph_file + ".cli.yaml";
   std::ostringstream cmd;
