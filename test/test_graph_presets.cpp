@@ -39,8 +39,8 @@ struct AllParams {
 };
 
 std::string writeTemp(const std::string& text) {
-  char name[] = "/tmp/mrg_test_presets_XXXXXX";
-  const int fd = mkstemp(name);
+  std::string name = (std::filesystem::temp_directory_path() / "mrg_test_presets_XXXXXX").string();
+  const int fd = mkstemp(name.data());
   if (fd >= 0) close(fd);
   std::ofstream(name) << text;
   return name;
