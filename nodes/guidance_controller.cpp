@@ -259,6 +259,10 @@ class GuidanceControllerNode {
         throw std::invalid_argument("start_node " + std::to_string(req.start_node) +
                                     " is the goal: the person is there already (start != goal)");
       }
+      if (req.start_node != mrg::kNoVertex) {  // guidance works within one part of the graph
+        const std::string unreachable = mrg::unreachableReason(problem_->graph(), req.start_node, req.goal);
+        if (!unreachable.empty()) throw std::invalid_argument(unreachable);
+      }
       // Everything that can fail comes before the running episode is stopped. The policy may
       // take long (the solver may solve it now): locations are answered meanwhile.
       auto policy = policyFor(req.goal);

@@ -123,6 +123,34 @@ double nodeAngle(const Graph& g, VertexId u, VertexId v) {
   return std::atan2(b.y - a.y, b.x - a.x);
 }
 
+bool edgesCross(const Graph& g, VertexId a, VertexId b, VertexId c, VertexId d) {
+  if (a == c || a == d || b == c || b == d) return false;
+  const Vertex &pa = g.vertex(a), &pb = g.vertex(b), &pc = g.vertex(c), &pd = g.vertex(d);
+  const auto orient = [](const Vertex& p, const Vertex& q, const Vertex& r) {
+    return (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x);
+  };
+  const double d1 = orient(pc, pd, pa), d2 = orient(pc, pd, pb), d3 = orient(pa, pb, pc), d4 = orient(pa, pb, pd);
+  return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
+}
+
+std::string unreachableReason(const Graph& g, VertexId start, VertexId goal) {
+  const auto components = g.connectedComponents();
+  size_t start_size = 0, goal_size = 0;
+  bool together = false;
+  for (const auto& c : components) {
+    const bool has_start = std::binary_search(c.begin(), c.end(), start);
+    const bool has_goal = std::binary_search(c.begin(), c.end(), goal);
+    together |= has_start && has_goal;
+    if (has_start) start_size = c.size();
+    if (has_goal) goal_size = c.size();
+  }
+  if (together) return "";
+  return "start node " + std::to_string(start) + " and goal node " + std::to_string(goal) +
+         " are in different parts of the graph (connected components of " + std::to_string(start_size) +
+         " and " + std::to_string(goal_size) + " vertices, of " + std::to_string(components.size()) +
+         "): guidance works within one part";
+}
+
 std::vector<double> shortestPathDistances(const Graph& g, VertexId source) {
   // Boost.Graph's Dijkstra on the adjacency lists (a std::vector of id lists is a Boost graph:
   // vector_as_graph.hpp) with Euclidean edge lengths. Alone it is ~10% slower than the former
