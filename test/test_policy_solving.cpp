@@ -237,7 +237,8 @@ TEST_F(PolicySolvingTest, ShardsMergeIntoTheIndexOfASingleRun) {
     EXPECT_EQ(r.index_path, (root_ / "sharded" / ("index.part-" + std::to_string(i) + "-of-4.yaml")).string());
     EXPECT_EQ(r.index.goals.size(), 6u);  // every part knows the whole goal list
   }
-  EXPECT_FALSE(fs::exists(root_ / "sharded" / "index.yaml"));
+  // Until the merge, index.yaml says that the folder is incomplete (the shards rewrote files).
+  EXPECT_THROW(loadPolicyIndex((root_ / "sharded" / "index.yaml").string()), IncompletePolicyIndexError);
   const PolicyIndex merged = mergePolicyIndexPartsInDir((root_ / "sharded").string());
   EXPECT_EQ(readBytes(root_ / "sharded" / "index.yaml"), single_index);
   EXPECT_EQ(merged.entries.size(), 6u);
@@ -268,7 +269,7 @@ TEST_F(PolicySolvingTest, MergeRefusesIncompleteOrMixedParts) {
   } catch (const PolicyIndexError& e) {
     EXPECT_NE(std::string(e.what()).find("shard 1/2 is missing"), std::string::npos) << e.what();
   }
-  EXPECT_FALSE(fs::exists(root_ / "parts" / "index.yaml"));
+  EXPECT_THROW(loadPolicyIndex((root_ / "parts" / "index.yaml").string()), IncompletePolicyIndexError);
 
   o.shard = Shard{1, 3};
   solvePolicies(model_, o);

@@ -2,6 +2,7 @@
 #include "multi_robot_guidance/util/files.h"
 #include "multi_robot_guidance/util/numbers.h"
 
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -213,6 +214,15 @@ std::string policyIndexPartFileName(const Shard& shard) {
          ".yaml";
 }
 
+bool isPolicyFolderFileName(const std::string& name) {
+  static const std::regex own(R"(goal_\d+\.policy|index\.yaml|index\.part-\d+-of-\d+\.yaml)");
+  return std::regex_match(name, own);
+}
+
+std::vector<std::string> removeAbandonedPolicyTemporaries(const std::string& dir) {
+  return removeAbandonedTemporaries(dir, isPolicyFolderFileName);
+}
+
 // ---- the index --------------------------------------------------------------------------------
 
 bool PolicyIndexEntry::operator==(const PolicyIndexEntry& o) const {
@@ -283,6 +293,15 @@ PolicyIndex parsePolicyIndexYaml(const std::string& text, const std::string& sou
   if (version != kIndexVersion) {
     throw PolicyIndexError(source + ": unknown policy index version " + std::to_string(version));
   }
+  if (root["incomplete"]) {
+    const std::string dir = fs::path(source).has_parent_path()
+                                ? fs::path(source).parent_path().string()
+                                : std::string(".");
+    throw IncompletePolicyIndexError(
+        source + ": incomplete policy index: " + requiredAs<std::string>(root, "incomplete", source) +
+        "; its policy files may not match it: run solve_policies into " + dir +
+        " again (it reuses the policy files that are complete)");
+  }
   PolicyIndex index;
   index.map_file = requiredAs<std::string>(root, "map_file", source);
   index.graph_file = requiredAs<std::string>(root, "graph_file", source);
@@ -340,6 +359,19 @@ PolicyIndex loadPolicyIndex(const std::string& path) {
 
 void savePolicyIndex(const PolicyIndex& index, const std::string& path) {
   writeFileAtomically(path, policyIndexToYaml(index));
+}
+
+void savePolicyIndexIncomplete(const std::string& path, const std::string& writer) {
+  std::ostringstream out;
+  out << "# Policy index (docs/policy_files.md): INCOMPLETE, the run writing this folder has not "
+         "finished.\n";
+  out << "format: " << kIndexFormat << "\n";
+  out << "version: " << kIndexVersion << "\n";
+  out << "incomplete: "
+      << quoted(writer + " began writing policy files here and has not finished (it was "
+                         "interrupted, or is still running)")
+      << "\n";
+  writeFileAtomically(path, out.str());
 }
 
 void addIndexEntry(PolicyIndex& index, const PolicyIndexEntry& entry) {
@@ -421,6 +453,7 @@ PolicyIndex mergePolicyIndexPartsInDir(const std::string& dir, bool write_index)
   }
   if (ec) throw PolicyIndexError(dir + ": cannot list the directory: " + ec.message());
   if (paths.empty()) throw PolicyIndexError(dir + ": no index parts (index.part-I-of-N.yaml)");
+  removeAbandonedPolicyTemporaries(dir);
   std::sort(paths.begin(), paths.end());
   std::vector<PolicyIndex> parts;
   for (const auto& p : paths) parts.push_back(loadPolicyIndex(p));
@@ -611,6 +644,19 @@ PolicySolveResult solvePolicies(const GuidanceModel& model, const PolicySolveOpt
   }
   if (options.out_dir.empty()) throw ParameterError("no output directory given");
   makeDirectories(options.out_dir);
+  // Shards of one run may write the folder at once, from other machines too, where a process
+  // id says nothing: only a whole run (and the merge) clears abandoned temporaries.
+  if (options.shard.whole()) removeAbandonedPolicyTemporaries(options.out_dir);
+  const std::string index_name = options.shard.whole() ? std::string(kPolicyIndexFileName)
+                                                       : policyIndexPartFileName(options.shard);
+  const std::string writer =
+      "the run of process " + std::to_string(::getpid()) +
+      (options.shard.whole() ? std::string() : " for shard " + toString(options.shard));
+  // The files written below would make the old index (and index.yaml beside a part) stale.
+  savePolicyIndexIncomplete((fs::path(options.out_dir) / index_name).string(), writer);
+  if (!options.shard.whole()) {
+    savePolicyIndexIncomplete((fs::path(options.out_dir) / kPolicyIndexFileName).string(), writer);
+  }
 
   const std::vector<VertexId> mine = shardGoals(goals, options.shard);
   PolicySolveResult result;
@@ -630,9 +676,7 @@ PolicySolveResult solvePolicies(const GuidanceModel& model, const PolicySolveOpt
 
   result.index.entries = entries;  // already in goal order: `mine` is sorted
   if (options.write_index) {
-    const std::string name = options.shard.whole() ? std::string(kPolicyIndexFileName)
-                                                   : policyIndexPartFileName(options.shard);
-    result.index_path = (fs::path(options.out_dir) / name).string();
+    result.index_path = (fs::path(options.out_dir) / index_name).string();
     savePolicyIndex(result.index, result.index_path);
   }
   result.wall_seconds =

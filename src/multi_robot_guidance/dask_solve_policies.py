@@ -31,8 +31,10 @@ Where the files go:
 Tasks: --tasks N shards (default: twice the cluster's worker threads, at most one per goal).
 A task runs `solve_policies ... --shard I/N --threads T --quiet` (T = --threads-per-task);
 a failing task is retried --retries times, then the run stops with the task's error and no
-index is written. Stale index parts in DIR are removed first; the parts are removed after the
-merge unless --keep-parts.
+index is written. Stale index parts and the index.yaml of an earlier run in DIR are removed
+first (the new files would make that index stale; the merge writes the new one); the parts are
+removed after the merge unless --keep-parts. An incomplete index part (docs/policy_files.md: the
+solve_policies run that wrote it did not finish) is refused.
 
 Exit status: 0 done, 1 a task or the merge failed, 2 bad command line.
 """
@@ -67,6 +69,15 @@ def quoted(text):
         out.append(c)
     out.append('"')
     return "".join(out)
+
+
+def incomplete_index_problem(text):
+    """Why an index (part) is incomplete (its 'incomplete:' line, written by a solve_policies run
+    before its first policy file and replaced by the whole index at its end), or None."""
+    for line in text.splitlines():
+        if line.startswith("incomplete: "):
+            return line[len("incomplete: "):].strip().strip('"')
+    return None
 
 
 def find_solve_policies(explicit):
@@ -172,6 +183,9 @@ def run_shard(task):
                         files[name] = handle.read()
             if part not in files:
                 raise RuntimeError(f"shard {shard} on {host}: solve_policies wrote no {part}")
+            why = incomplete_index_problem(files[part].decode("utf-8"))
+            if why is not None:
+                raise RuntimeError(f"shard {shard} on {host}: {part} is an incomplete policy index: {why}")
             # The part records the paths the worker used; give it the ones given here, so the
             # merged index is the one a single run from here writes.
             text = files[part].decode("utf-8").splitlines(keepends=True)
@@ -240,9 +254,10 @@ def run(args):
     num_vertices = count_vertices(args.graph)
     goals = goal_count(args.goals, num_vertices)
     os.makedirs(args.out, exist_ok=True)
-    # Parts of an earlier run (maybe with another shard count) would confuse the merge.
+    # Parts of an earlier run (maybe with another shard count) would confuse the merge, and its
+    # index would no longer match the folder once the first new file is written.
     for name in os.listdir(args.out):
-        if PART_PATTERN.match(name):
+        if PART_PATTERN.match(name) or name == "index.yaml":
             os.unlink(os.path.join(args.out, name))
 
     solve_args = ["--map", args.map, "--graph", args.graph, "--goals", args.goals,

@@ -1,7 +1,9 @@
 """Atomic file output for the project's scripts.
 
 Every output is written to a temporary file beside its target and renamed into place, so a
-reader never sees half a file and a failed write leaves the old file as it was.
+reader never sees half a file and a failed write leaves the old file as it was. The temporary
+is named `.<name>.tmp.<pid>.<random>`, as the C++ core names its own (util/atomic_file.h), so
+that either side can clear what a killed writer left.
 """
 import os
 import tempfile
@@ -10,7 +12,8 @@ import tempfile
 def write_with(path, write):
     """Calls write(temporary_path) to produce the file, then renames it to `path`."""
     folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".tmp", dir=folder)
+    prefix = "." + os.path.basename(path) + ".tmp." + str(os.getpid()) + "."
+    fd, tmp = tempfile.mkstemp(prefix=prefix, dir=folder)
     os.close(fd)
     try:
         write(tmp)

@@ -13,6 +13,7 @@ import sys
 import tempfile
 import unittest
 
+from multi_robot_guidance.dask_solve_policies import incomplete_index_problem
 from multi_robot_guidance.programs import find_program
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -102,7 +103,9 @@ class DaskRunnerTest(unittest.TestCase):
         for i in range(3):
             proc = run([self.solve] + self.common + ["--out", out, "--shard", f"{i}/3", "--threads", "1", "--quiet"])
             self.assertEqual(proc.returncode, 0, proc.stderr)
-        self.assertFalse(os.path.exists(os.path.join(out, "index.yaml")))
+        # Until the merge, index.yaml says that the folder is incomplete.
+        with open(os.path.join(out, "index.yaml"), "r", encoding="utf-8") as handle:
+            self.assertIsNotNone(incomplete_index_problem(handle.read()))
         proc = run([self.solve, "--out", out, "--merge-shards"])
         self.assertEqual(proc.returncode, 0, proc.stderr)
         self.assertSameAsSingle(out, allow_parts=True)

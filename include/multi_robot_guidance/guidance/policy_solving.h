@@ -8,6 +8,12 @@
 // mergePolicyIndexParts() then writes the index.yaml a single run would have written. The index
 // is a pure function of the goal list and the policy files' headers, so a merged index and a
 // single run's index are the same text whenever the policy files are the same.
+//
+// Interrupted runs: before the first policy file is written, a run replaces its index (and
+// index.yaml, which its files would make stale) by an *incomplete* index, and writes the whole
+// index last; loadPolicyIndex refuses an incomplete one (IncompletePolicyIndexError), so a
+// killed run never leaves an index that lists other files than the folder holds. A whole run and
+// a merge also remove the temporaries of earlier writers that were killed (util/atomic_file.h).
 #include <cstdint>
 #include <functional>
 #include <stdexcept>
@@ -24,6 +30,10 @@ namespace mrg {
 
 struct PolicyIndexError : std::runtime_error {
   using std::runtime_error::runtime_error;
+};
+// The index of a run that has not finished writing its folder (interrupted, or still running).
+struct IncompletePolicyIndexError : PolicyIndexError {
+  using PolicyIndexError::PolicyIndexError;
 };
 
 // Goals at sorted positions p with p % count == index.
@@ -46,6 +56,12 @@ std::vector<VertexId> parseGoalList(const std::string& text, size_t num_vertices
 std::string policyFileName(VertexId goal);  // "goal_<id>.policy"
 constexpr const char* kPolicyIndexFileName = "index.yaml";
 std::string policyIndexPartFileName(const Shard& shard);  // "index.part-I-of-N.yaml"
+// Whether `name` is one of the files a policy folder gets from this code: goal_<id>.policy,
+// index.yaml, index.part-I-of-N.yaml.
+bool isPolicyFolderFileName(const std::string& name);
+// Removes the temporaries that killed writers left in a policy folder (only those of its own
+// file names); returns their paths.
+std::vector<std::string> removeAbandonedPolicyTemporaries(const std::string& dir);
 
 struct PolicyIndexEntry {
   VertexId goal = kNoVertex;
@@ -82,15 +98,19 @@ struct PolicyIndex {
 // Deterministic text: the same index gives the same bytes.
 std::string policyIndexToYaml(const PolicyIndex& index);
 PolicyIndex parsePolicyIndexYaml(const std::string& text, const std::string& source_name);
-// Throws PolicyIndexError naming the file.
+// Throws PolicyIndexError naming the file (IncompletePolicyIndexError for an incomplete one).
 PolicyIndex loadPolicyIndex(const std::string& path);
 void savePolicyIndex(const PolicyIndex& index, const std::string& path);  // atomically
+// Writes (atomically) the incomplete index a run leaves at `path` while it writes policy files;
+// `writer` says which run ("solve_policies (pid 123)").
+void savePolicyIndexIncomplete(const std::string& path, const std::string& writer);
 
 // Reads the index parts of `dir` (index.part-*-of-N.yaml), checks that they are every shard of
 // one run (same N, each I once, same graph / model / solver / maxRobots / goal list) and cover
 // every goal, and returns the whole index (written by the caller or by writePolicyIndex).
 // Throws PolicyIndexError naming what is missing or inconsistent.
 PolicyIndex mergePolicyIndexParts(const std::vector<PolicyIndex>& parts);
+// Also removes the folder's abandoned temporaries (the shards have all finished then).
 PolicyIndex mergePolicyIndexPartsInDir(const std::string& dir, bool write_index = true);
 
 struct PolicySolveOptions {
@@ -144,9 +164,11 @@ GoalSolveReport solveOrReusePolicy(const GuidanceModel& model, VertexId goal,
 
 // Solves (or reuses) every goal of the options' shard over `threads` threads; then writes the
 // index (or the index part for a shard). Errors in the options (goal not in the graph, bad
-// shard, out dir not creatable) are thrown (ParameterError / FileError) before any solve;
-// a failure during solving stops the other threads and is rethrown; the index is then not
-// written, and every policy file already written is complete.
+// shard, out dir not creatable) are thrown (ParameterError / FileError) before any solve.
+// Before the first solve the index (for a shard: its part and index.yaml) is replaced by an
+// incomplete one, and a whole run removes abandoned temporaries of the folder. A failure
+// during solving (or a kill) stops the run; every policy file already written is complete and
+// the index stays incomplete until a run finishes.
 PolicySolveResult solvePolicies(const GuidanceModel& model, const PolicySolveOptions& options,
                                 const PolicyProgressCallback& progress = {});
 
