@@ -92,9 +92,7 @@ void checkOutputs(const ToolOptions& options) {
   std::vector<mrg::ToolFile> outputs = {{"--out", options.out_path}};
   if (!options.images_dir.empty()) {
     outputs.push_back({"--images", options.images_dir});
-    std::vector<std::string> names = mrg::stageImageNames();
-    names.insert(names.begin(), "00_preprocessing.png");
-    for (const std::string& name : names) {
+    for (const std::string& name : mrg::pipelineImageNames()) {
       outputs.push_back({"the picture", (fs::path(options.images_dir) / name).string()});
     }
   }
@@ -106,9 +104,12 @@ void checkOutputs(const ToolOptions& options) {
     throw mrg::FileError(options.out_path + ": directory " + out_dir.string() + " does not exist");
   }
   if (fs::is_directory(out, ec)) throw mrg::FileError(options.out_path + ": is a directory");
-  // Created now, so that a directory that cannot be made fails before the graph is written.
+  // The picture folder is replaced whole at the end (its new set is written into a temporary
+  // folder beside it): it may hold only pictures, and its parent is created now, so that a
+  // folder that cannot be made fails before the graph is written.
   if (!options.images_dir.empty()) {
-    mrg::makeDirectories(options.images_dir);
+    mrg::checkPipelineImageDir(options.images_dir);
+    mrg::makeDirectories(fs::absolute(options.images_dir).lexically_normal().parent_path().string());
     for (size_t i = 2; i < outputs.size(); ++i) {
       if (fs::is_directory(outputs[i].path, ec)) throw mrg::FileError(outputs[i].path + ": is a directory");
     }
@@ -202,7 +203,7 @@ int run(const std::vector<std::string>& args) {
   std::cout << stamp(watch) << "graph: " << result.graph.numVertices() << " vertices, "
             << result.graph.numEdges() << " edges -> " << options.out_path << "\n";
   if (!options.images_dir.empty()) {
-    for (const auto& [path, bytes] : pictures) mrg::writeFileAtomically(path, bytes, true);
+    mrg::replacePipelineImages(options.images_dir, pictures);
     std::cout << stamp(watch) << "stage images: " << pictures.size() << " PNGs ("
               << mrg::stageImageScale(pipeline.grid, image_options) << " px per cell) -> "
               << options.images_dir << "\n";

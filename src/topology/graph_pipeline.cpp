@@ -1,5 +1,6 @@
 #include "multi_robot_guidance/topology/graph_pipeline.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "multi_robot_guidance/util/atomic_file.h"
@@ -55,13 +56,42 @@ std::vector<std::string> writePipelineImages(const GraphPipelineResult& result,
                                              const GraphPipelineParams& params,
                                              const std::string& dir,
                                              const StageImageOptions& options) {
-  const auto files = encodePipelineImages(result, params, dir, options);
-  makeDirectories(dir);
-  std::vector<std::string> paths;
-  for (const auto& [path, bytes] : files) {
-    writeFileAtomically(path, bytes, true);
-    paths.push_back(path);
+  checkPipelineImageDir(dir);
+  return replacePipelineImages(dir, encodePipelineImages(result, params, dir, options));
+}
+
+std::vector<std::string> pipelineImageNames() {
+  std::vector<std::string> names = stageImageNames();
+  names.insert(names.begin(), "00_preprocessing.png");
+  return names;
+}
+
+void checkPipelineImageDir(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(dir, ec);
+  if (!fs::exists(status)) return;
+  if (!fs::is_directory(status)) throw FileError(dir + ": exists and is not a folder");
+  const std::vector<std::string> names = pipelineImageNames();
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (std::find(names.begin(), names.end(), name) != names.end() || parseTemporaryName(name)) continue;
+    throw FileError(dir + ": holds " + name + ", which is not a stage picture; the picture folder "
+                    "is replaced whole, so give one that holds only the pictures (or a new one)");
   }
+  if (ec) throw FileError(dir + ": cannot list the folder: " + ec.message());
+}
+
+std::vector<std::string> replacePipelineImages(
+    const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files) {
+  namespace fs = std::filesystem;
+  std::vector<std::string> paths;
+  replaceDirectoryAtomically(dir, [&](const std::string& tmp) {
+    for (const auto& [path, bytes] : files) {
+      writeFileAtomically((fs::path(tmp) / fs::path(path).filename()).string(), bytes, true);
+    }
+  });
+  for (const auto& file : files) paths.push_back((fs::path(dir) / fs::path(file.first).filename()).string());
   return paths;
 }
 

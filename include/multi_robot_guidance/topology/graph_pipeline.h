@@ -40,8 +40,22 @@ std::vector<std::pair<std::string, std::string>> encodePipelineImages(
     const GraphPipelineResult& result, const GraphPipelineParams& params, const std::string& dir,
     const StageImageOptions& options = {});
 
-// encodePipelineImages, then each file written atomically into `dir` (created when missing);
-// returns their paths in order. Throws FileError naming the file that cannot be written.
+// The names a folder of pipeline pictures holds: 00_preprocessing.png, then stageImageNames().
+std::vector<std::string> pipelineImageNames();
+// The folder of pipeline pictures is replaced whole (replacePipelineImages), so it may hold
+// nothing else: throws FileError naming `dir` and the first other entry when it does (a missing
+// or empty folder is fine).
+void checkPipelineImageDir(const std::string& dir);
+// Replaces the folder `dir` by a folder of exactly `files` (from encodePipelineImages; each
+// written under its file name) in one step, util/atomic_file.h replaceDirectoryAtomically: a
+// reader, or a run killed half way, sees the old set or the new one, never a mix, and a picture
+// of the old set that the new one lacks is gone. Returns the paths in `dir`.
+std::vector<std::string> replacePipelineImages(
+    const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files);
+
+// encodePipelineImages, then checkPipelineImageDir and replacePipelineImages into `dir`;
+// returns their paths in order. Throws FileError naming the folder or file that cannot be
+// written.
 std::vector<std::string> writePipelineImages(const GraphPipelineResult& result,
                                              const GraphPipelineParams& params,
                                              const std::string& dir,
