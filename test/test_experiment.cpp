@@ -1,10 +1,14 @@
 // Experiment 1 machinery: instances, seeds, sampling, tables.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <set>
+#include <sstream>
 
 #include "multi_robot_guidance/experiment/experiment.h"
 #include "multi_robot_guidance/guidance/heuristic_policy.h"
@@ -519,4 +523,69 @@ TEST(Experiment1, PathDistanceZeroIsNotReportedAsUnreachable) {
   // The other instances of this graph run.
   const Experiment1Result fine = runExperiment1(model, {ProblemInstance{0, 3, 0, 0}, ProblemInstance{1, 0, 4, 3}}, options);
   EXPECT_EQ(fine.runs.size(), 2u);
+}
+
+// evaluate keeps a million instances' runs on disk (InstanceRunsStore) and streams the tables:
+// the same bytes and the same summary bits as the runs held in memory.
+TEST(Experiment1, RunsStoredOnDiskGiveTheTablesOfRunsInMemory) {
+  namespace fs = std::filesystem;
+  const GuidanceModel model(gridGraph(), openGrid(), ModelParams{}, 3);
+  const auto instances = randomInstances(model.graph(), 60, 77);
+  const fs::path dir = fs::temp_directory_path() / ("mrg_test_experiment_store_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (const bool heuristic : {true, false}) {
+    Experiment1Options options;
+    options.first_robot_count = 2;  // the records are per robot count of the sweep
+    options.last_robot_count = 3;
+    options.seed = 5;
+    options.threads = 2;
+    options.run_heuristic = heuristic;
+    const Experiment1Result memory = runExperiment1(model, instances, options);
+    InstanceRunsStore store(dir.string(), instances.size(), 2, 3);
+    Experiment1Result streamed = runExperiment1Streaming(
+        model, instances, options, [&](size_t i, const InstanceRuns& r) { store.put(i, r); });
+    EXPECT_TRUE(streamed.runs.empty());
+    EXPECT_TRUE(fs::is_empty(dir)) << "the scratch file has no name";
+    streamed.summary = summarizeExperiment1(store.visitor(), 2, 3, true, heuristic);
+    std::ostringstream csv;
+    writeExperiment1InstancesCsv(csv, store.visitor(), 2, 3);
+    EXPECT_EQ(csv.str(), experiment1InstancesCsv(memory));
+    EXPECT_EQ(experiment1SummaryCsv(streamed), experiment1SummaryCsv(memory));
+    size_t i = 0;
+    store.forEach([&](const InstanceRuns& r) {
+      const InstanceRuns& m = memory.runs[i++];
+      EXPECT_EQ(r.instance.id, m.instance.id);
+      EXPECT_EQ(r.instance.start_dir, m.instance.start_dir);
+      ASSERT_EQ(r.vi.size(), m.vi.size());
+      ASSERT_EQ(r.heuristic.size(), m.heuristic.size());
+      for (size_t k = 0; k < r.vi.size(); ++k) {
+        EXPECT_EQ(r.vi[k].steps, m.vi[k].steps);
+        EXPECT_EQ(r.vi[k].robots_placed, m.vi[k].robots_placed);
+        EXPECT_EQ(r.vi[k].reached_goal, m.vi[k].reached_goal);
+        EXPECT_EQ(r.vi_expected[k], m.vi_expected[k]);
+      }
+    });
+    EXPECT_EQ(i, instances.size());
+    // The summary's bits are those of the statistics of the held samples.
+    ASSERT_EQ(streamed.summary.size(), 2u);
+    for (size_t k = 0; k < 2; ++k) {
+      std::vector<double> vi, h;
+      for (const auto& r : memory.runs) {
+        vi.push_back(r.vi[k].distance / r.path_distance);
+        if (heuristic) h.push_back(r.heuristic[k].distance / r.path_distance);
+      }
+      const RobotCountSummary& s = streamed.summary[k];
+      EXPECT_EQ(s.robots, static_cast<int>(k) + 2);
+      EXPECT_EQ(s.vi.mean, sampleStats(vi).mean);
+      EXPECT_EQ(s.vi.standard_error, sampleStats(vi).standard_error);
+      if (heuristic) {
+        EXPECT_EQ(s.ttest.t, studentTTest(h, vi).t);
+      } else {
+        EXPECT_EQ(s.heuristic.n, 0u);
+        EXPECT_TRUE(std::isnan(s.ttest.p));
+      }
+    }
+  }
+  fs::remove_all(dir);
 }

@@ -13,31 +13,22 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <set>
-#include <sstream>
 
 #include "multi_robot_guidance/guidance/policy_file.h"
 #include "multi_robot_guidance/guidance/policy_solving.h"
 #include "multi_robot_guidance/util/atomic_file.h"
+#include "guidance_test_graphs.h"
+#include "test_files.h"
 
 namespace fs = std::filesystem;
 using namespace mrg;
 
 namespace {
 
-std::string readBytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return buf.str();
-}
-
-void writeBytes(const fs::path& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << bytes;
-}
+using mrg_test::readBytes;
+using mrg_test::writeBytes;
 
 std::set<std::string> namesIn(const fs::path& dir) {
   std::set<std::string> names;
@@ -73,21 +64,10 @@ int runInChild(const std::function<void()>& body) {
   return WIFSIGNALED(status) ? WTERMSIG(status) : 0;
 }
 
-// Six junctions around a wall block (as test_policy_solving).
+// The guidance tests' 3 x 3 grid graph on an all-free grid (guidance_test_graphs.h).
 struct Problem {
-  Graph graph;
-  OccupancyGrid grid;
-  Problem() {
-    const double xy[6][2] = {{1, 1}, {5, 1}, {9, 1}, {9, 5}, {9, 9}, {1, 9}};
-    for (const auto& p : xy) graph.addVertex(p[0], p[1]);
-    for (VertexId v = 0; v < 6; ++v) graph.addEdge(v, (v + 1) % 6);
-    grid.width = grid.height = 120;
-    grid.resolution = 0.1;
-    grid.data.assign(static_cast<size_t>(grid.width * grid.height), kCellFree);
-    for (int y = 20; y < 80; ++y) {
-      for (int x = 20; x < 80; ++x) grid.data[static_cast<size_t>(grid.index(x, y))] = kCellOccupied;
-    }
-  }
+  Graph graph = mrg_test::gridGraph();
+  OccupancyGrid grid = mrg_test::freeGrid();
 };
 
 class InterruptedRunsTest : public ::testing::Test {
@@ -110,7 +90,7 @@ class InterruptedRunsTest : public ::testing::Test {
   // Every entry of the folder's index names a file that is the policy the index says.
   void expectIndexMatchesFiles(const fs::path& dir) const {
     const PolicyIndex index = loadPolicyIndex((dir / kPolicyIndexFileName).string());
-    ASSERT_EQ(index.entries.size(), 6u);
+    ASSERT_EQ(index.entries.size(), 9u);
     for (const auto& e : index.entries) {
       const std::string path = (dir / e.file).string();
       const PolicyFileHeader h = readPolicyFileHeader(path);
@@ -163,7 +143,7 @@ TEST_F(InterruptedRunsTest, ARunKilledHalfWayLeavesAnIncompleteIndexNotTheOldOne
   // The next run completes the folder, reusing the file the killed one finished.
   const PolicySolveResult again = solvePolicies(three, options("p"));
   EXPECT_EQ(again.reused, 1u);
-  EXPECT_EQ(again.solved, 5u);
+  EXPECT_EQ(again.solved, 8u);
   expectIndexMatchesFiles(dir);
 }
 
@@ -234,7 +214,7 @@ TEST_F(InterruptedRunsTest, ATemporaryLeftByAKillDuringAWriteIsRemovedByTheNextR
   expectIndexMatchesFiles(dir);
   std::set<std::string> expected(kept.begin(), kept.end());
   expected.insert(kPolicyIndexFileName);
-  for (VertexId g = 0; g < 6; ++g) expected.insert(policyFileName(g));
+  for (VertexId g = 0; g < 9; ++g) expected.insert(policyFileName(g));
   EXPECT_EQ(namesIn(dir), expected);
 }
 

@@ -16,23 +16,15 @@
 #include "multi_robot_guidance/guidance/policy_file.h"
 #include "multi_robot_guidance/guidance/policy_solving.h"
 #include "multi_robot_guidance/guidance/value_iteration.h"
+#include "test_files.h"
 
 namespace fs = std::filesystem;
 using namespace mrg;
 
 namespace {
 
-std::string readBytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return buf.str();
-}
-
-void writeBytes(const fs::path& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-}
+using mrg_test::readBytes;
+using mrg_test::writeBytes;
 
 std::string withoutTiming(std::string bytes) {
   for (size_t i = kPolicyTimingOffset; i < kPolicyTimingOffset + kPolicyTimingSize && i < bytes.size(); ++i) {

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <fstream>
 #include <limits>
@@ -15,6 +16,7 @@
 #include <sstream>
 
 #include "multi_robot_guidance/guidance/heuristic_policy.h"
+#include "multi_robot_guidance/util/atomic_file.h"
 #include "multi_robot_guidance/util/parallel.h"
 
 namespace mrg {
@@ -382,9 +384,10 @@ InstanceRuns runInstance(const GuidanceModel& model, const ProblemInstance& inst
 
 }  // namespace
 
-Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<ProblemInstance>& instances,
-                                 const Experiment1Options& options,
-                                 const Experiment1ProgressCallback& progress) {
+Experiment1Result runExperiment1Streaming(const GuidanceModel& model,
+                                          const std::vector<ProblemInstance>& instances,
+                                          const Experiment1Options& options, const InstanceRunsSink& sink,
+                                          const Experiment1ProgressCallback& progress) {
   const auto wall_start = std::chrono::steady_clock::now();
   const Graph& graph = model.graph();
   checkExperiment1Input(model, instances, options);
@@ -392,12 +395,11 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
   Experiment1Result result;
   result.first_robot_count = options.first_robot_count;
   result.last_robot_count = options.last_robot_count;
-  result.runs.resize(instances.size());
   std::map<VertexId, std::vector<size_t>> by_goal;
   for (size_t i = 0; i < instances.size(); ++i) by_goal[instances[i].goal_node].push_back(i);
   std::vector<std::pair<VertexId, std::vector<size_t>>> goals(by_goal.begin(), by_goal.end());
 
-  std::mutex mutex;  // guards the progress counters and the callback
+  std::mutex mutex;  // guards the sink, the progress counters and the callback
   size_t done = 0;
   double vi_seconds = 0.0;
 
@@ -417,9 +419,10 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
     if (options.run_heuristic) heuristic = std::make_unique<HeuristicPolicy>(model, goal);
     const std::vector<double> to_goal = shortestPathDistances(graph, goal);
     for (size_t index : goals[g].second) {
-      result.runs[index] =
+      const InstanceRuns runs =
           runInstance(model, instances[index], to_goal, vi.get(), heuristic.get(), options);
       std::lock_guard<std::mutex> lock(mutex);
+      if (sink) sink(index, runs);
       ++done;
       if (progress) {
         Experiment1Progress p;
@@ -435,39 +438,198 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
     }
   });
   result.vi_seconds = vi_seconds;
+  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<ProblemInstance>& instances,
+                                 const Experiment1Options& options,
+                                 const Experiment1ProgressCallback& progress) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::vector<InstanceRuns> runs(instances.size());
+  Experiment1Result result = runExperiment1Streaming(
+      model, instances, options, [&](size_t index, const InstanceRuns& r) { runs[index] = r; }, progress);
+  result.runs = std::move(runs);
   result.summary = summarizeExperiment1(result.runs, options.first_robot_count, options.last_robot_count, options.run_vi,
                                         options.run_heuristic);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
 }
 
+// ---- Many instances: the runs on disk -----------------------------------------------------------
+
+namespace {
+
+// One instance's record: id, start_node, start_dir, goal_node (int32 each), path_distance
+// (f64), then per robot count: flags (u8), the VI episode (distance f64, steps i32, robots
+// placed i32), the heuristic's (the same), the VI expected distance (f64).
+constexpr size_t kRecordHead = 4 * 4 + 8;
+constexpr size_t kRecordPerCount = 1 + 2 * (8 + 4 + 4) + 8;
+enum RecordFlag : uint8_t {
+  kHasVi = 1, kViCapped = 2, kViReached = 4, kHasHeuristic = 8, kHeuristicCapped = 16,
+  kHeuristicReached = 32, kHasExpected = 64
+};
+
+template <typename T>
+void putField(char*& p, T value) {
+  std::memcpy(p, &value, sizeof value);
+  p += sizeof value;
+}
+
+template <typename T>
+T takeField(const char*& p) {
+  T value;
+  std::memcpy(&value, p, sizeof value);
+  p += sizeof value;
+  return value;
+}
+
+void putOutcome(char*& p, const EpisodeOutcome& e) {
+  putField<double>(p, e.distance);
+  putField<int32_t>(p, e.steps);
+  putField<int32_t>(p, e.robots_placed);
+}
+
+EpisodeOutcome takeOutcome(const char*& p, bool capped, bool reached) {
+  EpisodeOutcome e;
+  e.distance = takeField<double>(p);
+  e.steps = takeField<int32_t>(p);
+  e.robots_placed = takeField<int32_t>(p);
+  e.capped = capped;
+  e.reached_goal = reached;
+  return e;
+}
+
+InstanceRunsVisitor visitorOf(const std::vector<InstanceRuns>& runs) {
+  return [&runs](const std::function<void(const InstanceRuns&)>& visit) {
+    for (const auto& r : runs) visit(r);
+  };
+}
+
+}  // namespace
+
+struct InstanceRunsStore::Scratch {
+  explicit Scratch(const std::string& dir) : file(dir) {}
+  ScratchFile file;
+};
+
+InstanceRunsStore::InstanceRunsStore(const std::string& dir, size_t count, int first_robot_count,
+                                     int last_robot_count)
+    : scratch_(std::make_unique<Scratch>(dir)),
+      count_(count),
+      first_robot_count_(first_robot_count),
+      last_robot_count_(last_robot_count),
+      record_size_(kRecordHead + kRecordPerCount * static_cast<size_t>(std::max(0, last_robot_count - first_robot_count + 1))) {}
+
+InstanceRunsStore::~InstanceRunsStore() = default;
+
+void InstanceRunsStore::put(size_t index, const InstanceRuns& runs) {
+  if (index >= count_) {
+    throw std::out_of_range("InstanceRunsStore: instance " + std::to_string(index) + " of " + std::to_string(count_));
+  }
+  std::vector<char> record(record_size_);
+  char* p = record.data();
+  putField<int32_t>(p, runs.instance.id);
+  putField<int32_t>(p, runs.instance.start_node);
+  putField<int32_t>(p, runs.instance.start_dir);
+  putField<int32_t>(p, runs.instance.goal_node);
+  putField<double>(p, runs.path_distance);
+  for (size_t i = 0; i < static_cast<size_t>(last_robot_count_ - first_robot_count_ + 1); ++i) {
+    const bool vi = i < runs.vi.size(), h = i < runs.heuristic.size(), e = i < runs.vi_expected.size();
+    const EpisodeOutcome none;
+    const EpisodeOutcome& v = vi ? runs.vi[i] : none;
+    const EpisodeOutcome& hh = h ? runs.heuristic[i] : none;
+    putField<uint8_t>(p, static_cast<uint8_t>((vi ? kHasVi : 0) | (v.capped ? kViCapped : 0) |
+                                              (v.reached_goal ? kViReached : 0) | (h ? kHasHeuristic : 0) |
+                                              (hh.capped ? kHeuristicCapped : 0) |
+                                              (hh.reached_goal ? kHeuristicReached : 0) | (e ? kHasExpected : 0)));
+    putOutcome(p, v);
+    putOutcome(p, hh);
+    putField<double>(p, e ? runs.vi_expected[i] : 0.0);
+  }
+  scratch_->file.write(static_cast<uint64_t>(index) * record_size_, record.data(), record_size_);
+}
+
+void InstanceRunsStore::forEach(const std::function<void(const InstanceRuns&)>& visit) const {
+  constexpr size_t kBlock = 4096;  // records per read
+  std::vector<char> block;
+  const size_t counts = static_cast<size_t>(std::max(0, last_robot_count_ - first_robot_count_ + 1));
+  for (size_t first = 0; first < count_; first += kBlock) {
+    const size_t n = std::min(kBlock, count_ - first);
+    block.resize(n * record_size_);
+    scratch_->file.read(static_cast<uint64_t>(first) * record_size_, block.data(), block.size());
+    for (size_t r = 0; r < n; ++r) {
+      const char* p = block.data() + r * record_size_;
+      InstanceRuns runs;
+      runs.instance.id = takeField<int32_t>(p);
+      runs.instance.start_node = takeField<int32_t>(p);
+      runs.instance.start_dir = takeField<int32_t>(p);
+      runs.instance.goal_node = takeField<int32_t>(p);
+      runs.path_distance = takeField<double>(p);
+      for (size_t i = 0; i < counts; ++i) {
+        const uint8_t flags = takeField<uint8_t>(p);
+        const EpisodeOutcome v = takeOutcome(p, flags & kViCapped, flags & kViReached);
+        const EpisodeOutcome h = takeOutcome(p, flags & kHeuristicCapped, flags & kHeuristicReached);
+        const double expected = takeField<double>(p);
+        if (flags & kHasVi) runs.vi.push_back(v);
+        if (flags & kHasHeuristic) runs.heuristic.push_back(h);
+        if (flags & kHasExpected) runs.vi_expected.push_back(expected);
+      }
+      visit(runs);
+    }
+  }
+}
+
+InstanceRunsVisitor InstanceRunsStore::visitor() const {
+  return [this](const std::function<void(const InstanceRuns&)>& visit) { forEach(visit); };
+}
+
 // ---- Statistics and tables ----------------------------------------------------------------------
 
 std::vector<RobotCountSummary> summarizeExperiment1(const std::vector<InstanceRuns>& runs, int first_robot_count,
                                                     int last_robot_count, bool have_vi, bool have_heuristic) {
+  return summarizeExperiment1(visitorOf(runs), first_robot_count, last_robot_count, have_vi, have_heuristic);
+}
+
+std::vector<RobotCountSummary> summarizeExperiment1(const InstanceRunsVisitor& runs, int first_robot_count,
+                                                    int last_robot_count, bool have_vi, bool have_heuristic) {
+  const size_t counts = static_cast<size_t>(std::max(0, last_robot_count - first_robot_count + 1));
+  struct Samples {  // normalised distances (distance / pathDist) of one robot count
+    TwoPassStats vi, heuristic, expected;
+    int vi_capped = 0, heuristic_capped = 0;
+  };
+  std::vector<Samples> samples(counts);
+  // The first pass sums (and counts the capped episodes), the second the squared deviations.
+  for (const bool again : {false, true}) {
+    const auto feed = [again](TwoPassStats& stats, double x) { again ? stats.addAgain(x) : stats.add(x); };
+    runs([&](const InstanceRuns& r) {
+      for (size_t i = 0; i < counts; ++i) {
+        Samples& s = samples[i];
+        if (have_vi && i < r.vi.size()) {
+          feed(s.vi, r.vi[i].distance / r.path_distance);
+          if (!again) s.vi_capped += r.vi[i].capped ? 1 : 0;
+        }
+        if (have_vi && i < r.vi_expected.size()) feed(s.expected, r.vi_expected[i] / r.path_distance);
+        if (have_heuristic && i < r.heuristic.size()) {
+          feed(s.heuristic, r.heuristic[i].distance / r.path_distance);
+          if (!again) s.heuristic_capped += r.heuristic[i].capped ? 1 : 0;
+        }
+      }
+    });
+  }
   std::vector<RobotCountSummary> summary;
-  for (int k = first_robot_count; k <= last_robot_count; ++k) {
-    const size_t i = static_cast<size_t>(k - first_robot_count);
+  for (size_t i = 0; i < counts; ++i) {
     RobotCountSummary s;
-    s.robots = k;
-    std::vector<double> vi, heuristic, expected;
-    for (const auto& r : runs) {
-      if (have_vi && i < r.vi.size()) {
-        vi.push_back(r.vi[i].distance / r.path_distance);
-        s.vi_capped += r.vi[i].capped ? 1 : 0;
-      }
-      if (have_vi && i < r.vi_expected.size()) expected.push_back(r.vi_expected[i] / r.path_distance);
-      if (have_heuristic && i < r.heuristic.size()) {
-        heuristic.push_back(r.heuristic[i].distance / r.path_distance);
-        s.heuristic_capped += r.heuristic[i].capped ? 1 : 0;
-      }
-    }
-    s.vi = sampleStats(vi);
-    s.heuristic = sampleStats(heuristic);
-    s.vi_expected = sampleStats(expected);
-    s.ratio = (!vi.empty() && !heuristic.empty()) ? s.heuristic.mean / s.vi.mean : kNaN;
-    if (!vi.empty() && !heuristic.empty() && vi.size() + heuristic.size() >= 3) {
-      s.ttest = studentTTest(heuristic, vi);
+    s.robots = first_robot_count + static_cast<int>(i);
+    s.vi = samples[i].vi.result();
+    s.heuristic = samples[i].heuristic.result();
+    s.vi_expected = samples[i].expected.result();
+    s.vi_capped = samples[i].vi_capped;
+    s.heuristic_capped = samples[i].heuristic_capped;
+    const bool both = s.vi.n > 0 && s.heuristic.n > 0;
+    s.ratio = both ? s.heuristic.mean / s.vi.mean : kNaN;
+    if (both && s.vi.n + s.heuristic.n >= 3) {
+      s.ttest = studentTTestFromStats(s.heuristic, s.vi);
     } else {
       s.ttest.t = s.ttest.dof = s.ttest.p = kNaN;
     }
@@ -476,19 +638,19 @@ std::vector<RobotCountSummary> summarizeExperiment1(const std::vector<InstanceRu
   return summary;
 }
 
-std::string experiment1InstancesCsv(const Experiment1Result& result) {
-  std::ostringstream out;
+void writeExperiment1InstancesCsv(std::ostream& out, const InstanceRunsVisitor& runs, int first_robot_count,
+                                  int last_robot_count) {
   out << "id,start_node,start_dir,goal_node,path_distance";
-  for (int k = result.first_robot_count; k <= result.last_robot_count; ++k) {
+  for (int k = first_robot_count; k <= last_robot_count; ++k) {
     out << ",vi_distance_k" << k << ",heuristic_distance_k" << k << ",vi_expected_k" << k << ",vi_capped_k"
         << k << ",heuristic_capped_k" << k;
   }
   out << "\n";
-  for (const auto& r : result.runs) {
+  runs([&](const InstanceRuns& r) {
     out << r.instance.id << "," << r.instance.start_node << "," << r.instance.start_dir << ","
         << r.instance.goal_node << "," << formatNumber(r.path_distance, "%.6f");
-    for (int k = result.first_robot_count; k <= result.last_robot_count; ++k) {
-      const size_t i = static_cast<size_t>(k - result.first_robot_count);
+    for (int k = first_robot_count; k <= last_robot_count; ++k) {
+      const size_t i = static_cast<size_t>(k - first_robot_count);
       const bool vi = i < r.vi.size(), h = i < r.heuristic.size(), e = i < r.vi_expected.size();
       out << "," << (vi ? formatNumber(r.vi[i].distance, "%.6f") : "")
           << "," << (h ? formatNumber(r.heuristic[i].distance, "%.6f") : "")
@@ -497,7 +659,12 @@ std::string experiment1InstancesCsv(const Experiment1Result& result) {
           << "," << (h ? (r.heuristic[i].capped ? "1" : "0") : "");
     }
     out << "\n";
-  }
+  });
+}
+
+std::string experiment1InstancesCsv(const Experiment1Result& result) {
+  std::ostringstream out;
+  writeExperiment1InstancesCsv(out, visitorOf(result.runs), result.first_robot_count, result.last_robot_count);
   return out.str();
 }
 

@@ -20,22 +20,35 @@ using StudentT = boost::math::students_t_distribution<double, DoublePolicy>;
 
 }  // namespace
 
-SampleStats sampleStats(const std::vector<double>& xs) {
+void TwoPassStats::add(double x) {
+  ++n_;
+  sum_ += x;
+}
+
+void TwoPassStats::addAgain(double x) {
+  const double mean = sum_ / static_cast<double>(n_);
+  squared_deviations_ += (x - mean) * (x - mean);
+}
+
+SampleStats TwoPassStats::result() const {
   SampleStats s;
-  s.n = xs.size();
-  if (xs.empty()) {
+  s.n = n_;
+  if (n_ == 0) {
     s.mean = kNaN;
     return s;
   }
-  double sum = 0.0;
-  for (double x : xs) sum += x;
-  s.mean = sum / static_cast<double>(s.n);
+  s.mean = sum_ / static_cast<double>(s.n);
   if (s.n < 2) return s;
-  double ss = 0.0;  // two-pass: no cancellation for large means
-  for (double x : xs) ss += (x - s.mean) * (x - s.mean);
-  s.stddev = std::sqrt(ss / static_cast<double>(s.n - 1));
+  s.stddev = std::sqrt(squared_deviations_ / static_cast<double>(s.n - 1));
   s.standard_error = s.stddev / std::sqrt(static_cast<double>(s.n));
   return s;
+}
+
+SampleStats sampleStats(const std::vector<double>& xs) {
+  TwoPassStats stats;
+  for (double x : xs) stats.add(x);
+  for (double x : xs) stats.addAgain(x);
+  return stats.result();
 }
 
 double regularizedIncompleteBeta(double a, double b, double x) {
@@ -82,11 +95,14 @@ TTestResult testFromDifference(double mean_difference, double standard_error, do
 }  // namespace
 
 TTestResult studentTTest(const std::vector<double>& a, const std::vector<double>& b) {
-  if (a.empty() || b.empty() || a.size() + b.size() < 3) {
+  return studentTTestFromStats(sampleStats(a), sampleStats(b));
+}
+
+TTestResult studentTTestFromStats(const SampleStats& sa, const SampleStats& sb) {
+  if (sa.n == 0 || sb.n == 0 || sa.n + sb.n < 3) {
     throw std::invalid_argument("studentTTest: needs a sample of at least 1 on each side and 3 in all (got " +
-                                std::to_string(a.size()) + " and " + std::to_string(b.size()) + ")");
+                                std::to_string(sa.n) + " and " + std::to_string(sb.n) + ")");
   }
-  const SampleStats sa = sampleStats(a), sb = sampleStats(b);
   const double na = static_cast<double>(sa.n), nb = static_cast<double>(sb.n);
   const double dof = na + nb - 2.0;
   const double pooled_variance =

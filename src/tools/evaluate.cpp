@@ -240,6 +240,9 @@ std::map<mrg::VertexId, std::vector<double>> distancesToGoals(const mrg::Graph& 
   return distances;
 }
 
+// The files the simulation writes into --out-dir.
+constexpr const char* kSimulationOutputs[] = {"instances.csv", "summary.csv", "summary.md", "exp1.png"};
+
 // Before anything is read: no output (--out, or the files written into --out-dir) may replace an
 // input (the map YAML, its image, the graph, the instances, the plot script).
 void refuseOverwritingInputs(const ToolOptions& options) {
@@ -251,7 +254,7 @@ void refuseOverwritingInputs(const ToolOptions& options) {
   std::vector<mrg::ToolFile> outputs = {{"--out", options.out_path}};
   if (!options.expected_only) {
     outputs.push_back({"--out-dir", options.out_dir});
-    for (const char* name : {"instances.csv", "summary.csv", "summary.md", "exp1.png"}) {
+    for (const char* name : kSimulationOutputs) {
       outputs.push_back({"--out-dir's", (fs::path(options.out_dir) / name).string()});
     }
   }
@@ -367,6 +370,10 @@ int runSimulation(const ToolOptions& options, const mrg::GuidanceProblemParams& 
     instances = mrg::randomInstances(graph, options.num_instances, options.seed);
   }
   mrg::makeDirectories(options.out_dir);
+  // What an earlier run killed while writing its tables left behind.
+  mrg::removeAbandonedTemporaries(options.out_dir, [](const std::string& name) {
+    return std::find(std::begin(kSimulationOutputs), std::end(kSimulationOutputs), name) != std::end(kSimulationOutputs);
+  });
 
   std::cerr << "evaluate: " << graph.numVertices() << " vertices, " << model.numStates() << " states with "
             << problem.maxRobots() << " robots, model built in " << std::fixed << std::setprecision(2)
@@ -391,11 +398,20 @@ int runSimulation(const ToolOptions& options, const mrg::GuidanceProblemParams& 
               << mrg::formatDuration(p.elapsed_seconds) << " elapsed, about "
               << mrg::formatDuration(p.remaining_seconds) << " left\n";
   };
-  mrg::Experiment1Result result = mrg::runExperiment1(model, instances, run, progress);
+  // The runs go to a scratch file in --out-dir as they finish and are read back in instance
+  // order, for the summary and the rows of instances.csv (streamed into its temporary file):
+  // memory does not grow with the number of instances.
+  mrg::InstanceRunsStore store(options.out_dir, instances.size(), options.min_robots, options.last_robots);
+  mrg::Experiment1Result result = mrg::runExperiment1Streaming(
+      model, instances, run, [&](size_t index, const mrg::InstanceRuns& runs) { store.put(index, runs); }, progress);
+  result.summary = mrg::summarizeExperiment1(store.visitor(), options.min_robots, options.last_robots,
+                                             options.run_vi, options.run_heuristic);
 
   const std::string title = options.title.empty() ? fs::path(options.graph_path).stem().string() : options.title;
   const fs::path dir(options.out_dir);
-  mrg::writeFileAtomically((dir / "instances.csv").string(), mrg::experiment1InstancesCsv(result));
+  mrg::writeFileAtomically((dir / "instances.csv").string(), [&](std::ostream& out) {
+    mrg::writeExperiment1InstancesCsv(out, store.visitor(), options.min_robots, options.last_robots);
+  });
   mrg::writeFileAtomically((dir / "summary.csv").string(), mrg::experiment1SummaryCsv(result));
   std::ostringstream md;
   md << mrg::experiment1SummaryMarkdown(result, title) << "\n"

@@ -50,10 +50,10 @@ def temporaries(folder):
 class InterruptedRunsTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        cls.solve = find_program("solve_policies")
-        cls.build = find_program("build_graph")
-        if cls.solve is None or cls.build is None:
-            raise unittest.SkipTest("solve_policies / build_graph not built (no devel folder found)")
+        missing = [name for name in ("solve_policies", "build_graph") if find_program(name) is None]
+        if missing:
+            raise unittest.SkipTest(" / ".join(missing) + " not built (no devel folder found)")
+        cls.solve, cls.build = find_program("solve_policies"), find_program("build_graph")
 
     def setUp(self):
         self.dir = tempfile.mkdtemp(prefix="mrg_test_interrupted_runs_")

@@ -10,6 +10,8 @@
 // or on the order in which episodes run.
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <ostream>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -160,16 +162,62 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
                                  const Experiment1Options& options,
                                  const Experiment1ProgressCallback& progress = {});
 
+// ---- Many instances, without holding their runs ------------------------------------------------
+// A million instances' runs take about 1 GB in memory (and as much again as CSV text): the
+// evaluate tool keeps them in an InstanceRunsStore on disk instead and streams the tables.
+
+// Receives each instance's runs as it finishes (serialised, from worker threads); `index` is
+// the instance's position in the instances given. They finish goal by goal, not in order.
+using InstanceRunsSink = std::function<void(size_t index, const InstanceRuns& runs)>;
+// runExperiment1 handing every instance's runs to `sink` instead of keeping them: the result
+// has no runs and no summary (summarizeExperiment1 of the runs as the sink kept them).
+Experiment1Result runExperiment1Streaming(const GuidanceModel& model,
+                                          const std::vector<ProblemInstance>& instances,
+                                          const Experiment1Options& options, const InstanceRunsSink& sink,
+                                          const Experiment1ProgressCallback& progress = {});
+
+// Calls its argument with every instance's runs, in instance order; may be called more than once
+// (the summary reads the runs twice), each time in the same order.
+using InstanceRunsVisitor = std::function<void(const std::function<void(const InstanceRuns&)>&)>;
+
+// Every instance's runs as fixed-size records in a ScratchFile (util/atomic_file.h) in `dir`,
+// which disappears with the store (or its process): put in any order from any thread, read
+// back in instance order. Memory does not grow with the number of instances. Throws FileError
+// naming `dir`.
+class InstanceRunsStore {
+ public:
+  InstanceRunsStore(const std::string& dir, size_t count, int first_robot_count, int last_robot_count);
+  ~InstanceRunsStore();
+  void put(size_t index, const InstanceRuns& runs);
+  // Every instance's runs in instance order (each one put before).
+  void forEach(const std::function<void(const InstanceRuns&)>& visit) const;
+  InstanceRunsVisitor visitor() const;
+
+ private:
+  struct Scratch;
+  std::unique_ptr<Scratch> scratch_;
+  size_t count_ = 0;
+  int first_robot_count_ = 1, last_robot_count_ = 0;
+  size_t record_size_ = 0;
+};
+
 // Fig. 4 statistics from the runs (robot counts first_robot_count..last_robot_count).
 std::vector<RobotCountSummary> summarizeExperiment1(const std::vector<InstanceRuns>& runs,
                                                     int first_robot_count, int last_robot_count,
                                                     bool have_vi = true,
                                                     bool have_heuristic = true);
+// The same statistics (the same bits) from runs that are visited, not held: two passes.
+std::vector<RobotCountSummary> summarizeExperiment1(const InstanceRunsVisitor& runs,
+                                                    int first_robot_count, int last_robot_count,
+                                                    bool have_vi, bool have_heuristic);
 
 // Output tables. Per-instance CSV (the reference instance files' naming): id,start_node,
 // start_dir,goal_node,path_distance, then for each k: vi_distance_kK,heuristic_distance_kK,
 // vi_expected_kK,vi_capped_kK,heuristic_capped_kK (empty where a policy was not run).
 std::string experiment1InstancesCsv(const Experiment1Result& result);
+// The same text written row by row as the runs are visited.
+void writeExperiment1InstancesCsv(std::ostream& out, const InstanceRunsVisitor& runs,
+                                  int first_robot_count, int last_robot_count);
 // Per robot count: robots, means and s.e. of both policies, ratio, t, p, capped counts,
 // mean normalised expected distance.
 std::string experiment1SummaryCsv(const Experiment1Result& result);

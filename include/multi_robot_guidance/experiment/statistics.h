@@ -14,6 +14,23 @@ struct SampleStats {
 };
 SampleStats sampleStats(const std::vector<double>& xs);
 
+// sampleStats of a sample that is not held: every value goes to add() in a first pass, then
+// every value again, in the same order, to addAgain(). The same arithmetic in the same order as
+// sampleStats(vector) (the mean, then the squared deviations from it: no cancellation), so the
+// same bits; sampleStats(vector) is this.
+class TwoPassStats {
+ public:
+  void add(double x);
+  void addAgain(double x);
+  size_t count() const { return n_; }
+  SampleStats result() const;
+
+ private:
+  size_t n_ = 0;
+  double sum_ = 0.0;
+  double squared_deviations_ = 0.0;
+};
+
 // I_x(a, b), the regularized incomplete beta function (boost::math::ibeta), for a, b > 0 and
 // 0 <= x <= 1. Throws std::domain_error outside that domain.
 double regularizedIncompleteBeta(double a, double b, double x);
@@ -34,6 +51,8 @@ struct TTestResult {
 // std::invalid_argument otherwise. When both samples have zero variance, p = 1 if the means are
 // equal and 0 if not (t = 0 or +-infinity).
 TTestResult studentTTest(const std::vector<double>& a, const std::vector<double>& b);
+// The same from the two samples' statistics.
+TTestResult studentTTestFromStats(const SampleStats& a, const SampleStats& b);
 // Welch's unequal-variance t-test (Welch-Satterthwaite degrees of freedom); needs n >= 2 each.
 TTestResult welchTTest(const std::vector<double>& a, const std::vector<double>& b);
 
