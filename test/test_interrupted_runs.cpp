@@ -270,6 +270,14 @@ TEST_F(FolderReplaceTest, ANormalRunReplacesTheOldSetWhole) {
   EXPECT_EQ(namesIn(root_ / "new").size(), 3u);
 }
 
+TEST_F(FolderReplaceTest, ALinkToTheFolderStaysALink) {
+  fs::create_directory_symlink("stages", root_ / "link");
+  replaceDirectoryAtomically((root_ / "link").string(), [&](const std::string& tmp) { writeNewSet(tmp); });
+  EXPECT_TRUE(fs::is_symlink(root_ / "link"));
+  EXPECT_EQ(namesIn(dir_), (std::set<std::string>{"01_voronoi.png", "02_critical.png", "03_g0.png"}));
+  EXPECT_EQ(namesIn(root_), (std::set<std::string>{"link", "stages"}));
+}
+
 TEST_F(FolderReplaceTest, AFailureOrAKillHalfWayLeavesTheOldSet) {
   EXPECT_THROW(replaceDirectoryAtomically(dir_.string(),
                                           [&](const std::string& tmp) {

@@ -105,7 +105,14 @@ void makeDirectories(const std::string& path) {
 
 void replaceDirectoryAtomically(const std::string& dir,
                                 const std::function<void(const std::string& tmp_dir)>& fill) {
-  const fs::path target = fs::path(dir).has_filename() ? fs::path(dir) : fs::path(dir).parent_path();
+  fs::path target = fs::path(dir).has_filename() ? fs::path(dir) : fs::path(dir).parent_path();
+  std::error_code link_ec;
+  // A link to a folder stays a link: the folder it leads to is the one replaced.
+  if (fs::is_symlink(fs::symlink_status(target, link_ec))) {
+    const fs::path real = fs::canonical(target, link_ec);
+    if (link_ec) throw FileError(dir + ": cannot follow the link: " + link_ec.message());
+    target = real;
+  }
   const fs::path parent = parentOf(target);
   makeDirectories(parent.string());
   const std::string name = target.filename().string();
