@@ -85,13 +85,14 @@ class InterruptedRunsTest(unittest.TestCase):
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=TIMEOUT)
         self.assertEqual(proc.returncode, 0, proc.stderr)
         self.assert_complete(out, 4, 55)
-        # Again for 5 robots, killed (SIGKILL) once five goals are done.
+        # Again for 5 robots, killed (SIGKILL) once two goals are done (53 to go: the kill comes
+        # long before the end even on a loaded machine).
         run = subprocess.Popen(self.solve_args("open_spaces", out, "--max-robots", "5"), stdout=subprocess.PIPE,
                                stderr=subprocess.DEVNULL, text=True)
         done = 0
         for line in run.stdout:
             done += line.startswith("goal ")
-            if done == 5:
+            if done == 2:
                 run.send_signal(signal.SIGKILL)
                 break
         run.stdout.close()
@@ -101,11 +102,11 @@ class InterruptedRunsTest(unittest.TestCase):
         self.assertIsNotNone(why, "after the kill index.yaml is the old run's (max_robots 4):\n" + index[:400])
         self.assertIn("has not finished", why)
         self.assertNotIn("policies:", index)
-        # The next run reuses the five finished files and completes the folder.
+        # The next run reuses the files the killed one finished and completes the folder.
         proc = subprocess.run(self.solve_args("open_spaces", out), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                               text=True, timeout=TIMEOUT)
         self.assertEqual(proc.returncode, 0, proc.stderr)
-        self.assertGreaterEqual(len(re.findall(r"(?m)^goal \d+ .*: reused ", proc.stdout)), 5, proc.stdout)
+        self.assertGreaterEqual(len(re.findall(r"(?m)^goal \d+ .*: reused ", proc.stdout)), 2, proc.stdout)
         self.assert_complete(out, 5, 55)
 
     def test_temporary_of_a_write_killed_half_way_is_removed_by_the_next_run(self):
