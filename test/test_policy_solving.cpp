@@ -16,23 +16,15 @@
 #include "multi_robot_guidance/guidance/policy_file.h"
 #include "multi_robot_guidance/guidance/policy_solving.h"
 #include "multi_robot_guidance/guidance/value_iteration.h"
+#include "test_files.h"
 
 namespace fs = std::filesystem;
 using namespace mrg;
 
 namespace {
 
-std::string readBytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return buf.str();
-}
-
-void writeBytes(const fs::path& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-}
+using mrg_test::readBytes;
+using mrg_test::writeBytes;
 
 std::string withoutTiming(std::string bytes) {
   for (size_t i = kPolicyTimingOffset; i < kPolicyTimingOffset + kPolicyTimingSize && i < bytes.size(); ++i) {
@@ -237,7 +229,8 @@ TEST_F(PolicySolvingTest, ShardsMergeIntoTheIndexOfASingleRun) {
     EXPECT_EQ(r.index_path, (root_ / "sharded" / ("index.part-" + std::to_string(i) + "-of-4.yaml")).string());
     EXPECT_EQ(r.index.goals.size(), 6u);  // every part knows the whole goal list
   }
-  EXPECT_FALSE(fs::exists(root_ / "sharded" / "index.yaml"));
+  // Until the merge, index.yaml says that the folder is incomplete (the shards rewrote files).
+  EXPECT_THROW(loadPolicyIndex((root_ / "sharded" / "index.yaml").string()), IncompletePolicyIndexError);
   const PolicyIndex merged = mergePolicyIndexPartsInDir((root_ / "sharded").string());
   EXPECT_EQ(readBytes(root_ / "sharded" / "index.yaml"), single_index);
   EXPECT_EQ(merged.entries.size(), 6u);
@@ -268,7 +261,7 @@ TEST_F(PolicySolvingTest, MergeRefusesIncompleteOrMixedParts) {
   } catch (const PolicyIndexError& e) {
     EXPECT_NE(std::string(e.what()).find("shard 1/2 is missing"), std::string::npos) << e.what();
   }
-  EXPECT_FALSE(fs::exists(root_ / "parts" / "index.yaml"));
+  EXPECT_THROW(loadPolicyIndex((root_ / "parts" / "index.yaml").string()), IncompletePolicyIndexError);
 
   o.shard = Shard{1, 3};
   solvePolicies(model_, o);
