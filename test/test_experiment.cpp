@@ -1,7 +1,12 @@
 // Experiment 1 machinery: instances, seeds, sampling, tables.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <set>
@@ -9,8 +14,10 @@
 #include "multi_robot_guidance/experiment/experiment.h"
 #include "multi_robot_guidance/guidance/heuristic_policy.h"
 #include "multi_robot_guidance/guidance/value_iteration.h"
+#include "fifo_release.h"
 
 using namespace mrg;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -107,6 +114,36 @@ TEST(Instances, CsvErrorsNameFileLineAndProblem) {
             std::string::npos);
   EXPECT_NE(message("").find("empty"), std::string::npos);
   EXPECT_THROW(loadInstancesCsv("/nonexistent/instances.csv"), InstanceFormatError);
+}
+
+// Hostile input: an instance file that is a FIFO (the old reader blocked in open until a writer
+// came) or a link to /dev/zero (read until std::bad_alloc) is refused before reading, naming the
+// file and what it is.
+TEST(Instances, CsvThatIsNoRegularFileIsRefusedBeforeReading) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("mrg_instances_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const auto message = [](const std::string& path) {
+    try {
+      loadInstancesCsv(path);
+    } catch (const InstanceFormatError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string fifo = (dir / "fifo.csv").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  {
+    mrg_test::ReleaseFifoLater release(fifo);
+    EXPECT_EQ(message(fifo), fifo + ": instance file is a FIFO (named pipe), not a regular file");
+  }
+  const std::string zero = (dir / "zero.csv").string();
+  fs::create_symlink("/dev/zero", zero);
+  EXPECT_EQ(message(zero), zero + ": instance file is a character device, not a regular file");
+  const std::string file = (dir / "ok.csv").string();
+  std::ofstream(file) << "id,start_node,start_dir,goal_node\n0,1,3,2\n";
+  EXPECT_EQ(loadInstancesCsv(file).size(), 1u);
+  EXPECT_EQ(message((dir / "absent.csv").string()), (dir / "absent.csv").string() + ": cannot open the instance file");
+  fs::remove_all(dir);
 }
 
 // Hostile input: an integer field too large for its type is refused, never narrowed (4294967297

@@ -18,6 +18,7 @@
 
 #include "multi_robot_guidance/map/map_loader.h"
 #include "multi_robot_guidance/util/files.h"
+#include "fifo_release.h"
 #include "reference_data.h"
 
 using namespace mrg;
@@ -453,35 +454,20 @@ TEST_F(MapLoaderTest, SaveAndLoadRoundTrip) {
 
 // ---- Inputs that are not what they seem: FIFOs, devices, implausible sizes -----------------
 
-// The message of the MapLoadError that loadMap(yaml) throws ("" when none). A reader that opens
-// `fifo` (and would block there for ever) is released after 2 s by a writer that opens and closes
-// it, so a loader that opens FIFOs fails this test instead of hanging it.
-static std::string loadErrorReleasingFifo(const std::string& yaml, const std::string& fifo) {
-  bool done = false;
-  std::thread writer([&] {
-    for (int i = 0; i < 200 && !__atomic_load_n(&done, __ATOMIC_SEQ_CST); ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    for (int i = 0; i < 100 && !__atomic_load_n(&done, __ATOMIC_SEQ_CST); ++i) {
-      const int fd = ::open(fifo.c_str(), O_WRONLY | O_NONBLOCK);
-      if (fd >= 0) {
-        ::close(fd);
-        return;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-  });
-  std::string message;
+// The message of the MapLoadError that `load` (loadMap by default) throws for `yaml` ("" when
+// none); a reader that opens `fifo` is released after 2 s (ReleaseFifoLater).
+static std::string loadErrorReleasingFifo(const std::string& yaml, const std::string& fifo,
+                                          const std::function<void(const std::string&)>& load =
+                                              [](const std::string& y) { loadMap(y); }) {
+  mrg_test::ReleaseFifoLater release(fifo);
   try {
-    loadMap(yaml);
+    load(yaml);
   } catch (const MapLoadError& e) {
-    message = e.what();
+    return e.what();
   } catch (const std::exception& e) {
-    message = std::string("not a MapLoadError: ") + e.what();
+    return std::string("not a MapLoadError: ") + e.what();
   }
-  __atomic_store_n(&done, true, __ATOMIC_SEQ_CST);
-  writer.join();
-  return message;
+  return "";
 }
 
 TEST_F(MapLoaderTest, FifoAsMapOrImageIsRefusedWithoutOpeningIt) {
@@ -508,6 +494,32 @@ TEST_F(MapLoaderTest, ImageLinkedToADeviceIsRefused) {
                   "image file is a character device, not a regular file");
   fs::create_symlink("/dev/zero", path("zero.png"));
   expectLoadError(writeYaml("zp.yaml", "zero.png"), path("zero.png"), "character device");
+}
+
+// loadMapMetadata on its own (as check_graph and the tools read the YAML first): a FIFO, a link
+// to a device and a YAML above kMaxMapYamlBytes are refused before reading, naming the file and
+// what it is (the old reader said only "error while reading map file", and read a YAML of any size).
+TEST_F(MapLoaderTest, MapYamlThatIsNoRegularFileOrTooLargeIsRefusedBeforeReading) {
+  const auto metadataError = [](const std::string& yaml) {
+    try {
+      loadMapMetadata(yaml);
+    } catch (const MapLoadError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string fifo = path("fifo.yaml");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string msg = loadErrorReleasingFifo(fifo, fifo, [](const std::string& y) { loadMapMetadata(y); });
+  EXPECT_EQ(msg, fifo + ": map file is a FIFO (named pipe), not a regular file");
+  fs::create_symlink("/dev/zero", path("zero.yaml"));
+  EXPECT_EQ(metadataError(path("zero.yaml")), path("zero.yaml") + ": map file is a character device, not a regular file");
+  // A valid map description padded with a comment beyond the bound (a sparse file: no disk used).
+  const std::string big = writeYaml("big.yaml", "map.pgm");
+  std::ofstream(big, std::ios::app) << "# padding\n";
+  fs::resize_file(big, kMaxMapYamlBytes + 1);
+  EXPECT_EQ(metadataError(big), big + ": map file is " + std::to_string(kMaxMapYamlBytes + 1) +
+                                    " bytes, above the limit of " + std::to_string(kMaxMapYamlBytes) + " bytes");
 }
 
 // The 8-byte signature and an IHDR chunk claiming width x height (8-bit grey), with its CRC,

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "multi_robot_guidance/guidance/policy_file.h"
+#include "fifo_release.h"
 
 namespace fs = std::filesystem;
 using namespace mrg;
@@ -268,27 +269,12 @@ TEST_F(PolicyFileTest, MissingFileIsUnreadable) {
 // instead of hanging.
 TEST_F(PolicyFileTest, FifoIsRefusedWithoutOpeningIt) {
   ASSERT_EQ(::mkfifo(path_.c_str(), 0600), 0);
-  bool done = false;
-  std::thread writer([&] {
-    for (int i = 0; i < 200 && !__atomic_load_n(&done, __ATOMIC_SEQ_CST); ++i) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    for (int i = 0; i < 100 && !__atomic_load_n(&done, __ATOMIC_SEQ_CST); ++i) {
-      const int fd = ::open(path_.c_str(), O_WRONLY | O_NONBLOCK);
-      if (fd >= 0) {
-        ::close(fd);
-        return;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-  });
+  mrg_test::ReleaseFifoLater release(path_);
   const auto t0 = std::chrono::steady_clock::now();
   std::string what;
   EXPECT_EQ(loadError({}, &what), PolicyFileError::Kind::Unreadable);
   EXPECT_NE(what.find("policy file is a FIFO (named pipe), not a regular file"), std::string::npos) << what;
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(2));
-  __atomic_store_n(&done, true, __ATOMIC_SEQ_CST);
-  writer.join();
 }
 
 TEST_F(PolicyFileTest, FileSolvedForAnotherGraphIsRejected) {

@@ -1,12 +1,12 @@
 #include "multi_robot_guidance/experiment/experiment.h"
 #include "multi_robot_guidance/util/hash.h"
+#include "multi_robot_guidance/util/files.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <memory>
@@ -239,11 +239,16 @@ std::vector<ProblemInstance> parseInstancesCsv(const std::string& text, const st
 }
 
 std::vector<ProblemInstance> loadInstancesCsv(const std::string& path, const Graph* graph) {
-  std::ifstream file(path);
-  if (!file) throw InstanceFormatError(path + ": cannot open the instance file");
-  std::stringstream buffer;
-  buffer << file.rdbuf();
-  return parseInstancesCsv(buffer.str(), path, graph);
+  std::string text;
+  try {
+    text = readWholeFile(path);
+  } catch (const FileReadError& e) {
+    using Problem = FileReadError::Problem;
+    throw InstanceFormatError(path + (e.problem == Problem::CannotOpen   ? ": cannot open the instance file"
+                                      : e.problem == Problem::ReadFailed ? ": error while reading the instance file"
+                                                                         : ": instance file " + e.detail));
+  }
+  return parseInstancesCsv(text, path, graph);
 }
 
 // ---- Episodes ---------------------------------------------------------------------------------

@@ -78,22 +78,22 @@ struct RawImage {
   std::vector<uint16_t> pixels;
 };
 
-// The whole image file: only a regular file (a FIFO would block, a device never end) of at
-// most kMaxMapImageBytes.
-std::string readImageFile(const std::string& path) {
+// The whole map YAML or image file (`kind` "map" or "image"): only a regular file (a FIFO
+// would block, a device never end) of at most `max_bytes`, checked before reading.
+std::string readMapFile(const std::string& path, const std::string& kind, uint64_t max_bytes) {
   std::error_code ec;
-  if (!fs::exists(path, ec)) throw MapLoadError(path + ": image file does not exist");
-  if (fs::is_directory(path, ec)) throw MapLoadError(path + ": image path is a directory");
+  if (!fs::exists(path, ec)) throw MapLoadError(path + ": " + kind + " file does not exist");
+  if (fs::is_directory(path, ec)) throw MapLoadError(path + ": " + kind + " path is a directory");
   try {
-    return mrg::readWholeFile(path, kMaxMapImageBytes);
+    return mrg::readWholeFile(path, max_bytes);
   } catch (const FileReadError& e) {
     switch (e.problem) {
       case FileReadError::Problem::CannotOpen:
-        throw MapLoadError(path + ": cannot open image file for reading");
+        throw MapLoadError(path + ": cannot open " + kind + " file for reading");
       case FileReadError::Problem::ReadFailed:
-        throw MapLoadError(path + ": error while reading image file");
+        throw MapLoadError(path + ": error while reading " + kind + " file");
       default:
-        throw MapLoadError(path + ": image file " + e.detail);
+        throw MapLoadError(path + ": " + kind + " file " + e.detail);
     }
   }
 }
@@ -312,17 +312,7 @@ void checkMetadata(const MapMetadata& meta, const std::string& src) {
 
 MapMetadata loadMapMetadata(const std::string& yaml_path) {
   const std::string& src = yaml_path;
-  std::error_code ec;
-  if (!fs::exists(yaml_path, ec)) throw MapLoadError(src + ": map file does not exist");
-  if (fs::is_directory(yaml_path, ec)) throw MapLoadError(src + ": map path is a directory");
-  std::string yaml_text;
-  try {
-    yaml_text = readWholeFile(yaml_path);
-  } catch (const FileReadError& e) {
-    throw MapLoadError(src + (e.problem == FileReadError::Problem::CannotOpen
-                                  ? ": cannot open map file for reading"
-                                  : ": error while reading map file"));
-  }
+  const std::string yaml_text = readMapFile(yaml_path, "map", kMaxMapYamlBytes);
 
   YAML::Node root;
   try {
@@ -379,7 +369,7 @@ OccupancyGrid loadMapImage(const std::string& image_path, const MapMetadata& met
 namespace {
 
 OccupancyGrid convertImage(const std::string& image_path, const MapMetadata& meta) {
-  const std::string bytes = readImageFile(image_path);
+  const std::string bytes = readMapFile(image_path, "image", kMaxMapImageBytes);
   const RawImage img = (hasPgmName(image_path) || looksLikePgm(bytes))
                            ? readPgm(bytes, image_path)
                            : readWithOpenCv(bytes, image_path);
@@ -437,15 +427,6 @@ OccupancyGrid convertImage(const std::string& image_path, const MapMetadata& met
 }  // namespace
 
 OccupancyGrid loadMap(const std::string& yaml_path) {
-  // A FIFO or a device as the YAML is refused before anything opens it.
-  std::error_code ec;
-  if (fs::exists(yaml_path, ec) && !fs::is_directory(yaml_path, ec)) {
-    try {
-      requireRegularFile(yaml_path);
-    } catch (const FileReadError& e) {
-      throw MapLoadError(yaml_path + ": map file " + e.detail);
-    }
-  }
   const MapMetadata meta = loadMapMetadata(yaml_path);
   OccupancyGrid grid;
   try {

@@ -47,8 +47,9 @@ std::vector<ProblemInstance> randomInstances(const Graph& graph, int count, uint
 // byte-order mark is skipped), LF or CRLF line endings. Throws InstanceFormatError naming the
 // file, the line and what is wrong (UTF-16 or NUL bytes, CR-only line endings, a column named
 // twice, missing column, not an integer, an integer out of range -- named with its column --,
-// node outside the graph, direction outside 0..15, start == goal, duplicate id). `graph` may be
-// null: nodes are then only checked against the range of a vertex id.
+// node outside the graph, direction outside 0..15, start == goal, duplicate id; for the file: not
+// a regular file, above kMaxWholeFileBytes). `graph` may be null: nodes are then only checked
+// against the range of a vertex id.
 std::vector<ProblemInstance> loadInstancesCsv(const std::string& path, const Graph* graph = nullptr);
 std::vector<ProblemInstance> parseInstancesCsv(const std::string& text, const std::string& source_name,
                                                const Graph* graph = nullptr);

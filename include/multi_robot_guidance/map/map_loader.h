@@ -20,6 +20,8 @@ struct MapLoadError : std::runtime_error {
 // building, so that a corrupt header or a device cannot make the loader allocate without end.
 constexpr uint64_t kMaxMapImageBytes = uint64_t(1) << 30;
 constexpr uint64_t kMaxMapImagePixels = 100000000;
+// Bound on a map YAML (a few hundred bytes of fields), checked before it is read.
+constexpr uint64_t kMaxMapYamlBytes = uint64_t(1) << 20;
 
 struct MapMetadata {
   std::string image;  // as written in the YAML
@@ -31,7 +33,8 @@ struct MapMetadata {
   std::string mode = "trinary";
 };
 
-// Reads and checks the YAML; throws MapLoadError naming the file and the field that is wrong.
+// Reads and checks the YAML; throws MapLoadError naming the file and the field that is wrong, or
+// what is wrong with the file (missing, not a regular file, above kMaxMapYamlBytes).
 MapMetadata loadMapMetadata(const std::string& yaml_path);
 // Loads the whole map; throws MapLoadError naming the file and the problem (missing or
 // unreadable file, not a regular file, wrong or truncated image data, zero size, an image above
