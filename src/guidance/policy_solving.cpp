@@ -483,7 +483,7 @@ GuidanceProblemParams problemParamsFromIndex(const PolicyIndex& index, const std
   std::vector<ParamField> fields = params.model.fields();
   for (const auto& [name, text] : index.model_params) {
     auto it = std::find_if(fields.begin(), fields.end(),
-                           [&](const ParamField& f) { return f.name == name; });
+                           [&name = name](const ParamField& f) { return f.name == name; });  // clang 14: no capture of a binding
     if (it == fields.end()) {
       throw PolicyIndexError(source + ": model_params: '" + name + "' is not a model parameter");
     }
