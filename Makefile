@@ -1,4 +1,4 @@
-# Entry points: `make demo`, `make test`, `make build`, `make bench`, `make docs`.
+# Entry points: `make demo`, `make test`, `make build`, `make bench`, `make docs`, `make fuzz`.
 # Every target installs what is missing first (Debian 12 packages, as root).
 SHELL := /bin/bash
 BUILD_DIR ?= build
@@ -9,15 +9,16 @@ export ROS_HOSTNAME ?= localhost
 JOBS ?= $(shell nproc)
 
 CORE_BUILD_DIR ?= build-core
+FUZZ_SECONDS ?= 60
 
-.PHONY: deps build test demo bench docs clean core-test
+.PHONY: deps build test demo bench docs clean core-test fuzz
 
 deps:
 	@scripts/install_deps.sh
 
 # rosrun skips executables below <package source>/build/, and ROS's resource search follows
 # links, so the package is shown to CMake and ROS as $(BUILD_DIR)/src/$(PACKAGE): a folder of
-# links to the checkout's top-level entries (all but build/, build-core/ and results/). ROS then finds the
+# links to the checkout's top-level entries (all but build/, build-core/, build-fuzz/ and results/). ROS then finds the
 # executables in $(BUILD_DIR)/devel, and no link leads back into the build folder.
 PACKAGE := multi_robot_guidance
 PACKAGE_VIEW := $(BUILD_DIR)/src/$(PACKAGE)
@@ -26,7 +27,7 @@ build: deps
 	@mkdir -p $(PACKAGE_VIEW)
 	@find $(PACKAGE_VIEW) -mindepth 1 -maxdepth 1 -type l -delete
 	@for entry in $(CURDIR)/*; do \
-	  case "$${entry##*/}" in build|build-core|results) ;; *) ln -s "$$entry" $(PACKAGE_VIEW)/ ;; esac; \
+	  case "$${entry##*/}" in build|build-core|build-fuzz|results) ;; *) ln -s "$$entry" $(PACKAGE_VIEW)/ ;; esac; \
 	done
 	@if [ -f $(BUILD_DIR)/CMakeCache.txt ]; then \
 	  cmake $(BUILD_DIR); \
@@ -62,5 +63,10 @@ docs: build
 	/usr/bin/python3 scripts/generate_parameter_docs.py \
 	  --print-parameters $(BUILD_DIR)/devel/lib/$(PACKAGE)/print_parameters
 
+# The libFuzzer targets of the readers (clang, ASan, UBSan; built in build-fuzz/), each run for
+# FUZZ_SECONDS seconds; fails on any crash, hang, leak or sanitizer report (docs/fuzzing.md).
+fuzz: deps
+	scripts/fuzz.sh $(FUZZ_SECONDS)
+
 clean:
-	rm -rf $(BUILD_DIR) $(CORE_BUILD_DIR)
+	rm -rf $(BUILD_DIR) $(CORE_BUILD_DIR) build-fuzz

@@ -40,3 +40,14 @@ if(MRG_TESTS_ENABLED)
     add_test(NAME ${test_name} COMMAND ${test_name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   endforeach()
 endif()
+
+# ---- A short fuzzing run (scripts/fuzz.sh, 10 s per target, two at a time) -------------------
+# In the plain-CMake build only, so that `make test` runs it once. The fuzz targets are built
+# with clang in build-fuzz/ (incrementally: the first run builds the core with the sanitizers);
+# skipped, saying why, when clang or libFuzzer is missing.
+if(MRG_TESTS_ENABLED AND NOT MRG_WITH_ROS AND NOT MRG_FUZZ)
+  add_test(NAME fuzz_short COMMAND ${MRG_REAL_SOURCE_DIR}/scripts/fuzz.sh 10
+           WORKING_DIRECTORY ${MRG_REAL_SOURCE_DIR})
+  set_tests_properties(fuzz_short PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 3600
+                       ENVIRONMENT "FUZZ_PARALLEL=2;JOBS=2")
+endif()

@@ -1,0 +1,2 @@
+- {id: 0, x: .inf, y: 0, edges: [1]}
+- {id: 1, x: 2, y: 0, edges: [0]}

@@ -1,0 +1,2 @@
+- {id: 0, x: 0, y: 0, size: 2.5, edges: [1]}
+- {id: 1, x: 2, y: 0, size: 1e-3, edges: [0]}
