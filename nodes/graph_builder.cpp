@@ -60,7 +60,7 @@ class GraphBuilderNode {
     for (const mrg::ParamField& f : fields) {
       if (!private_nh_.hasParam(f.name)) own.addStatus(f.name);
     }
-    for (const char* name : {"frame_id", "publish_voronoi", "publish_critical_lines"}) {
+    for (const char* name : {"preset", "frame_id", "publish_voronoi", "publish_critical_lines"}) {
       if (!private_nh_.hasParam(name)) own.addStatus(name);
     }
     mrg_ros::writeParams(private_nh_, fields);
