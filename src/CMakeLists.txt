@@ -1,7 +1,7 @@
 # The ROS-free core: one library built from the layer folders below, in the order of the layers
 # (each includes only those before it; test/python/test_layers.py checks that). Plain CMake: the catkin
 # package uses this target, and `cmake -DMRG_WITH_ROS=OFF` builds it with no ROS installed.
-set(MRG_CORE_LAYERS util map graph topology guidance experiment)
+set(MRG_CORE_LAYERS util map graph topology guidance experiment fleet)
 set(MRG_CORE_LAYERS ${MRG_CORE_LAYERS} PARENT_SCOPE)
 
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)

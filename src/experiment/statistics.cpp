@@ -112,4 +112,15 @@ TTestResult welchTTest(const std::vector<double>& a, const std::vector<double>& 
   return testFromDifference(sa.mean - sb.mean, std::sqrt(var_sum), dof);
 }
 
+TTestResult pairedTTest(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size() || a.size() < 2) {
+    throw std::invalid_argument("pairedTTest: needs two samples of the same size, at least 2 (got " +
+                                std::to_string(a.size()) + " and " + std::to_string(b.size()) + ")");
+  }
+  std::vector<double> differences(a.size());
+  for (size_t i = 0; i < a.size(); ++i) differences[i] = a[i] - b[i];
+  const SampleStats sd = sampleStats(differences);
+  return testFromDifference(sd.mean, sd.standard_error, static_cast<double>(sd.n) - 1.0);
+}
+
 }  // namespace mrg

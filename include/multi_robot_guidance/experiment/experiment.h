@@ -82,6 +82,11 @@ struct EpisodeEvent {
 // A uniform double in [0, 1) from the top 53 bits of one draw (the same on every platform,
 // unlike std::uniform_real_distribution).
 double uniformUnit(std::mt19937_64& rng);
+// An unbiased integer in [0, n), n > 0 (rejection sampling; std::uniform_int_distribution
+// differs between standard libraries, and instances must be the same everywhere for a seed).
+uint64_t uniformIndex(std::mt19937_64& rng, uint64_t n);
+// The splitmix64 mixing function (seeds derived from several inputs).
+uint64_t splitmix64(uint64_t x);
 // Draws a node from a motion distribution (one uniform draw; the probabilities need not sum
 // to exactly 1: the last outcome with positive probability takes the rest). Throws
 // std::invalid_argument for an empty distribution or one with no positive probability.

@@ -36,5 +36,9 @@ struct TTestResult {
 TTestResult studentTTest(const std::vector<double>& a, const std::vector<double>& b);
 // Welch's unequal-variance t-test (Welch-Satterthwaite degrees of freedom); needs n >= 2 each.
 TTestResult welchTTest(const std::vector<double>& a, const std::vector<double>& b);
+// The paired t-test of a[i] - b[i] (the same instances under two methods): t = mean of the
+// differences / their standard error, n - 1 degrees of freedom. Needs equal sizes, n >= 2;
+// when every difference is the same, p = 1 if it is 0 and 0 if not.
+TTestResult pairedTTest(const std::vector<double>& a, const std::vector<double>& b);
 
 }  // namespace mrg
