@@ -144,6 +144,7 @@ std::vector<FleetSettingSummary> summarizeFleetRuns(const std::vector<FleetRun>&
         theirs.push_back(b->result.reward);
       }
       if (mine.size() >= 2) {
+        s.compared = true;
         s.reward_vs_baseline = pairedTTest(mine, theirs);
         double sum = 0.0;
         for (size_t i = 0; i < mine.size(); ++i) sum += mine[i] - theirs[i];
@@ -165,8 +166,14 @@ std::string fleetSummaryCsv(const std::vector<FleetSettingSummary>& summary) {
         << number(s.normalised_time.mean) << "," << number(s.normalised_time.standard_error) << ","
         << number(s.utility_loss.mean) << "," << number(s.utility_loss.standard_error) << "," << number(s.reward.mean)
         << "," << number(s.reward.standard_error) << "," << number(s.time.mean) << ","
-        << number(s.time.standard_error) << "," << s.capped << "," << number(s.reward_difference) << ","
-        << number(s.reward_vs_baseline.t) << "," << number(s.reward_vs_baseline.p, "%.3g") << "\n";
+        << number(s.time.standard_error) << "," << s.capped << ",";
+    if (s.compared) {
+      out << number(s.reward_difference) << "," << number(s.reward_vs_baseline.t) << ","
+          << number(s.reward_vs_baseline.p, "%.3g");
+    } else {
+      out << ",,";
+    }
+    out << "\n";
   }
   return out.str();
 }
@@ -183,7 +190,7 @@ std::string fleetSummaryMarkdown(const std::vector<FleetSettingSummary>& summary
         << number(s.normalised_time.standard_error, "%.3f") << " | " << number(s.utility_loss.mean, "%.2f") << " ± "
         << number(s.utility_loss.standard_error, "%.2f") << " | " << number(s.reward.mean, "%.2f") << " ± "
         << number(s.reward.standard_error, "%.2f") << " | " << s.capped << " | ";
-    if (s.planner == "single_robot") {
+    if (!s.compared) {
       out << "- |\n";
     } else {
       out << number(s.reward_difference, "%.2f") << " (t " << number(s.reward_vs_baseline.t, "%.2f") << ", p "

@@ -19,6 +19,8 @@
 #include <vector>
 
 #include "multi_robot_guidance/experiment/experiment.h"
+#include "multi_robot_guidance/fleet/fleet_domain.h"
+#include "multi_robot_guidance/fleet/fleet_planners.h"
 #include "multi_robot_guidance/guidance/guidance_model.h"
 #include "multi_robot_guidance/guidance/value_iteration.h"
 #include "multi_robot_guidance/map/map_preprocessing.h"
@@ -34,7 +36,8 @@ constexpr int kExitUsage = 2;  // as every tool: 2 for a bad command line
 const char* kUsage =
     "usage: print_parameters [--help]\n"
     "Prints every parameter field list (GraphBuilderParams, PreprocessParams, GraphSanityParams,\n"
-    "ModelParams per preset, ValueIterationParams, EpisodeOptions) as JSON: struct, preset and\n"
+    "ModelParams per preset, ValueIterationParams, EpisodeOptions, FleetParams per preset, UctParams)\n"
+    "as JSON: struct, preset and\n"
     "per field name, kind, unit, default, min, max, description.\n";
 
 std::string jsonString(const std::string& text) {
@@ -119,6 +122,8 @@ int main(int argc, char** argv) {
   mrg::ModelParams exp2 = mrg::ModelParams::preset("exp2");
   mrg::ValueIterationParams value_iteration;
   mrg::EpisodeOptions episode;
+  mrg::FleetParams fleet = mrg::FleetParams::preset("aamas2015");
+  mrg::UctParams uct;
 
   std::ostream& out = std::cout;
   out << "[\n";
@@ -129,6 +134,8 @@ int main(int argc, char** argv) {
   printStruct(out, false, "ModelParams", "exp2", exp2.fields());
   printStruct(out, false, "ValueIterationParams", "", value_iteration.fields());
   printStruct(out, false, "EpisodeOptions", "", episode.fields());
+  printStruct(out, false, "FleetParams", "aamas2015", fleet.fields());
+  printStruct(out, false, "UctParams", "", uct.fields());
   out << "\n]\n";
   return out.good() ? 0 : 1;
 }

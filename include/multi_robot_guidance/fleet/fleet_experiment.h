@@ -70,7 +70,8 @@ struct FleetSettingSummary {
   double robot_speed = 0.0, utility_weight = 0.0;
   SampleStats normalised_time, utility_loss, reward, time;
   int capped = 0;
-  TTestResult reward_vs_baseline;     // planner minus baseline (p = 1 for the baseline itself)
+  bool compared = false;              // the baseline ran on the same instances (not for itself)
+  TTestResult reward_vs_baseline;     // planner minus baseline
   double reward_difference = 0.0;     // mean paired difference
 };
 std::vector<FleetSettingSummary> summarizeFleetRuns(const std::vector<FleetRun>& runs,

@@ -82,7 +82,7 @@ class HeuristicPlanner : public FleetPlanner {
 struct UctParams {
   double horizon = 150.0;        // s: simulations look this far ahead of the decision
   double reward_bound = 500.0;   // returns are clamped to [-bound, 0] and scaled by it in UCB
-  double exploration = 1.0;      // UCB constant (on returns scaled to [-1, 0])
+  double exploration = 0.1;      // UCB constant (on returns scaled to [-1, 0]; docs/fleet.md)
   double budget_factor = 1.0;    // planning time per decision = this x the person's current edge time
   int rollouts = 0;              // > 0: exactly this many simulations per decision instead (reproducible)
   int threads = 1;               // trees searched in parallel (root parallelism), merged at the root
