@@ -73,6 +73,15 @@ int assignableRobot(const FleetDomain& d, const FleetState& s, VertexId v) {
   return best;
 }
 
+int treeAssignRobot(const FleetDomain& d, const FleetState& s, VertexId v) {
+  const int robot = assignableRobot(d, s, v);
+  if (robot >= 0 || v != s.person().node) return robot;
+  for (const RobotState& r : s.robots) {
+    if (r.help_node != kNoVertex) return -1;
+  }
+  return firstToArrive(d, s, false);
+}
+
 std::vector<FleetAction> restrictedActions(const FleetDomain& d, const FleetState& s) {
   std::vector<FleetAction> actions;
   if (d.isTerminal(s)) return actions;
@@ -101,7 +110,7 @@ std::vector<FleetAction> restrictedActions(const FleetDomain& d, const FleetStat
   }
   for (VertexId v : d.visibility().visibleNodes(p.node)) {
     if (someoneSentTo(s, v) || someoneReleasedFrom(s, v)) continue;
-    const int robot = assignableRobot(d, s, v);
+    const int robot = treeAssignRobot(d, s, v);
     if (robot >= 0) actions.push_back(makeAction(FleetActionType::AssignRobot, robot, v));
   }
   for (size_t i = 0; i < s.robots.size(); ++i) {
@@ -275,9 +284,11 @@ bool sameTreeAction(const FleetAction& a, const FleetAction& b) {
   }
 }
 
-// The state as the tree looks it up: the person, the last action, and every robot's help node,
-// release and the node it is nearest along its edge (the abstraction of its position); time,
-// exact positions and tasks are left out.
+// The state as the tree looks it up (the abstraction of the robots' positions): the person,
+// the last action, the nodes released from, and for each robot sent somewhere its help node
+// and the node it is nearest along its edge. Robots on their own tasks are left out (where
+// their tasks take them is random in the search; whether one can help is decided on the
+// concrete state when an ASSIGN is applied), as are time and exact positions.
 uint64_t stateKey(const FleetDomain& d, const FleetState& s) {
   uint64_t h = 0x8f1bbcdcULL;
   const auto mix = [&h](int64_t v) { h = splitmix64(h ^ static_cast<uint64_t>(v)); };
@@ -287,10 +298,12 @@ uint64_t stateKey(const FleetDomain& d, const FleetState& s) {
   mix(static_cast<int>(p.assistance) * 65536 + p.assisting_robot);
   mix(p.toward);
   mix(static_cast<int>(s.last_action.type) * 65536 + s.last_action.robot);
-  for (const RobotState& r : s.robots) {
+  for (size_t i = 0; i < s.robots.size(); ++i) {
+    const RobotState& r = s.robots[i];
+    if (r.help_node == kNoVertex) continue;
     VertexId near = r.from;
     if (!r.atNode() && 2.0 * r.progress > d.pathDistance(r.from, r.to)) near = r.to;
-    mix((static_cast<int64_t>(near) << 32) ^ (r.help_node + 1));
+    mix((static_cast<int64_t>(i) << 48) ^ (static_cast<int64_t>(near) << 24) ^ r.help_node);
   }
   for (VertexId v : s.released_from) mix(v);
   return h;
@@ -341,7 +354,7 @@ struct UctPlanner::Tree {
   bool concrete(const FleetState& s, const FleetAction& edge_action, FleetAction* out) const {
     FleetAction a = edge_action;
     if (a.type == FleetActionType::AssignRobot) {
-      a.robot = assignableRobot(*domain, s, a.node);
+      a.robot = treeAssignRobot(*domain, s, a.node);
       if (a.robot < 0) return false;
     }
     if (!domain->isApplicable(s, a)) return false;

@@ -40,9 +40,13 @@ int singleRobotLeader(const FleetDomain& d, const FleetState& s);
 // than the person could (robot time <= pathDistance(person, v) / person speed), the one whose
 // detour loses least utility (ties to the lower index); -1 when none arrives in time.
 int assignableRobot(const FleetDomain& d, const FleetState& s, VertexId v);
+// The robot the tree search's ASSIGN to v sends: assignableRobot, or, for the person's own node
+// while no robot is sent anywhere, the robot arriving there first (SingleRobot's choice, so that
+// a person no robot can reach in time is still caught up with); -1 when neither.
+int treeAssignRobot(const FleetDomain& d, const FleetState& s, VertexId v);
 // The restricted action set of the authors' planner (see docs/fleet.md): after DIRECT only the
 // RELEASE of that robot; after LEAD only WAIT; DIRECT / LEAD by a robot standing with the
-// person (sent there); ASSIGN (robot from assignableRobot) to nodes visible from the person that
+// person (sent there); ASSIGN (robot from treeAssignRobot) to nodes visible from the person that
 // no robot is sent to and none was released from since the last WAIT; RELEASE of any robot
 // with a help node; WAIT unless an unused robot stands with the person. Empty when terminal.
 std::vector<FleetAction> restrictedActions(const FleetDomain& d, const FleetState& s);
