@@ -36,7 +36,7 @@ constexpr int kExitUsage = 2;  // as every tool: 2 for a bad command line
 const char* kUsage =
     "usage: print_parameters [--help]\n"
     "Prints every parameter field list (GraphBuilderParams, PreprocessParams, GraphSanityParams,\n"
-    "ModelParams per preset, ValueIterationParams, EpisodeOptions, FleetParams per preset, UctParams)\n"
+    "ModelParams per preset, ValueIterationParams, EpisodeOptions, FleetParams (its aamas2015 preset), UctParams)\n"
     "as JSON: struct, preset and\n"
     "per field name, kind, unit, default, min, max, description.\n";
 
@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
   printStruct(out, false, "ModelParams", "exp2", exp2.fields());
   printStruct(out, false, "ValueIterationParams", "", value_iteration.fields());
   printStruct(out, false, "EpisodeOptions", "", episode.fields());
-  printStruct(out, false, "FleetParams", "aamas2015", fleet.fields());
+  printStruct(out, false, "FleetParams", "", fleet.fields());  // one preset: its values are the defaults
   printStruct(out, false, "UctParams", "", uct.fields());
   out << "\n]\n";
   return out.good() ? 0 : 1;
