@@ -124,3 +124,19 @@ TEST(TTest, ZeroVarianceAndBadSizes) {
   EXPECT_THROW(studentTTest({1}, {2}), std::invalid_argument);
   EXPECT_THROW(welchTTest({1}, {2, 3}), std::invalid_argument);
 }
+
+TEST(TTest, PairedMatchesScipy) {
+  // scipy.stats.ttest_rel
+  TTestResult r = pairedTTest({1, 2, 3, 4, 5}, {1.5, 1.5, 3.5, 3, 4});
+  EXPECT_NEAR(r.t, 0.8846517369293826, 1e-12);
+  EXPECT_DOUBLE_EQ(r.dof, 4.0);
+  EXPECT_NEAR(r.p, 0.4263172079403687, 1e-12);
+  r = pairedTTest({10, 12, 9, 14, 11, 13}, {9, 10, 9.5, 11, 10, 10.5});
+  EXPECT_NEAR(r.t, 2.904737509655563, 1e-12);
+  EXPECT_NEAR(r.p, 0.033604836673520426, 1e-12);
+  // Every difference the same: p 0 (or 1 when it is 0); sizes must agree.
+  EXPECT_EQ(pairedTTest({2, 3, 4}, {1, 2, 3}).p, 0.0);
+  EXPECT_EQ(pairedTTest({2, 3, 4}, {2, 3, 4}).p, 1.0);
+  EXPECT_THROW(pairedTTest({1, 2}, {1, 2, 3}), std::invalid_argument);
+  EXPECT_THROW(pairedTTest({1}, {1}), std::invalid_argument);
+}
