@@ -165,6 +165,15 @@ TEST(CommandLine, IntegersMustBeWhole) {
             "--goal: '99999999999' is not an integer");
 }
 
+TEST(CommandLine, SeedsAreWholeNonNegative64BitIntegers) {
+  EXPECT_EQ(parseSeed("--seed", "18446744073709551615"), 18446744073709551615ULL);
+  EXPECT_EQ(parseSeed("--seed", "0"), 0u);
+  for (const char* bad : {"-1", "", "1.5", "7x", "18446744073709551616"}) {
+    EXPECT_EQ(usageMessage([bad] { parseSeed("--seed", bad); }),
+              std::string("--seed: '") + bad + "' is not a non-negative integer");
+  }
+}
+
 // One field of each kind, for the parameter-flag tests.
 struct ExampleFlags {
   double range = 30.0, share = 0.9;

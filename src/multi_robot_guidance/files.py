@@ -1,8 +1,9 @@
 """Atomic file output for the project's scripts.
 
-Every output is written to a temporary file beside its target and renamed into place, so a
+CSV tables are read with read_table. Every output is written to a temporary file beside its target and renamed into place, so a
 reader never sees half a file and a failed write leaves the old file as it was.
 """
+import csv
 import os
 import tempfile
 
@@ -32,3 +33,20 @@ def write_atomically(path, data):
             handle.write(data)
 
     write_with(path, write)
+
+
+def read_table(path, default_name, needed, program, what):
+    """The rows (dicts) of the CSV `path`, or of `default_name` inside it when it is a folder.
+    Exits naming `program` when it cannot be read or lacks a column of `needed` (then it is not
+    a `what`)."""
+    if os.path.isdir(path):
+        path = os.path.join(path, default_name)
+    try:
+        with open(path, newline="") as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        raise SystemExit("%s: cannot read %s (%s)" % (program, path, e.strerror))
+    if not rows or not set(needed) <= set(rows[0]):
+        raise SystemExit("%s: %s is not %s (needs columns %s)"
+                         % (program, path, what, ", ".join(sorted(needed))))
+    return rows

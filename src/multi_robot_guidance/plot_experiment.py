@@ -12,7 +12,6 @@ beside each bar (--reference-label names them in the legend), for comparisons su
 the paper's. Needs matplotlib (Agg backend, no display).
 """
 import argparse
-import csv
 import math
 import os
 
@@ -21,24 +20,15 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from multi_robot_guidance.files import write_with  # noqa: E402  (after matplotlib.use)
+from multi_robot_guidance.files import read_table, write_with  # noqa: E402  (after matplotlib.use)
 
 HEURISTIC_COLOUR = "#d95f02"
 VI_COLOUR = "#1b9e77"
 
 
 def read_summary(path):
-    if os.path.isdir(path):
-        path = os.path.join(path, "summary.csv")
-    try:
-        with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
-    except OSError as e:
-        raise SystemExit("plot_experiment: cannot read %s (%s)" % (path, e.strerror))
-    needed = {"robots", "heuristic_mean", "heuristic_se", "vi_mean", "vi_se", "p"}
-    if not rows or not needed <= set(rows[0]):
-        raise SystemExit("plot_experiment: %s is not an Experiment-1 summary (needs columns %s)"
-                         % (path, ", ".join(sorted(needed))))
+    rows = read_table(path, "summary.csv", {"robots", "heuristic_mean", "heuristic_se", "vi_mean", "vi_se", "p"},
+                      "plot_experiment", "an Experiment-1 summary")
 
     def number(row, key):
         try:

@@ -8,15 +8,13 @@ Needs matplotlib (Agg backend, no display). Exit status 0, 1 for an unreadable o
 summary, 2 for a bad command line.
 """
 import argparse
-import csv
-import os
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from multi_robot_guidance.files import write_with  # noqa: E402  (after matplotlib.use)
+from multi_robot_guidance.files import read_table, write_with  # noqa: E402  (after matplotlib.use)
 
 NEEDED = {"planner", "robot_speed", "utility_weight", "normalised_time_mean", "normalised_time_se",
           "utility_loss_mean", "utility_loss_se"}
@@ -24,16 +22,7 @@ NEEDED = {"planner", "robot_speed", "utility_weight", "normalised_time_mean", "n
 
 def read_summary(path):
     """The rows of a summary.csv as dicts of floats (planner kept as text)."""
-    if os.path.isdir(path):
-        path = os.path.join(path, "summary.csv")
-    try:
-        with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
-    except OSError as e:
-        raise SystemExit("plot_fleet: cannot read %s (%s)" % (path, e.strerror))
-    if not rows or not NEEDED <= set(rows[0]):
-        raise SystemExit("plot_fleet: %s is not an evaluate_fleet summary (needs columns %s)"
-                         % (path, ", ".join(sorted(NEEDED))))
+    rows = read_table(path, "summary.csv", NEEDED, "plot_fleet", "an evaluate_fleet summary")
     out = []
     for row in rows:
         try:

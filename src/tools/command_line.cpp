@@ -121,6 +121,18 @@ int parseInteger(const std::string& name, const std::string& text) {
   }
 }
 
+uint64_t parseSeed(const std::string& name, const std::string& text) {
+  try {
+    size_t used = 0;
+    if (text.empty() || text[0] == '-') throw std::invalid_argument(text);
+    const unsigned long long value = std::stoull(text, &used);
+    if (used != text.size()) throw std::invalid_argument(text);
+    return value;
+  } catch (const std::exception&) {
+    throw UsageError(name + ": '" + text + "' is not a non-negative integer");
+  }
+}
+
 CommandLine& CommandLine::option(const std::string& name, std::string* value) {
   return option(name, [value](const std::string& text) { *value = text; });
 }

@@ -5,6 +5,7 @@
 // over; and runTool, the one mapping of what a tool throws to its exit status. Reading the
 // command line in one place keeps the spellings, the messages and the exit statuses the same in
 // every tool.
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <stdexcept>
@@ -89,6 +90,9 @@ void refuseOverwritingInputs(const std::vector<ToolFile>& outputs,
 // `text` as a whole int (std::stoi, nothing left over), else UsageError
 // "NAME: 'TEXT' is not an integer". Range checks, with the tool's own message, are the caller's.
 int parseInteger(const std::string& name, const std::string& text);
+// `text` as a whole non-negative 64-bit integer (a seed), else UsageError
+// "NAME: 'TEXT' is not a non-negative integer".
+uint64_t parseSeed(const std::string& name, const std::string& text);
 
 class CommandLine {
  public:

@@ -158,16 +158,7 @@ ToolOptions parseOptions(const std::vector<std::string>& args, mrg::FleetParams&
         o.num_instances = parseInteger("--num-instances", t);
         if (o.num_instances < 1) throw UsageError("--num-instances: must be at least 1, got " + t);
       })
-      .option("--seed", [&](const std::string& t) {
-        try {
-          size_t used = 0;
-          if (t.empty() || t[0] == '-') throw std::invalid_argument(t);
-          o.seed = std::stoull(t, &used);
-          if (used != t.size()) throw std::invalid_argument(t);
-        } catch (const std::exception&) {
-          throw UsageError("--seed: '" + t + "' is not a non-negative integer");
-        }
-      })
+      .option("--seed", [&](const std::string& t) { o.seed = mrg::parseSeed("--seed", t); })
       .option("--budget-factor", [&](const std::string& t) {
         const auto v = parseNumberList("--budget-factor", t, 1e-6, 1e6);
         if (v.size() != 1) throw UsageError("--budget-factor: one number, got '" + t + "'");

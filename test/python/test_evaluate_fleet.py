@@ -14,20 +14,14 @@ import sys
 import tempfile
 import unittest
 
+from test_tool_inputs import find_tool  # the tools of the devel space on CMAKE_PREFIX_PATH
+
 REPO = os.path.abspath(os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", ".."))
 MAP = os.path.join(REPO, "maps", "grid.yaml")
 GRAPH = os.path.join(REPO, "maps", "graphs", "grid.yaml")
 TIMEOUT = 120
 COLUMNS = ["instance", "planner", "robot_speed", "utility_weight", "start_node", "goal_node", "time",
            "utility_loss", "reward", "distance", "normalised_time", "capped"]
-
-
-def find_tool(name):
-    for entry in os.environ.get("CMAKE_PREFIX_PATH", "").split(os.pathsep):
-        candidate = os.path.join(entry, "lib", "multi_robot_guidance", name)
-        if entry and os.access(candidate, os.X_OK):
-            return candidate
-    return None
 
 
 class EvaluateFleet(unittest.TestCase):
