@@ -199,3 +199,26 @@ TEST(FleetUct, NotWorseThanSingleRobotOnPairedInstances) {
   EXPECT_GE(uct_mean, single_mean) << "t " << t.t << " p " << t.p;
   std::cout << "UCT " << uct_mean << " SingleRobot " << single_mean << " t " << t.t << " p " << t.p << "\n";
 }
+
+TEST(FleetUct, TreeIsKeptAcrossDecisions) {
+  const FleetDomain d = gridFleet().domain(0.5, 1.0);
+  const FleetInstance inst = randomFleetInstances(d.graph(), d.homeBases(), 1, 4)[0];
+  UctParams params;
+  params.rollouts = 300;
+  UctPlanner uct(d, params, 5);
+  FleetState s = d.startState(inst.start, inst.prev, inst.goal, inst.assigned, inst.task_seed);
+  std::mt19937_64 rng(inst.person_seed);
+  const FleetAction first = uct.decide(s);
+  const size_t nodes_first = uct.lastStats().nodes;  // at most one per simulation and the root
+  EXPECT_LE(nodes_first, 301u);
+  EXPECT_NE(first.type, FleetActionType::Wait);  // a robot stands with the person unused
+  d.apply(s, first, rng);
+  uct.observe(first, s);
+  uct.decide(s);
+  // The subtree below the first action was kept: more nodes than 300 simulations add to a new tree.
+  EXPECT_GT(uct.lastStats().nodes, 301u);
+  // reset() drops it.
+  uct.reset();
+  uct.decide(s);
+  EXPECT_LE(uct.lastStats().nodes, 301u);
+}
