@@ -516,8 +516,8 @@ FleetAction UctPlanner::decide(const FleetState& s) {
     for (size_t t = 0; t < threads; ++t) workers.emplace_back(search, t);
     for (auto& w : workers) w.join();
   }
-  // The root edges merged over the trees; the best mean return wins (ties: more visits, then
-  // the earlier edge).
+  // The root edges merged over the trees; the most visited wins (ties: the better mean return,
+  // then the earlier edge).
   const UctNode& root0 = trees_[0]->nodes[trees_[0]->root];
   int chosen = -1;
   double best_mean = -kInfinity;
@@ -538,7 +538,7 @@ FleetAction UctPlanner::decide(const FleetState& s) {
     }
     if (visits == 0) continue;
     const double mean = total / static_cast<double>(visits);
-    if (chosen < 0 || mean > best_mean || (mean == best_mean && visits > best_visits)) {
+    if (chosen < 0 || visits > best_visits || (visits == best_visits && mean > best_mean)) {
       chosen = static_cast<int>(e);
       best_mean = mean;
       best_visits = visits;
