@@ -90,7 +90,7 @@ struct UctParams {
   double budget_factor = 1.0;    // planning time per decision = this x the person's current edge time
   int rollouts = 0;              // > 0: exactly this many simulations per decision instead (reproducible)
   int threads = 1;               // trees searched in parallel (root parallelism), merged at the root
-  int max_nodes = 2000000;       // per tree; beyond it simulations add no nodes
+  int max_nodes = 200000;        // per tree; beyond it simulations add no nodes (bounds the memory)
   std::vector<ParamField> fields();
 };
 
