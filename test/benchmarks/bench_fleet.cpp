@@ -59,12 +59,12 @@ int main() {
   const int decision_rollouts = 2000;
   std::printf("Fleet domain, 10 robots at 0.5 m/s, utility weight 1, horizon 150 s. Rollouts: SingleRobot from the "
               "start states of 50 instances and from the states after their first 3 unguided moves, median of 5 "
-              "runs of 200,000, one thread. UCT: simulations per second per thread in its first decision of each "
-              "instance (restricted action set, tree lookups by abstract state, SingleRobot rollouts); seconds per "
-              "decision with %d simulations (median over the first decisions of 20 instances).\n\n",
+              "runs of 200,000, one thread. UCT: simulations per second of thread CPU time in the first decision of "
+              "each of 20 instances (restricted action set, tree lookups by abstract state, SingleRobot rollouts); "
+              "seconds per decision with %d simulations (mean CPU, median wall over those decisions).\n\n",
               decision_rollouts);
-  std::printf("| map | V / E | rollouts/s (1 thread) | mean rollout steps | UCT simulations/s per thread | s per decision, "
-              "1 thread | s per decision, 2 threads | mean edge time at 1 m/s (s) |\n");
+  std::printf("| map | V / E | rollouts/s (1 thread, CPU) | mean rollout steps | UCT simulations/s (1 thread, CPU) | "
+              "s per decision, 1 thread (CPU / wall) | s per decision, 2 threads (wall) | mean edge time at 1 m/s (s) |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   for (const Case& c : cases) {
     try {
@@ -100,21 +100,25 @@ int main() {
         steps /= static_cast<double>(states.size());
       }
       double decision[2] = {0, 0};
-      double simulations_per_second = 0.0;
+      double decision_cpu = 0.0;  // thread CPU seconds per decision on 1 thread (the machine may be shared)
+      const auto decision_instances = randomFleetInstances(graph, homes, 20, 3);
       for (int threads : {1, 2}) {
         UctParams uct;
         uct.rollouts = decision_rollouts;
         uct.threads = threads;
         std::vector<double> seconds;
-        for (const FleetInstance& inst : randomFleetInstances(graph, homes, 20, 3)) {
-          UctPlanner planner(d, uct, 11);
-          const FleetState s = d.startState(inst.start, inst.prev, inst.goal, inst.assigned, inst.task_seed);
-          planner.decide(s);
-          seconds.push_back(planner.lastStats().seconds);
-        }
+        const Measured m = measure("uct decisions " + c.name, 1, [&](benchmark::State&) {
+          for (const FleetInstance& inst : decision_instances) {
+            UctPlanner planner(d, uct, 11);
+            const FleetState s = d.startState(inst.start, inst.prev, inst.goal, inst.assigned, inst.task_seed);
+            planner.decide(s);
+            seconds.push_back(planner.lastStats().seconds);
+          }
+        });
         decision[threads - 1] = median(seconds);
-        if (threads == 1) simulations_per_second = decision_rollouts / decision[0];
+        if (threads == 1) decision_cpu = m.medianCpu() / static_cast<double>(decision_instances.size());
       }
+      const double simulations_per_second = decision_rollouts / decision_cpu;
       double edge_sum = 0.0;
       size_t edges = 0;
       for (VertexId u = 0; u < static_cast<VertexId>(graph.numVertices()); ++u) {
@@ -123,9 +127,9 @@ int main() {
           ++edges;
         }
       }
-      std::printf("| %s | %zu / %zu | %.0f | %.1f | %.0f | %.4f | %.4f | %.2f |\n", c.name.c_str(), graph.numVertices(),
-                  graph.numEdges(), rollouts / rollout.medianCpu(), steps, simulations_per_second, decision[0], decision[1],
-                  edge_sum / static_cast<double>(edges));
+      std::printf("| %s | %zu / %zu | %.0f | %.1f | %.0f | %.4f / %.4f | %.4f | %.2f |\n", c.name.c_str(),
+                  graph.numVertices(), graph.numEdges(), rollouts / rollout.medianCpu(), steps, simulations_per_second,
+                  decision_cpu, decision[0], decision[1], edge_sum / static_cast<double>(edges));
     } catch (const std::exception& e) {
       std::printf("| %s | error: %s | | | | | | |\n", c.name.c_str(), e.what());
     }
