@@ -37,8 +37,17 @@
   <!-- scripts/dask_solve_policies.py (the policies solved on a Dask cluster) -->
   <exec_depend>python3-dask</exec_depend>
   <exec_depend>python3-distributed</exec_depend>
+  <!-- study_server (the browser study, docs/study.md): web server, three.js, PostgreSQL -->
+  <exec_depend>python3-tornado</exec_depend>
+  <exec_depend>libjs-three</exec_depend>
+  <exec_depend>python3-psycopg2</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>rosunit</test_depend>
+  <!-- the study's browser and database tests -->
+  <test_depend>chromium</test_depend>
+  <test_depend>chromium-driver</test_depend>
+  <test_depend>python3-selenium</test_depend>
+  <test_depend>postgresql</test_depend>
 </package>

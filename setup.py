@@ -9,4 +9,6 @@ from catkin_pkg.python_setup import generate_distutils_setup
 setup(**generate_distutils_setup(
     packages=["multi_robot_guidance"],
     package_dir={"": "src"},
+    # the study server's page (study_server.py serves it from beside the module)
+    package_data={"multi_robot_guidance": ["study_web/*"]},
 ))
