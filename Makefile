@@ -10,7 +10,7 @@ JOBS ?= $(shell nproc)
 
 CORE_BUILD_DIR ?= build-core
 
-.PHONY: deps build test demo bench docs clean core-test
+.PHONY: deps build test demo bench docs clean core-test study
 
 deps:
 	@scripts/install_deps.sh
@@ -51,6 +51,11 @@ test: core-test build
 
 demo: build
 	BUILD_DIR=$(BUILD_DIR) scripts/demo.sh $(DEMO_ARGS)
+
+# The browser study (docs/study.md) on the project's grid map; prints the participant and
+# preview URLs. STUDY_ARGS go to roslaunch (e.g. STUDY_ARGS="port:=8081 host:=0.0.0.0").
+study: build
+	BUILD_DIR=$(BUILD_DIR) scripts/study.sh $(STUDY_ARGS)
 
 bench: build
 	BUILD_DIR=$(BUILD_DIR) scripts/bench.sh
