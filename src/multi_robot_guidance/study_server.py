@@ -48,6 +48,7 @@ import tornado.websocket
 
 from multi_robot_guidance import human_model as hm
 from multi_robot_guidance.programs import find_program
+from multi_robot_guidance.simulated_human import unknown_private_params, yaw_quaternion
 from multi_robot_guidance.study_db import DatabaseError, StudyDB
 from multi_robot_guidance.study_file import Study, StudyError
 
@@ -181,7 +182,8 @@ class Guide:
         msg.header.stamp = rospy.Time.now()
         msg.header.frame_id = self.server.frame_id
         msg.pose.position.x, msg.pose.position.y = x, y
-        msg.pose.orientation.z, msg.pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+        (msg.pose.orientation.x, msg.pose.orientation.y, msg.pose.orientation.z,
+         msg.pose.orientation.w) = yaw_quaternion(yaw)
         self.pose_pub.publish(msg)
         self.server.broadcast_tf(self.ns.rsplit("/", 1)[-1], msg)
 
@@ -656,10 +658,9 @@ def main():
     parser.add_argument("--port", type=int, help="TCP port (overrides ~port)")
     args = parser.parse_args(argv)
     rospy.init_node("study_server", disable_signals=True)
-    for name in sorted(n[len(rospy.get_name()) + 1:] for n in rospy.get_param_names()
-                       if n.startswith(rospy.get_name() + "/")):
+    for name in unknown_private_params(rospy.get_param_names(), rospy.get_name(), KNOWN_PARAMS):
         # the participants' controllers live below this node's name
-        if name.split("/")[0] not in KNOWN_PARAMS and not re.match(r"p\w+/guidance_controller/", name):
+        if not re.match(r"p\w+/guidance_controller/", name):
             rospy.logwarn("%s/%s is not a parameter of this node and is ignored (misspelt?); it knows: %s",
                           rospy.get_name(), name, ", ".join(sorted(KNOWN_PARAMS)))
     study_file = args.study or rospy.get_param("~study_file",
