@@ -5,7 +5,8 @@ participant), consents, and checks the first-person view: the canvas draws walls
 sky, a robot the controller placed is drawn where the controller put it, the arrow keys move
 the avatar. Then a participant bot steers by arrow keys along the graph's shortest path to the
 goal (practice route and one instance), answers the questionnaire by clicking, gets the
-completion code, and the database holds the trajectory, the events and the answers.
+completion code, and the database holds the trajectory, the events and the answers. Last, the
+preview URL shows the practice route at once and records nothing.
 
 With MRG_STUDY_SCREENSHOT=FILE.png it also saves the first-person view with the robot in sight
 (docs/images/study_first_person.png was taken so: the robot with its arrow)."""
@@ -268,6 +269,19 @@ class Browser(unittest.TestCase):
                 self.assertTrue({"start", "episode", "node", "placed", "goal"} <= kinds, kinds)
             self.assertEqual(q("SELECT trial, question, value FROM answers WHERE pid = 'browser-1' "
                                "ORDER BY question"), [(1, "helpful", 3), (1, "sure", 6)])
+
+
+        # the preview: the practice route's first-person view at once, nothing recorded
+        self.driver.get(self.server.url + "/preview")
+        self.wait("window.study.walking && window.study.frames > 3", 60, "the preview walk")
+        self.assertEqual(self.js("return window.study.trial"), 0)
+        self.assertGreater(classify(self.frame())["wall"], 0.05)
+        self.hold(Keys.ARROW_UP, 0.3)
+        time.sleep(1.0)
+        with sqlite3.connect(self.db) as conn:
+            self.assertEqual(conn.execute("SELECT COUNT(*) FROM participants").fetchone()[0], 1)
+            self.assertEqual(conn.execute("SELECT COUNT(*) FROM samples WHERE pid != 'browser-1'")
+                             .fetchone()[0], 0)
 
 
 if __name__ == "__main__":
