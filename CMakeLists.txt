@@ -91,7 +91,7 @@ install(TARGETS ${PROJECT_NAME}_core ${MRG_ROS_LIBRARIES} ${MRG_EXECUTABLES}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY launch config rviz maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch config rviz maps studies DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 # Python programs: the entry points of scripts/ and the Python nodes of nodes/ (no extension:
 # rosrun NAME). The modules they import are the package, installed by catkin_python_setup().
 file(GLOB MRG_PYTHON_PROGRAMS CONFIGURE_DEPENDS scripts/*.py)

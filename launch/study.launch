@@ -2,9 +2,9 @@
   <!-- The browser study (docs/study.md): map_publisher, policy_solver (the VI policies of the
        study's goals under the study's model) and study_server, which serves the page and starts
        a guidance_controller for each participant. `make study` runs it on the project's grid
-       map (config/study.yaml). Example:
+       map (studies/exp2_grid.yaml). Example:
          roslaunch multi_robot_guidance study.launch port:=8080 host:=0.0.0.0 -->
-  <arg name="study" default="$(find multi_robot_guidance)/config/study.yaml" doc="study file"/>
+  <arg name="study" default="$(find multi_robot_guidance)/studies/exp2_grid.yaml" doc="study file"/>
   <arg name="map" default="$(find multi_robot_guidance)/maps/grid.yaml" doc="the study file's map"/>
   <arg name="graph" default="$(find multi_robot_guidance)/maps/graphs/grid.yaml" doc="the study file's graph"/>
   <arg name="goals" default="[40, 36, 12, 47, 41]" doc="goals the solver precomputes (the study file's)"/>

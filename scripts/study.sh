@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The browser study on the project's grid map (make study calls this): a roscore of its own on a
 # free port, then launch/study.launch (map_publisher, policy_solver, study_server with
-# config/study.yaml); study_server prints the participant URL and the preview URL. Ctrl-C stops
+# studies/exp2_grid.yaml); study_server prints the participant URL and the preview URL. Ctrl-C stops
 # everything. Arguments are passed to roslaunch (e.g. port:=8081 host:=0.0.0.0 db:=postgresql://...).
 # Needs a built tree (make build).
 set -euo pipefail

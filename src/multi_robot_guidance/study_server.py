@@ -14,7 +14,7 @@ page as robots with arrows, and every sample and event goes to the study databas
 (multi_robot_guidance.study_db).
 
 Parameters (default) -- command-line flags --study, --db, --host, --port override the first four:
-  ~study_file (the package's config/study.yaml)   the study file (multi_robot_guidance.study_file)
+  ~study_file (the package's studies/exp2_grid.yaml)   the study file (multi_robot_guidance.study_file)
   ~db ("": ~/.ros/multi_robot_guidance/studies/<study name>.sqlite)   SQLite file or postgresql:// URL
   ~host ("127.0.0.1")        address to listen on ("0.0.0.0" for an online study)
   ~port (8080)               TCP port (0: any free port, printed)
@@ -664,7 +664,7 @@ def main():
             rospy.logwarn("%s/%s is not a parameter of this node and is ignored (misspelt?); it knows: %s",
                           rospy.get_name(), name, ", ".join(sorted(KNOWN_PARAMS)))
     study_file = args.study or rospy.get_param("~study_file",
-                                               os.path.join(PACKAGE_DIR, "config", "study.yaml"))
+                                               os.path.join(PACKAGE_DIR, "studies", "exp2_grid.yaml"))
     try:
         study = Study(study_file)
         target = args.db or rospy.get_param("~db", "") or default_db(study)

@@ -1,5 +1,6 @@
-# The browser study (study_server, docs/study.md): the paper's Experiment 2 on the project's grid
-# map, with a practice route on the fig1 map. Paths are relative to this file.
+# A study file of the browser study (study_server, docs/study.md#the-study-file): the paper's
+# Experiment 2 on the project's grid map, with a practice route on the fig1 map. Paths are
+# relative to this file.
 name: exp2_grid
 seed: 1
 model: exp2
