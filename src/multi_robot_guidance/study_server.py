@@ -442,6 +442,11 @@ class Participant:
     def finish(self, outcome):
         w = self.walk
         w["done"] = True
+        if outcome == "goal":
+            # the walk ends up to GOAL_RADIUS before the goal node: the distance counts the
+            # straight rest of the way, so a shortest walk has normalised distance 1
+            gx, gy = self.server.maps[w["map"]].graph.positions[w["route"].goal]
+            w["distance"] += math.hypot(gx - w["x"], gy - w["y"])
         self.event(outcome, node=w["node"], x=w["x"], y=w["y"])
         self.put("UPDATE trials SET ended = ?, outcome = ?, distance = ? WHERE pid = ? AND trial = ?",
                  (time.time(), outcome, w["distance"], self.pid, w["trial"]))

@@ -26,7 +26,7 @@ import study_harness as h  # noqa: E402
 
 from multi_robot_guidance.study_db import StudyDB, export_csv  # noqa: E402
 from multi_robot_guidance.study_file import Study, StudyError  # noqa: E402
-from multi_robot_guidance.study_server import GOAL_RADIUS, wall_rectangles  # noqa: E402
+from multi_robot_guidance.study_server import wall_rectangles  # noqa: E402
 
 PG_BIN = "/usr/lib/postgresql/15/bin"
 
@@ -154,9 +154,8 @@ class ServerCase(unittest.TestCase):
                        "ORDER BY trial", bot.pid)
         self.assertEqual([(t[0], t[1]) for t in trials], [(0, "goal"), (1, "goal"), (2, "goal")])
         for trial, _, distance, shortest in trials:
-            # it walked the shortest path, up to where the walk ends (GOAL_RADIUS before the goal)
-            self.assertLessEqual(distance, shortest + 0.3)
-            self.assertGreaterEqual(distance, shortest - GOAL_RADIUS - 0.3)
+            # it walked the shortest path (the rest from where the walk ended counted)
+            self.assertAlmostEqual(distance, shortest, delta=0.05)
             seqs = [r[0] for r in query("SELECT seq FROM samples WHERE pid = ? AND trial = ? "
                                         "ORDER BY seq", bot.pid, trial)]
             self.assertEqual(seqs, sorted(set(bot.sent[trial]))[:len(seqs)])
