@@ -1,7 +1,8 @@
 """What the study server's tests share (test_study_server.py, test_study_browser.py): a ROS
 master of their own on a free port, the graph of the practice map, a study file, the server
 started as the study_server node would be, and scripted participants that talk to it over the
-websocket the way the page does and walk the graph's shortest path at a given speed."""
+websocket the way the page does and walk the graph's shortest path at a given speed. With
+STUDY_LOG=FILE the servers' logs are appended to FILE (for debugging a failure)."""
 import asyncio
 import json
 import math
