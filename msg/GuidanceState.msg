@@ -24,5 +24,8 @@ int32 robots_available
 bool at_goal
 # True while the episode runs (started, goal not reached, not stopped).
 bool active
+# True while the person's track is lost (poses in use and none for the controller's
+# ~lost_timeout): the episode is paused, nothing changes until the next pose, which resumes it.
+bool track_lost
 # Minus the VI value of the state (metres still expected to walk); NaN for the heuristic.
 float64 expected_distance

@@ -1,9 +1,13 @@
 // guidance_controller: runs guidance episodes. It tracks the MDP state from the person's
 // locations (PersonLocation on graph nodes, or poses mapped to nodes), applies the policy's
 // actions until it says wait (GuidanceTracker), and publishes every robot change
-// (RobotPlacement), the state after each location (GuidanceState, latched) and rviz markers.
+// (RobotPlacement, with the pose to stand at and the arrow's angle), where every robot should be
+// (RobotAssignments, latched), the state after each location (GuidanceState, latched) and rviz
+// markers (the graph, latched, and the live guidance). Poses become nodes through PersonTrack
+// (arrival radius, hysteresis, lost-track timeout).
 // Value-iteration policies come from the policy_solver's files; parameters, topics and
 // services are documented in docs/nodes.md.
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -18,16 +22,19 @@
 
 #include "lib/node_help.h"
 #include "lib/guidance_conversions.h"
+#include "lib/graph_markers.h"
 #include "lib/guidance_markers.h"
 #include "lib/ros_params.h"
 #include "multi_robot_guidance/GetPolicy.h"
 #include "multi_robot_guidance/GuidanceState.h"
 #include "multi_robot_guidance/PersonLocation.h"
+#include "multi_robot_guidance/RobotAssignments.h"
 #include "multi_robot_guidance/RobotPlacement.h"
 #include "multi_robot_guidance/StartEpisode.h"
 #include "multi_robot_guidance/guidance/guidance_problem.h"
 #include "multi_robot_guidance/guidance/guidance_tracker.h"
 #include "multi_robot_guidance/guidance/heuristic_policy.h"
+#include "multi_robot_guidance/guidance/person_track.h"
 #include "multi_robot_guidance/guidance/policy_file.h"
 #include "multi_robot_guidance/guidance/policy_solving.h"
 #include "multi_robot_guidance/guidance/value_iteration.h"
@@ -53,18 +60,34 @@ class GuidanceControllerNode {
       person_frame_ = params.string("person_frame", "person");
       const double tf_rate = params.number("tf_rate", 10.0, 0.1, 1000.0);
       policy_timeout_ = params.number("policy_timeout", 120.0, 0.0, 1e6);
+      params.fields(track_params_.fields());
       problem_ = loadProblem(params);
       for (const std::string& warning : problem_->graphWarnings()) {
         ROS_WARN("guidance_controller: %s", warning.c_str());
       }
       params.warnUnknown();
       tracker_ = std::make_unique<mrg::GuidanceTracker>(problem_->model());
+      track_ = std::make_unique<mrg::PersonTrack>(problem_->graph(), problem_->grid(),
+                                                  problem_->params().model.visibilityOptions(),
+                                                  track_params_);
+      mrg_ros::writeParams(pnh_, track_params_.fields());
       ROS_INFO("guidance_controller: %s policy; %s", policy_kind_.c_str(),
                problem_->summary().c_str());
 
       placements_pub_ = nh_.advertise<multi_robot_guidance::RobotPlacement>("robot_placements", 50);
       state_pub_ = pnh_.advertise<multi_robot_guidance::GuidanceState>("guidance_state", 1, /*latch=*/true);
       markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, /*latch=*/true);
+      assignments_pub_ =
+          nh_.advertise<multi_robot_guidance::RobotAssignments>("robot_assignments", 1, /*latch=*/true);
+      // The graph from the node that always runs, so rviz shows it with any person tracker.
+      graph_markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("graph_markers", 1, /*latch=*/true);
+      mrg_ros::GraphMarkerOptions graph_options;
+      graph_options.frame_id = frame_id_;
+      graph_markers_pub_.publish(mrg_ros::graphMarkers(problem_->graph(), ros::Time::now(), graph_options));
+      if (track_params_.lost_timeout > 0) {
+        lost_timer_ = nh_.createTimer(ros::Duration(std::min(0.1, track_params_.lost_timeout / 4)),
+                                      &GuidanceControllerNode::onLostTimer, this);
+      }
       // No Nagle delay: each location is a small message the person waits on (the echo in
       // GuidanceState), so batching would only add latency to every step.
       const ros::TransportHints no_delay = ros::TransportHints().tcpNoDelay();
@@ -83,6 +106,7 @@ class GuidanceControllerNode {
       return false;
     }
     publishState();
+    publishAssignments();
     return true;
   }
 
@@ -226,12 +250,13 @@ class GuidanceControllerNode {
       events_published_ = 0;
       location_seq_ = 0;
       pose_location_count_ = 0;
-      last_pose_node_ = mrg::kNoVertex;
+      track_->reset(req.start_node);
       person_position_.reset();
       const mrg::TrackerUpdate update =
           tracker_->start(policy, req.robots, req.start_node, req.start_dir);
       publishEvents(update);
       publishState();
+      publishAssignments();
       res.success = true;
       res.episode = episode_;
       res.message = "episode " + std::to_string(episode_) + ": goal " + std::to_string(req.goal) +
@@ -249,6 +274,7 @@ class GuidanceControllerNode {
     const bool was_active = tracker_->episodeActive();
     publishEvents(tracker_->stop());
     publishState();
+    publishAssignments();
     res.success = true;
     res.message = was_active ? "episode " + std::to_string(episode_) + " stopped" : "no episode running";
     return true;
@@ -296,6 +322,9 @@ class GuidanceControllerNode {
                         person_frame_.c_str(), e.what());
       return;
     }
+    // The latest transform again is no new observation (it would hide a lost track).
+    if (t.header.stamp == last_tf_stamp_) return;
+    last_tf_stamp_ = t.header.stamp;
     geometry_msgs::Pose pose;
     pose.position.x = t.transform.translation.x;
     pose.position.y = t.transform.translation.y;
@@ -304,8 +333,9 @@ class GuidanceControllerNode {
     handlePose(pose, "tf " + person_frame_);
   }
 
-  // A pose is turned into a location only when it maps to another node than the last one, so
-  // a tracker publishing at a high rate does not flood the outputs.
+  // A pose is turned into locations by PersonTrack: only the vertices the person arrives at
+  // (a tracker publishing at a high rate does not flood the outputs, and its noise does not
+  // make the node flicker); the first pose after a lost track resumes the episode.
   void handlePose(const geometry_msgs::Pose& pose, const std::string& source) {
     if (!std::isfinite(pose.position.x) || !std::isfinite(pose.position.y)) {
       ROS_WARN_THROTTLE(5.0, "guidance_controller: %s: position is not finite; ignored", source.c_str());
@@ -313,16 +343,32 @@ class GuidanceControllerNode {
     }
     const mrg::Point2 p = mrg_ros::toPoint(pose);
     person_position_ = p;
-    const mrg::VertexId node =
-        mrg::locateVertex(problem_->graph(), problem_->grid(), p,
-                          problem_->params().model.visibilityOptions());
-    if (node == last_pose_node_) {
+    const mrg::PoseUpdate update = track_->observe(p, ros::Time::now().toSec());
+    if (update.resumed) {
+      ROS_INFO("guidance_controller: episode %u: %s again after %.1f s: episode resumed", episode_,
+               source.c_str(), update.gap);
+      if (update.entered.empty()) publishState();
+    }
+    if (update.entered.empty()) {
       publishMarkers();
       return;
     }
-    last_pose_node_ = node;
-    location_seq_ = pose_location_count_++;
-    handleLocation(node, mrg_ros::directionFromPose(pose), source);
+    for (size_t i = 0; i < update.entered.size(); ++i) {
+      location_seq_ = pose_location_count_++;
+      // A vertex a gap skipped has no pose of its own: the tracker takes the move's direction.
+      const bool last = i + 1 == update.entered.size();
+      handleLocation(update.entered[i], last ? mrg_ros::directionFromPose(pose) : std::nullopt,
+                     source);
+    }
+  }
+
+  // No pose for ~lost_timeout: the episode pauses (nothing is acted on until poses come back;
+  // the robots keep their places), and the state says so (track_lost).
+  void onLostTimer(const ros::TimerEvent&) {
+    if (!tracker_->episodeActive() || !track_->checkLost(ros::Time::now().toSec())) return;
+    ROS_WARN("guidance_controller: episode %u: no person pose for %.1f s (~lost_timeout): track "
+             "lost, episode paused until poses come back", episode_, track_params_.lost_timeout);
+    publishState();
   }
 
   void handleLocation(mrg::VertexId node, std::optional<mrg::DirectionBin> dir,
@@ -356,9 +402,14 @@ class GuidanceControllerNode {
   void publishEvents(const mrg::TrackerUpdate& update) {
     const ros::Time now = ros::Time::now();
     for (const mrg::RobotEvent& e : update.events) {
-      placements_pub_.publish(mrg_ros::toMsg(e, episode_, now, frame_id_));
+      placements_pub_.publish(mrg_ros::toMsg(e, problem_->graph(), episode_, now, frame_id_));
       ++events_published_;
     }
+    if (!update.events.empty()) publishAssignments();
+  }
+
+  void publishAssignments() {
+    assignments_pub_.publish(mrg_ros::assignmentsMsg(*tracker_, episode_, ros::Time::now(), frame_id_));
   }
 
   void publishState() {
@@ -367,6 +418,7 @@ class GuidanceControllerNode {
     info.location_seq = location_seq_;
     info.locations_processed = locations_processed_;
     info.events_published = events_published_;
+    info.track_lost = track_->lost();
     state_pub_.publish(mrg_ros::toMsg(*tracker_, info, ros::Time::now(), frame_id_));
     publishMarkers();
   }
@@ -390,14 +442,16 @@ class GuidanceControllerNode {
   uint32_t locations_processed_ = 0;
   uint32_t events_published_ = 0;
   uint32_t pose_location_count_ = 0;
-  mrg::VertexId last_pose_node_ = mrg::kNoVertex;
+  mrg::PersonTrackParams track_params_;
+  std::unique_ptr<mrg::PersonTrack> track_;
+  ros::Time last_tf_stamp_;
   std::optional<mrg::Point2> person_position_;
-  ros::Publisher placements_pub_, state_pub_, markers_pub_;
+  ros::Publisher placements_pub_, state_pub_, markers_pub_, assignments_pub_, graph_markers_pub_;
   ros::Subscriber location_sub_, pose_sub_;
   ros::ServiceServer start_srv_, stop_srv_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
-  ros::Timer tf_timer_;
+  ros::Timer tf_timer_, lost_timer_;
 };
 
 }  // namespace

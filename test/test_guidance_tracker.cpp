@@ -127,6 +127,35 @@ TEST_F(GuidanceTrackerTest, FullEpisodeEvents) {
   EXPECT_EQ(tracker_.state().cur_node, 4);
 }
 
+// Where a robot faces: towards the person's node when placed ahead, against the person's
+// heading when placed at the person's node; the arrow's angle towards its target.
+TEST_F(GuidanceTrackerTest, RobotsFaceThePersonsApproach) {
+  auto ahead = std::make_shared<ScriptedPolicy>(4, [](const State& s) {
+    if (s.point_to == kPointUnassigned) return direct(3);
+    if (s.cur_node == 0 && s.robots_left == 2 && s.vis_robot == kNoVertex) return place(2);
+    return wait();
+  });
+  TrackerUpdate u = tracker_.start(ahead, 2, 0, 0);
+  ASSERT_EQ(u.events.size(), 1u);
+  EXPECT_NEAR(u.events[0].yaw, kPi, 1e-12);  // at (9, 1), the person at (1, 1): facing -x
+  tracker_.observe(1);
+  u = tracker_.observe(2);
+  ASSERT_EQ(u.events.size(), 1u);  // pointed: the same stance
+  EXPECT_NEAR(u.events[0].yaw, kPi, 1e-12);
+  EXPECT_NEAR(arrowAngle(f_.graph, 2, 3), kPi / 2, 1e-12);  // (9, 1) -> (9, 5)
+  EXPECT_TRUE(std::isnan(arrowAngle(f_.graph, 2, kNoVertex)));
+
+  auto here = std::make_shared<ScriptedPolicy>(4, [](const State& s) {
+    if (s.cur_node == 0 && s.robots_left == 2 && s.point_to == kPointNone) return place(0);
+    return wait();
+  });
+  u = tracker_.start(here, 2, 0, 4);  // heading +y: the robot faces -y, where the person came from
+  ASSERT_FALSE(u.events.empty());
+  EXPECT_EQ(u.events.back().type, RobotEvent::Type::Placed);
+  EXPECT_NEAR(u.events.back().yaw, -kPi / 2, 1e-12);
+  EXPECT_NEAR(tracker_.robots().at(0).yaw, -kPi / 2, 1e-12);
+}
+
 TEST_F(GuidanceTrackerTest, RobotOutOfSightIsReleased) {
   auto policy = std::make_shared<ScriptedPolicy>(4, [](const State& s) {
     if (s.cur_node == 0 && s.robots_left == 2 && s.vis_robot == kNoVertex) return place(2);

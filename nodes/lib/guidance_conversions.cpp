@@ -11,8 +11,18 @@ std::string policyFileParamName(mrg::VertexId goal) {
   return "policy_files/goal_" + std::to_string(goal);
 }
 
-multi_robot_guidance::RobotPlacement toMsg(const mrg::RobotEvent& event, uint32_t episode,
-                                           const ros::Time& stamp, const std::string& frame_id) {
+geometry_msgs::Pose planarPose(const mrg::Point2& p, double yaw) {
+  geometry_msgs::Pose pose;
+  pose.position.x = p.x;
+  pose.position.y = p.y;
+  pose.orientation.z = std::sin(yaw / 2.0);
+  pose.orientation.w = std::cos(yaw / 2.0);
+  return pose;
+}
+
+multi_robot_guidance::RobotPlacement toMsg(const mrg::RobotEvent& event, const mrg::Graph& graph,
+                                           uint32_t episode, const ros::Time& stamp,
+                                           const std::string& frame_id) {
   multi_robot_guidance::RobotPlacement msg;
   msg.header.stamp = stamp;
   msg.header.frame_id = frame_id;
@@ -25,6 +35,28 @@ multi_robot_guidance::RobotPlacement toMsg(const mrg::RobotEvent& event, uint32_
   }
   msg.node = event.node;
   msg.point_to = event.point_to;
+  if (graph.contains(event.node)) msg.pose = planarPose(graph.position(event.node), event.yaw);
+  msg.arrow_angle = mrg::arrowAngle(graph, event.node, event.point_to);
+  return msg;
+}
+
+multi_robot_guidance::RobotAssignments assignmentsMsg(const mrg::GuidanceTracker& tracker,
+                                                      uint32_t episode, const ros::Time& stamp,
+                                                      const std::string& frame_id) {
+  multi_robot_guidance::RobotAssignments msg;
+  msg.header.stamp = stamp;
+  msg.header.frame_id = frame_id;
+  msg.episode = episode;
+  msg.robots = tracker.robotsAvailable();
+  std::vector<mrg::GuideRobot> robots = tracker.robots();
+  std::sort(robots.begin(), robots.end(),
+            [](const mrg::GuideRobot& a, const mrg::GuideRobot& b) { return a.id < b.id; });
+  for (const mrg::GuideRobot& r : robots) {
+    const mrg::RobotEvent e{r.point_to == mrg::kNoVertex ? mrg::RobotEvent::Type::Placed
+                                                         : mrg::RobotEvent::Type::Pointed,
+                            r.id, r.node, r.point_to, r.yaw};
+    msg.placements.push_back(toMsg(e, tracker.model().graph(), episode, stamp, frame_id));
+  }
   return msg;
 }
 
@@ -42,6 +74,7 @@ multi_robot_guidance::GuidanceState toMsg(const mrg::GuidanceTracker& tracker,
   msg.goal = tracker.goal();
   msg.robots_available = tracker.robotsAvailable();
   msg.active = tracker.episodeActive();
+  msg.track_lost = info.track_lost;
   if (tracker.hasState()) {
     const mrg::State& s = tracker.state();
     msg.cur_node = s.cur_node;

@@ -1,8 +1,26 @@
 #include "multi_robot_guidance/guidance/guidance_tracker.h"
 
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace mrg {
+
+double placementYaw(const Graph& graph, VertexId node, const State& person) {
+  if (node == person.cur_node || !graph.contains(person.cur_node)) {
+    return std::remainder(binCenterAngle(person.cur_dir) + kPi, 2.0 * kPi);
+  }
+  const Point2 p = graph.position(node), q = graph.position(person.cur_node);
+  return std::atan2(q.y - p.y, q.x - p.x);
+}
+
+double arrowAngle(const Graph& graph, VertexId node, VertexId point_to) {
+  if (!graph.contains(node) || !graph.contains(point_to)) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  const Point2 p = graph.position(node), q = graph.position(point_to);
+  return std::atan2(q.y - p.y, q.x - p.x);
+}
 
 std::string toString(const RobotEvent& e) {
   const char* type = e.type == RobotEvent::Type::Placed    ? "placed"
@@ -131,13 +149,14 @@ void GuidanceTracker::act(TrackerUpdate& update) {
       r.id = next_robot_id_++;
       r.node = a.target;
       r.at_person = a.target == state_.cur_node;
+      r.yaw = placementYaw(model_.graph(), r.node, state_);
       robots_active_.push_back(r);
-      update.events.push_back(RobotEvent{RobotEvent::Type::Placed, r.id, r.node, kNoVertex});
+      update.events.push_back(RobotEvent{RobotEvent::Type::Placed, r.id, r.node, kNoVertex, r.yaw});
     } else {  // DirectHuman: the robot at the person's node shows its arrow
       for (GuideRobot& r : robots_active_) {
         if (r.at_person) {
           r.point_to = a.target;
-          update.events.push_back(RobotEvent{RobotEvent::Type::Pointed, r.id, r.node, r.point_to});
+          update.events.push_back(RobotEvent{RobotEvent::Type::Pointed, r.id, r.node, r.point_to, r.yaw});
         }
       }
     }
@@ -154,7 +173,7 @@ void GuidanceTracker::act(TrackerUpdate& update) {
 void GuidanceTracker::release(size_t i, TrackerUpdate& update) {
   const GuideRobot r = robots_active_[i];
   robots_active_.erase(robots_active_.begin() + static_cast<long>(i));
-  update.events.push_back(RobotEvent{RobotEvent::Type::Released, r.id, r.node, r.point_to});
+  update.events.push_back(RobotEvent{RobotEvent::Type::Released, r.id, r.node, r.point_to, r.yaw});
 }
 
 void GuidanceTracker::releaseAll(TrackerUpdate& update) {

@@ -197,22 +197,74 @@ TEST(MapConversions, InconsistentMessagesAreRejectedWithTheReason) {
 }
 
 TEST(GuidanceConversions, RobotEventsBecomePlacementMessages) {
+  const Corridor c;
   mrg::RobotEvent e;
   e.robot_id = 3;
   e.type = mrg::RobotEvent::Type::Pointed;
-  e.node = 7;
-  e.point_to = 8;
-  const auto msg = mrg_ros::toMsg(e, 12, ros::Time(4.0), "world");
+  e.node = 1;
+  e.point_to = 2;
+  e.yaw = M_PI / 2;
+  const auto msg = mrg_ros::toMsg(e, c.graph, 12, ros::Time(4.0), "world");
   EXPECT_EQ(msg.header.frame_id, "world");
   EXPECT_EQ(msg.header.stamp, ros::Time(4.0));
   EXPECT_EQ(msg.episode, 12u);
   EXPECT_EQ(msg.robot_id, 3);
   EXPECT_EQ(msg.event, multi_robot_guidance::RobotPlacement::POINTED);
-  EXPECT_EQ(msg.node, 7);
-  EXPECT_EQ(msg.point_to, 8);
+  EXPECT_EQ(msg.node, 1);
+  EXPECT_EQ(msg.point_to, 2);
+  // The pose of node 1 (6, 10) facing +y, the arrow along +x towards node 2.
+  EXPECT_DOUBLE_EQ(msg.pose.position.x, 6.0);
+  EXPECT_DOUBLE_EQ(msg.pose.position.y, 10.0);
+  EXPECT_NEAR(2.0 * std::atan2(msg.pose.orientation.z, msg.pose.orientation.w), M_PI / 2, 1e-12);
+  EXPECT_NEAR(msg.arrow_angle, 0.0, 1e-12);
   e.type = mrg::RobotEvent::Type::Released;
-  EXPECT_EQ(mrg_ros::toMsg(e, 1, ros::Time(1.0), "map").event,
-            multi_robot_guidance::RobotPlacement::RELEASED);
+  e.point_to = mrg::kNoVertex;
+  const auto released = mrg_ros::toMsg(e, c.graph, 1, ros::Time(1.0), "map");
+  EXPECT_EQ(released.event, multi_robot_guidance::RobotPlacement::RELEASED);
+  EXPECT_TRUE(std::isnan(released.arrow_angle));
+}
+
+// Places one robot at node 2 and one at the person's node 0 (with an arrow to 1) at the start.
+class PlaceTwo : public mrg::Policy {
+ public:
+  mrg::Action act(const mrg::State& s) const override {
+    if (s.point_to == mrg::kPointUnassigned) return {mrg::ActionType::DirectHuman, 1};
+    if (s.cur_node == 0 && s.robots_left == 2) return {mrg::ActionType::PlaceRobot, 2};
+    if (s.cur_node == 0 && s.robots_left == 1) return {mrg::ActionType::PlaceRobot, 0};
+    return {};
+  }
+  std::string name() const override { return "place-two"; }
+  mrg::VertexId goal() const override { return 2; }
+};
+
+TEST(GuidanceConversions, AssignmentsListThePlacedRobotsWithTheirPoses) {
+  const Corridor c;
+  const mrg::GuidanceModel model(c.graph, c.grid, mrg::ModelParams{}, 2);
+  mrg::GuidanceTracker tracker(model);
+  EXPECT_TRUE(mrg_ros::assignmentsMsg(tracker, 0, ros::Time(1.0), "map").placements.empty());
+  tracker.start(std::make_shared<PlaceTwo>(), 2, 0, 0);
+  ASSERT_EQ(tracker.robots().size(), 2u);
+  const auto msg = mrg_ros::assignmentsMsg(tracker, 5, ros::Time(1.0), "map");
+  EXPECT_EQ(msg.episode, 5u);
+  EXPECT_EQ(msg.robots, 2);
+  ASSERT_EQ(msg.placements.size(), tracker.robots().size());
+  for (size_t i = 0; i < msg.placements.size(); ++i) {
+    const auto& p = msg.placements[i];
+    const mrg::GuideRobot& r = tracker.robots()[i];
+    EXPECT_EQ(p.robot_id, r.id);
+    EXPECT_EQ(p.node, r.node);
+    EXPECT_EQ(p.event, r.point_to == mrg::kNoVertex ? multi_robot_guidance::RobotPlacement::PLACED
+                                                    : multi_robot_guidance::RobotPlacement::POINTED);
+    EXPECT_DOUBLE_EQ(p.pose.position.x, c.graph.position(r.node).x);
+    // Both face -x: the one ahead towards the person at node 0, the one at node 0 against the
+    // person's heading +x.
+    EXPECT_NEAR(std::fabs(2.0 * std::atan2(p.pose.orientation.z, p.pose.orientation.w)), M_PI, 1e-9);
+  }
+  EXPECT_EQ(msg.placements[0].event, multi_robot_guidance::RobotPlacement::PLACED);
+  EXPECT_EQ(msg.placements[1].event, multi_robot_guidance::RobotPlacement::POINTED);
+  EXPECT_NEAR(msg.placements[1].arrow_angle, 0.0, 1e-12);
+  tracker.stop();
+  EXPECT_TRUE(mrg_ros::assignmentsMsg(tracker, 5, ros::Time(2.0), "map").placements.empty());
 }
 
 TEST(GuidanceConversions, PosesGivePointsAndDirectionBins) {

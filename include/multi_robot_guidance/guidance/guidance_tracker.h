@@ -23,6 +23,9 @@ struct RobotEvent {
   int robot_id = 0;             // 0 .. robots-1 in placement order within the episode
   VertexId node = kNoVertex;    // where the robot stands
   VertexId point_to = kNoVertex;  // its arrow's target; kNoVertex while it shows none
+  // Which way the robot stands (rad, map frame): facing the person's approach (placementYaw).
+  // Follows from the rest and the state at placement, so operator== leaves it out.
+  double yaw = 0.0;
   bool operator==(const RobotEvent& o) const {
     return type == o.type && robot_id == o.robot_id && node == o.node && point_to == o.point_to;
   }
@@ -35,7 +38,16 @@ struct GuideRobot {
   VertexId node = kNoVertex;
   VertexId point_to = kNoVertex;
   bool at_person = false;  // stands at the person's node (pointToDir), else it is visRobotLoc
+  double yaw = 0.0;        // placementYaw at its placement
 };
+
+// The way a robot placed at `node` faces while the person is in `person` (rad, map frame,
+// (-pi, pi]): towards the person's node; at the person's own node, against the person's
+// direction of motion (towards where the person came from).
+double placementYaw(const Graph& graph, VertexId node, const State& person);
+// The direction of an arrow at `node` towards the adjacent `point_to` (rad, map frame,
+// (-pi, pi]); NaN when point_to is kNoVertex or either is not a vertex.
+double arrowAngle(const Graph& graph, VertexId node, VertexId point_to);
 
 struct TrackerUpdate {
   std::vector<Action> actions;     // the policy's actions taken, in order
