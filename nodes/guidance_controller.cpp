@@ -75,7 +75,8 @@ class GuidanceControllerNode {
                problem_->summary().c_str());
 
       placements_pub_ = nh_.advertise<multi_robot_guidance::RobotPlacement>("robot_placements", 50);
-      state_pub_ = pnh_.advertise<multi_robot_guidance::GuidanceState>("guidance_state", 1, /*latch=*/true);
+      // Queue 10: one pose can enter two vertices (a gap filled in), answered back to back.
+      state_pub_ = pnh_.advertise<multi_robot_guidance::GuidanceState>("guidance_state", 10, /*latch=*/true);
       markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, /*latch=*/true);
       assignments_pub_ =
           nh_.advertise<multi_robot_guidance::RobotAssignments>("robot_assignments", 1, /*latch=*/true);

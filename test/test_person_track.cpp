@@ -136,6 +136,24 @@ TEST_F(PersonTrackTest, AVertexSkippedByAGapIsFilledIn) {
   EXPECT_EQ(t.observe({1.0, 5.1}, 4.0).entered, std::vector<VertexId>{6});
 }
 
+TEST_F(PersonTrackTest, AVertexSkippedByAGapIsFilledInAfterLaterPoses) {
+  // 0 (1, 5) - 1 (6, 5) - 2 (11, 5) on a free 15 m map: the gap hides 1's arrival zone, and
+  // several poses follow before 2 is reached.
+  const OccupancyGrid grid = mrg_test::freeGrid(150);
+  Graph g;
+  for (int i = 0; i < 3; ++i) g.addVertex(1 + 5 * i, 5);
+  g.addEdge(0, 1);
+  g.addEdge(1, 2);
+  PersonTrack t(g, grid, {}, {});
+  t.reset(0);
+  EXPECT_TRUE(t.observe({3.0, 5.0}, 0.0).entered.empty());
+  double time = 3.0;
+  for (double x = 7.5; x < 9.9; x += 0.5, time += 0.1) {
+    EXPECT_TRUE(t.observe({x, 5.1}, time).entered.empty()) << x;
+  }
+  EXPECT_EQ(t.observe({10.1, 5.0}, time).entered, (std::vector<VertexId>{1, 2}));
+}
+
 TEST_F(PersonTrackTest, TrackIsLostAfterTheTimeoutAndResumesWithTheNextPose) {
   PersonTrackParams p;
   p.lost_timeout = 2.0;

@@ -37,7 +37,7 @@ PersonTrack::PersonTrack(const Graph& graph, const OccupancyGrid& grid,
     : graph_(graph), grid_(grid), visibility_(visibility), params_(params) {}
 
 void PersonTrack::reset(VertexId node) {
-  node_ = graph_.contains(node) ? node : kNoVertex;
+  enter(graph_.contains(node) ? node : kNoVertex);
   has_pose_ = false;
   lost_ = false;
   last_time_ = 0.0;
@@ -48,25 +48,30 @@ PoseUpdate PersonTrack::observe(const Point2& p, double time) {
   if (has_pose_) update.gap = std::max(0.0, time - last_time_);
   update.resumed = lost_;
   lost_ = false;
-  const Point2 before = last_point_;
-  const bool had_pose = has_pose_;
+  const Point2 before = has_pose_ ? last_point_ : p;
   has_pose_ = true;
   last_time_ = time;
   last_point_ = p;
   if (graph_.numVertices() == 0) return update;
   if (node_ == kNoVertex) {
-    node_ = locateVertex(graph_, grid_, p, visibility_);
+    enter(locateVertex(graph_, grid_, p, visibility_));
     update.entered.push_back(node_);
     return update;
+  }
+  // How near the walk since the arrival at node_ (the lines between consecutive poses) came to
+  // each neighbour of node_.
+  const std::vector<VertexId>& neighbours = graph_.adjacentNodes(node_);
+  for (size_t i = 0; i < neighbours.size(); ++i) {
+    passage_[i] = std::min(passage_[i], distanceToSegment(graph_.position(neighbours[i]), before, p));
   }
   const VertexId next = arrival(p);
   if (next == kNoVertex) return update;
   if (!graph_.hasEdge(node_, next)) {
-    const VertexId skipped = skippedBetween(next, had_pose ? before : graph_.position(node_), p);
+    const VertexId skipped = skippedBefore(next);
     if (skipped != kNoVertex) update.entered.push_back(skipped);
   }
   update.entered.push_back(next);
-  node_ = next;
+  enter(next);
   return update;
 }
 
@@ -95,18 +100,22 @@ VertexId PersonTrack::arrival(const Point2& p) const {
   return best;
 }
 
-VertexId PersonTrack::skippedBetween(VertexId to, const Point2& a, const Point2& b) const {
+VertexId PersonTrack::skippedBefore(VertexId to) const {
   VertexId best = kNoVertex;
-  double best_d = params_.arrival_radius;
-  for (const VertexId w : graph_.adjacentNodes(node_)) {
-    if (!graph_.hasEdge(w, to)) continue;
-    const double d = distanceToSegment(graph_.position(w), a, b);
-    if (d <= best_d) {
-      best = w;
-      best_d = d;
+  double best_d = 2.0 * params_.arrival_radius;
+  const std::vector<VertexId>& neighbours = graph_.adjacentNodes(node_);
+  for (size_t i = 0; i < neighbours.size(); ++i) {
+    if (graph_.hasEdge(neighbours[i], to) && passage_[i] <= best_d) {
+      best = neighbours[i];
+      best_d = passage_[i];
     }
   }
   return best;
+}
+
+void PersonTrack::enter(VertexId node) {
+  node_ = node;
+  passage_.assign(node == kNoVertex ? 0 : graph_.adjacentNodes(node).size(), kInfinity);
 }
 
 }  // namespace mrg

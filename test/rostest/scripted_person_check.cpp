@@ -503,7 +503,7 @@ TEST(GuidanceController, BadStartRequestsAreRefused) {
   EXPECT_EQ(after.episode, running.episode + 1);  // no episode number used by the refusals
 }
 
-// Poses are mapped to graph nodes (locateVertex) and acted on when the node changes; a pose in
+// Poses are mapped to graph nodes (PersonTrack) and acted on when the node changes; a pose in
 // another frame is ignored without tf.
 TEST(GuidanceController, PosesAreMappedToNodes) {
   const GuidanceModel& model = *setup().model;

@@ -7,10 +7,13 @@
 // ~arrival_radius of it, in sight, and at least ~hysteresis nearer to it than to the vertex the
 // person is at (at most half the distance between the two, so that standing at a vertex always
 // reaches it): noise must then move a pose by ~hysteresis against the walk to bring the person
-// back, so ~hysteresis should be about 4 sigma of the tracker's noise. A vertex that a gap in the poses skipped (the poses before and after the gap
-// arrive at two vertices that are not adjacent, with a common neighbour near the line between
-// the two poses) is reported in between, so the sequence stays a walk on the graph. No pose for
-// ~lost_timeout: the track is lost (the controller pauses the episode) until the next pose.
+// back, so ~hysteresis should be about 4 sigma of the tracker's noise.
+// A vertex that a gap in the poses skipped is reported in between, so the sequence stays a walk
+// on the graph: when the person arrives at a vertex that is not adjacent to the last one, the
+// common neighbour of the two that the walk since the last arrival (the lines between
+// consecutive poses, a gap's line included) came nearest to, if within twice the arrival radius.
+// No pose for ~lost_timeout: the track is lost (the controller pauses the episode) until the
+// next pose.
 #include <vector>
 
 #include "multi_robot_guidance/graph/graph.h"
@@ -59,8 +62,9 @@ class PersonTrack {
  private:
   // The vertex `p` arrives at (arrival radius, sight, hysteresis), else kNoVertex.
   VertexId arrival(const Point2& p) const;
-  // A common neighbour of node_ and `to` within the arrival radius of the segment a-b.
-  VertexId skippedBetween(VertexId to, const Point2& a, const Point2& b) const;
+  // The common neighbour of node_ and `to` the walk came nearest to (passage_), else kNoVertex.
+  VertexId skippedBefore(VertexId to) const;
+  void enter(VertexId node);
 
   const Graph& graph_;
   const OccupancyGrid& grid_;
@@ -71,6 +75,9 @@ class PersonTrack {
   bool lost_ = false;
   double last_time_ = 0.0;
   Point2 last_point_{};
+  // Per neighbour of node_ (adjacentNodes order): the nearest the walk came to it since the
+  // arrival at node_.
+  std::vector<double> passage_;
 };
 
 }  // namespace mrg
