@@ -18,3 +18,11 @@ person_frame: person
 tf_rate: 10.0
 # s to wait for the solver to become ready (<ns>/ready) and for its get_policy
 policy_timeout: 120.0
+
+# Poses -> nodes (PersonTrackParams)
+# a pose reaches a vertex when this near to it and in sight [m]
+arrival_radius: 1
+# and this much nearer to it than to the vertex the person is at (at most half their distance) [m]
+hysteresis: 1
+# no pose for this long: the track is lost and the episode paused (0: never) [s]
+lost_timeout: 2

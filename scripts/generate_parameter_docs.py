@@ -76,6 +76,7 @@ CONFIGS = [
         "given to it disagrees. ~policy and ~policy_solver_ns are set by the launch file.",
     ], [
         ("node", "guidance_controller", ["frame_id", "use_tf", "person_frame", "tf_rate", "policy_timeout"]),
+        ("struct", "PersonTrackParams", "Poses -> nodes (PersonTrackParams)"),
     ]),
 ]
 

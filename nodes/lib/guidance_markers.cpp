@@ -25,6 +25,12 @@ visualization_msgs::MarkerArray guidanceMarkers(const mrg::GuidanceTracker& trac
     m.scale.z = o.robot_height;
     m.color = colour(0.1f, 0.3f, 0.9f);
     array.markers.push_back(m);
+    auto label = makeMarker(o.frame_id, "robot_ids", r.id, visualization_msgs::Marker::TEXT_VIEW_FACING, stamp);
+    label.pose.position = point(p.x + o.robot_diameter, p.y + o.robot_diameter, o.robot_height + 0.5);
+    label.scale.z = o.label_height;
+    label.color = colour(0.2f, 0.5f, 1.0f);
+    label.text = "R" + std::to_string(r.id);
+    array.markers.push_back(label);
     if (r.point_to != mrg::kNoVertex && graph.contains(r.point_to)) {
       const mrg::Point2 t = graph.position(r.point_to);
       const double dx = t.x - p.x, dy = t.y - p.y;
@@ -39,9 +45,9 @@ visualization_msgs::MarkerArray guidanceMarkers(const mrg::GuidanceTracker& trac
       to.y = d > 0 ? p.y + dy / d * len : p.y;
       to.z = from.z;
       a.points = {from, to};
-      a.scale.x = 0.12;  // shaft diameter
-      a.scale.y = 0.3;   // head diameter
-      a.scale.z = 0.3;   // head length
+      a.scale.x = o.arrow_width;      // shaft diameter
+      a.scale.y = 2 * o.arrow_width;  // head diameter
+      a.scale.z = 2 * o.arrow_width;  // head length
       a.color = colour(1.0f, 0.85f, 0.0f);
       array.markers.push_back(a);
     }
@@ -53,7 +59,7 @@ visualization_msgs::MarkerArray guidanceMarkers(const mrg::GuidanceTracker& trac
     auto m = makeMarker(o.frame_id, "person", 0, visualization_msgs::Marker::SPHERE, stamp);
     m.pose.position.x = person_at->x;
     m.pose.position.y = person_at->y;
-    m.pose.position.z = o.person_diameter / 2;
+    m.pose.position.z = o.robot_height + 0.2 + o.person_diameter / 2;  // above any robot
     m.scale.x = m.scale.y = m.scale.z = o.person_diameter;
     m.color = colour(1.0f, 0.45f, 0.0f);
     array.markers.push_back(m);

@@ -2,10 +2,14 @@
 // The live guidance as rviz markers (visualization_msgs/MarkerArray), from the tracker's state.
 //
 // Namespaces of guidanceMarkers() (the array starts with a DELETEALL marker):
-//   "robots"  one CYLINDER per placed robot, id = robot id
-//   "arrows"  one ARROW per robot showing an arrow (from its node towards the target), id = robot id
-//   "person"  one SPHERE (id 0) where the person is
-//   "goal"    one flat CYLINDER (id 0) at the goal node
+//   "robots"     one CYLINDER per placed robot (blue; graph vertices are red), id = robot id
+//   "robot_ids"  one TEXT_VIEW_FACING per robot ("R<id>") above it, id = robot id
+//   "arrows"     one ARROW per robot showing an arrow (yellow, from its node towards the
+//                target, above the robot), id = robot id
+//   "person"     one SPHERE (orange, id 0) where the person is, drawn above the robots so that
+//                a robot at the person's node does not hide it
+//   "goal"       one flat CYLINDER (green, id 0) at the goal node
+// Sizes are for building scale (a corridor of a few metres seen whole in rviz).
 #include <optional>
 #include <string>
 
@@ -19,11 +23,13 @@ namespace mrg_ros {
 
 struct GuidanceMarkerOptions {
   std::string frame_id = "map";
-  double robot_diameter = 0.5;  // m
+  double robot_diameter = 0.8;  // m
   double robot_height = 1.0;    // m
-  double arrow_length = 1.5;    // m, shortened to the distance to the target when nearer
-  double person_diameter = 0.45;  // m
-  double goal_diameter = 0.8;   // m
+  double arrow_length = 3.0;    // m, shortened to the distance to the target when nearer
+  double arrow_width = 0.35;    // m, shaft diameter (the head is twice as wide)
+  double label_height = 0.8;    // m, text height of the robot ids
+  double person_diameter = 0.7;  // m
+  double goal_diameter = 1.2;   // m
 };
 // Robots of the tracker, the person (at `person` when given, else at its state's node) and the
 // goal.

@@ -2,6 +2,7 @@
 guidance loop says (person locations, robot placements, controller states, episode results) and
 runs simulated episodes through the simulated_human's ~start_episode service. Not a node itself;
 needs rospy and an initialised node."""
+import math
 import threading
 
 import rospy
@@ -75,13 +76,31 @@ def load_model(graph_file, map_file, preset="exp1"):
 
 
 def placement_origins(placements, states):
-    """For each PLACED event: (node placed at, the person's node when it was placed). Event k
-    (1-based, all events of the episode) belongs to the first state whose events_published >= k:
-    the controller publishes a state after the events of each location it handles."""
+    """For each PLACED event: (node placed at, the person's node when it was placed, the
+    RobotPlacement). Event k (1-based, all events of the episode) belongs to the first state
+    whose events_published >= k: the controller publishes a state after the events of each
+    location it handles."""
     origins = []
     for k, p in enumerate(placements, start=1):
         if p.event != RobotPlacement.PLACED:
             continue
         owner = next((s for s in states if s.events_published >= k), None)
-        origins.append((p.node, owner.cur_node if owner is not None else None))
+        origins.append((p.node, owner.cur_node if owner is not None else None, p))
     return origins
+
+
+def placement_pose_error(graph, placement, person_node):
+    """Why a PLACED message's pose is not where the robot should stand (its node's position,
+    facing the person's node when placed ahead of the person), or None when it is."""
+    x, y = graph.positions[placement.node]
+    pose = placement.pose
+    if math.hypot(pose.position.x - x, pose.position.y - y) > 1e-6:
+        return "pose (%.3f, %.3f) is not node %d at (%.3f, %.3f)" % (
+            pose.position.x, pose.position.y, placement.node, x, y)
+    if person_node is not None and person_node != placement.node:
+        yaw = 2.0 * math.atan2(pose.orientation.z, pose.orientation.w)
+        towards = graph.node_angle(placement.node, person_node)
+        if abs(math.remainder(yaw - towards, 2.0 * math.pi)) > 1e-6:
+            return "robot at %d faces %.3f rad, not the person's node %d (%.3f rad)" % (
+                placement.node, yaw, person_node, towards)
+    return None

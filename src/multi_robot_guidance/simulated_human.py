@@ -19,9 +19,9 @@ returns; the person then walks in a thread of its own:
      speed 0 = at once) and go to 1.
 
 Topics: publishes person_location (PersonLocation), ~walked_distance (std_msgs/Float64, latched,
-after every step), ~episode_result (EpisodeResult, latched), ~graph_markers
-(visualization_msgs/MarkerArray, latched: the graph walked on); subscribes robot_placements
-(RobotPlacement), guidance_controller/guidance_state (GuidanceState). Services: ~start_episode
+after every step), ~episode_result (EpisodeResult, latched); subscribes robot_placements
+(RobotPlacement; a placement whose pose is not its node of ~graph_file is warned about: the
+controller guides on another graph), guidance_controller/guidance_state (GuidanceState). Services: ~start_episode
 (StartSimulatedEpisode). Client: guidance_controller/start_episode (StartEpisode). tf: map ->
 person. Remap the controller's names if it runs under another name.
 
@@ -49,7 +49,6 @@ Parameters (default):
                              -1, the goal, the robots not yet placed) and walks on
   ~auto_start (false)        start one episode by itself once the controller is up, with
   ~start_node (0), ~start_dir (0), ~goal (1), ~robots (1)   its instance (for launch files)
-  ~graph_markers (true)      publish the graph as latched markers on ~graph_markers
 """
 import math
 import sys
@@ -58,9 +57,7 @@ import threading
 import rospy
 import tf2_ros
 from geometry_msgs.msg import Pose, TransformStamped
-from std_msgs.msg import ColorRGBA, Float64
-from geometry_msgs.msg import Point
-from visualization_msgs.msg import Marker, MarkerArray
+from std_msgs.msg import Float64
 
 from multi_robot_guidance import human_model as hm
 from multi_robot_guidance.msg import (EpisodeResult, GuidanceState, PersonLocation,
@@ -145,9 +142,6 @@ class SimulatedHuman:
         rospy.Service("~start_episode", StartSimulatedEpisode, self.on_start)
         self.walking = False
         rospy.Timer(rospy.Duration(1.0 / self.tf_rate), self.on_idle_tf)
-        if rospy.get_param("~graph_markers", True):
-            self.markers_pub = rospy.Publisher("~graph_markers", MarkerArray, queue_size=1, latch=True)
-            self.markers_pub.publish(self.graph_markers())
         if rospy.get_param("~auto_start", False):
             threading.Thread(target=self.auto_start, daemon=True).start()
 
@@ -162,35 +156,6 @@ class SimulatedHuman:
         if not response.success:
             rospy.logerr("simulated_human: auto start failed: %s", response.message)
 
-    def graph_markers(self):
-        stamp = rospy.Time.now()
-        markers = MarkerArray()
-
-        def marker(ns, mid, kind, scale, colour):
-            m = Marker()
-            m.header.frame_id = self.frame_id
-            m.header.stamp = stamp
-            m.ns, m.id, m.type, m.action = ns, mid, kind, Marker.ADD
-            m.pose.orientation.w = 1.0
-            m.scale.x = m.scale.y = m.scale.z = scale
-            m.color = ColorRGBA(*colour)
-            return m
-
-        vertices = marker("vertices", 0, Marker.SPHERE_LIST, 0.35, (0.2, 0.4, 1.0, 0.9))
-        edges = marker("edges", 0, Marker.LINE_LIST, 0.06, (0.2, 0.4, 1.0, 0.6))
-        for v, (x, y) in enumerate(self.graph.positions):
-            vertices.points.append(Point(x, y, 0.05))
-            for w in self.graph.adjacent(v):
-                if w > v:
-                    wx, wy = self.graph.positions[w]
-                    edges.points += [Point(x, y, 0.02), Point(wx, wy, 0.02)]
-            label = marker("labels", v, Marker.TEXT_VIEW_FACING, 0.45, (1.0, 1.0, 1.0, 0.9))
-            label.pose.position.x, label.pose.position.y, label.pose.position.z = x, y + 0.4, 0.3
-            label.text = str(v)
-            markers.markers.append(label)
-        markers.markers += [vertices, edges]
-        return markers
-
     # ---- inputs --------------------------------------------------------------------------
 
     def on_placement(self, msg):
@@ -202,6 +167,12 @@ class SimulatedHuman:
                     rospy.logwarn("simulated_human: placement of robot %d at unknown node %d ignored",
                                   msg.robot_id, msg.node)
                     return
+                x, y = self.graph.positions[msg.node]
+                if math.hypot(msg.pose.position.x - x, msg.pose.position.y - y) > 1e-3:
+                    rospy.logwarn("simulated_human: robot %d is placed at node %d, pose (%.2f, %.2f), "
+                                  "but node %d of ~graph_file is at (%.2f, %.2f): the controller "
+                                  "guides on another graph", msg.robot_id, msg.node,
+                                  msg.pose.position.x, msg.pose.position.y, msg.node, x, y)
                 self.placement_order += 1
                 robots[msg.robot_id] = [msg.node, msg.point_to, self.placement_order]
                 self.placed_count[msg.episode] = self.placed_count.get(msg.episode, 0) + 1
@@ -484,7 +455,7 @@ KNOWN_PARAMS = frozenset((
     "tf_rate", "echo_timeout", "resend_period", "perception_timeout", "controller_wait",
     "max_reattach", "model", "visibility_cone", "robot_follow_probability", "gaussian_variance",
     "gaussian_share", "goal_attracts", "unknown_blocks_sight", "visibility_range", "auto_start",
-    "start_node", "start_dir", "goal", "robots", "graph_markers"))
+    "start_node", "start_dir", "goal", "robots"))
 
 
 def unknown_private_params(names, node_name, known=KNOWN_PARAMS):

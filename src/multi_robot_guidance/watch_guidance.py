@@ -8,6 +8,7 @@ Needs a running roscore with the guidance nodes (launch/guidance_episode.launch 
 auto_start:=false).
 """
 import argparse
+import math
 import sys
 import threading
 
@@ -55,9 +56,14 @@ def main():
             return
         text = "%s robot %d %s" % (stamp(), msg.robot_id, EVENTS.get(msg.event, "event %d" % msg.event))
         if msg.event == RobotPlacement.POINTED:
-            text += " at node %d to node %d" % (msg.node, msg.point_to)
+            text += " at node %d to node %d (arrow %.0f deg)" % (msg.node, msg.point_to,
+                                                              math.degrees(msg.arrow_angle))
         else:
             text += " at node %d" % msg.node
+        if msg.event == RobotPlacement.PLACED:
+            q = msg.pose.orientation
+            text += " (%.2f, %.2f), facing %.0f deg" % (msg.pose.position.x, msg.pose.position.y,
+                                                       math.degrees(2.0 * math.atan2(q.z, q.w)))
         say(text)
 
     def on_result(msg):

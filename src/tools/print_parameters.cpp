@@ -20,6 +20,7 @@
 
 #include "multi_robot_guidance/experiment/experiment.h"
 #include "multi_robot_guidance/guidance/guidance_model.h"
+#include "multi_robot_guidance/guidance/person_track.h"
 #include "multi_robot_guidance/guidance/value_iteration.h"
 #include "multi_robot_guidance/map/map_preprocessing.h"
 #include "multi_robot_guidance/topology/graph_sanity.h"
@@ -34,8 +35,8 @@ constexpr int kExitUsage = 2;  // as every tool: 2 for a bad command line
 const char* kUsage =
     "usage: print_parameters [--help]\n"
     "Prints every parameter field list (GraphBuilderParams, PreprocessParams, GraphSanityParams,\n"
-    "ModelParams per preset, ValueIterationParams, EpisodeOptions) as JSON: struct, preset and\n"
-    "per field name, kind, unit, default, min, max, description.\n";
+    "ModelParams per preset, ValueIterationParams, EpisodeOptions, PersonTrackParams) as JSON:\n"
+    "struct, preset and per field name, kind, unit, default, min, max, description.\n";
 
 std::string jsonString(const std::string& text) {
   std::string out = "\"";
@@ -119,6 +120,7 @@ int main(int argc, char** argv) {
   mrg::ModelParams exp2 = mrg::ModelParams::preset("exp2");
   mrg::ValueIterationParams value_iteration;
   mrg::EpisodeOptions episode;
+  mrg::PersonTrackParams person_track;
 
   std::ostream& out = std::cout;
   out << "[\n";
@@ -129,6 +131,7 @@ int main(int argc, char** argv) {
   printStruct(out, false, "ModelParams", "exp2", exp2.fields());
   printStruct(out, false, "ValueIterationParams", "", value_iteration.fields());
   printStruct(out, false, "EpisodeOptions", "", episode.fields());
+  printStruct(out, false, "PersonTrackParams", "", person_track.fields());
   out << "\n]\n";
   return out.good() ? 0 : 1;
 }

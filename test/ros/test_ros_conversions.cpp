@@ -339,6 +339,23 @@ TEST(GuidanceMarkers, RobotsArrowsPersonAndGoal) {
     EXPECT_LE(len, options.arrow_length + 1e-9);
   }
   for (const Marker& m : a.markers) EXPECT_EQ(m.header.frame_id, "world");
+  // Robot ids beside the robots; the person above any robot (one stands at the person's node);
+  // robots not in the vertices' red.
+  mrg::GuidanceTracker two(model);
+  two.start(std::make_shared<PlaceTwo>(), 2, 0, 0);
+  const MarkerArray b = mrg_ros::guidanceMarkers(two, std::nullopt, ros::Time(2.0), options);
+  const auto ids = markersIn(b, "robot_ids");
+  ASSERT_EQ(ids.size(), 2u);
+  EXPECT_EQ(ids[0]->text, "R0");
+  EXPECT_EQ(ids[1]->text, "R1");
+  const Marker* drawn = markersIn(b, "person").at(0);
+  EXPECT_GT(drawn->pose.position.z - drawn->scale.z / 2, options.robot_height);
+  const MarkerArray graph = mrg_ros::graphMarkers(c.graph, ros::Time(2.0));
+  const Marker* vertex = markersIn(graph, "vertices").at(0);
+  ASSERT_EQ(markersIn(b, "robots").size(), 2u);
+  for (const Marker* robot : markersIn(b, "robots")) {
+    EXPECT_GT(std::fabs(robot->color.r - vertex->color.r) + std::fabs(robot->color.b - vertex->color.b), 0.5);
+  }
   // Without a position the person is drawn at its node.
   const MarkerArray at_node = mrg_ros::guidanceMarkers(tracker, std::nullopt, ros::Time(2.0));
   EXPECT_DOUBLE_EQ(markersIn(at_node, "person")[0]->pose.position.x, 2.0);

@@ -4,7 +4,8 @@ over a fixed list of instances. For every episode:
   - it ends at the goal, or with at least ~distance_cap metres walked;
   - no more robots are placed than the episode has;
   - every robot is placed at a node visible from the person's node at that moment (visibility
-    from the Python model, independent of the controller's C++ one);
+    from the Python model, independent of the controller's C++ one), and its placement's pose
+    is that node, facing the person's node;
   - the person walks along graph edges, and the controller's states follow the person's nodes;
   - the controller reports the expected policy.
 Parameters: ~graph_file, ~map_file, ~instances (list of [start, dir, goal, robots]), ~policy
@@ -15,7 +16,8 @@ import unittest
 import rospy
 import rostest
 
-from multi_robot_guidance.guidance_recorder import GuidanceRecorder, load_model, placement_origins
+from multi_robot_guidance.guidance_recorder import (GuidanceRecorder, load_model, placement_origins,
+                                                   placement_pose_error)
 
 
 class GuidanceLoop(unittest.TestCase):
@@ -51,8 +53,10 @@ class GuidanceLoop(unittest.TestCase):
             origins = placement_origins(placements, states)
             self.assertLessEqual(len(origins), robots, what + ": more robots placed than allowed")
             placed_total += len(origins)
-            for node, person_node in origins:
+            for node, person_node, placement in origins:
                 self.assertIsNotNone(person_node, what + ": a placement no state accounts for")
+                error = placement_pose_error(graph, placement, person_node)
+                self.assertIsNone(error, what + ": " + str(error))
                 self.assertTrue(model.visible[person_node, node],
                                 what + ": robot placed at %d, not visible from the person at %d"
                                 % (node, person_node))
