@@ -1,5 +1,10 @@
 # Benchmarks (make bench) and the core's gtests, shared by the catkin build and the plain-CMake
 # core build (MRG_WITH_ROS=OFF). Expects the target multi_robot_guidance_core and MRG_EXECUTABLES.
+# Neither goes where rosrun looks (catkin's devel/lib/<package>, whose programs `rosrun
+# multi_robot_guidance <TAB>` offers): benchmarks go to <build>/bench (scripts/bench.sh runs
+# them from there), gtests to <build>/test_bin (ctest knows their paths).
+set(MRG_BENCH_DIR ${CMAKE_BINARY_DIR}/bench)
+set(MRG_TEST_BIN_DIR ${CMAKE_BINARY_DIR}/test_bin)
 
 # ---- Benchmarks: timing programs, never run as tests; they time with Google Benchmark ----------
 find_package(benchmark QUIET)
@@ -9,7 +14,7 @@ if(benchmark_FOUND)
     get_filename_component(bench_name ${bench_source} NAME_WE)
     add_executable(${bench_name} ${bench_source})
     target_link_libraries(${bench_name} multi_robot_guidance_core benchmark::benchmark)
-    list(APPEND MRG_EXECUTABLES ${bench_name})
+    set_target_properties(${bench_name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${MRG_BENCH_DIR})
   endforeach()
 else()
   message(STATUS "Google Benchmark (libbenchmark-dev) not found: the benchmark programs are not built")
@@ -36,6 +41,7 @@ if(MRG_TESTS_ENABLED)
     add_executable(${test_name} EXCLUDE_FROM_ALL ${test_source})
     target_link_libraries(${test_name} multi_robot_guidance_tools GTest::gtest_main)
     target_compile_definitions(${test_name} PRIVATE MRG_SOURCE_DIR="${MRG_REAL_SOURCE_DIR}")
+    set_target_properties(${test_name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${MRG_TEST_BIN_DIR})
     add_dependencies(tests ${test_name})
     add_test(NAME ${test_name} COMMAND ${test_name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   endforeach()

@@ -7,7 +7,9 @@ set -euo pipefail
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
 cd "$(dirname "$0")/.."
 BUILD_DIR=${BUILD_DIR:-build}
-bin_dir="$BUILD_DIR/devel/lib/multi_robot_guidance"
+# The benchmark programs are built outside devel/lib (cmake/core_tests.cmake: rosrun does not
+# offer them).
+bin_dir="$BUILD_DIR/bench"
 if [ ! -f "$BUILD_DIR/devel/setup.bash" ]; then
   echo "bench: $BUILD_DIR/devel/setup.bash not found: run 'make build' first" >&2
   exit 1
