@@ -95,7 +95,7 @@ install(DIRECTORY launch config rviz maps DESTINATION ${CATKIN_PACKAGE_SHARE_DES
 # Python programs: the entry points of scripts/ and the Python nodes of nodes/ (no extension:
 # rosrun NAME). The modules they import are the package, installed by catkin_python_setup().
 file(GLOB MRG_PYTHON_PROGRAMS CONFIGURE_DEPENDS scripts/*.py)
-list(APPEND MRG_PYTHON_PROGRAMS nodes/simulated_human)
+list(APPEND MRG_PYTHON_PROGRAMS nodes/simulated_human nodes/rviz_view)
 catkin_install_python(PROGRAMS ${MRG_PYTHON_PROGRAMS}
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 

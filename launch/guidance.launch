@@ -52,6 +52,7 @@
     <param name="frame_id" value="$(arg frame_id)"/>
   </node>
 
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
-        args="-d $(find multi_robot_guidance)/rviz/guidance.rviz"/>
+  <!-- rviz with rviz/guidance.rviz, its view fitted to the map (nodes/rviz_view). -->
+  <node if="$(arg rviz)" pkg="multi_robot_guidance" type="rviz_view" name="rviz"
+        args="--map $(arg map) --config $(find multi_robot_guidance)/rviz/guidance.rviz"/>
 </launch>

@@ -13,7 +13,10 @@
        doc="graph YAML of that map (from build_graph)"/>
   <arg name="policy" default="vi" doc="vi or heuristic"/>
   <arg name="model" default="exp1" doc="model preset: exp1 or exp2"/>
-  <arg name="policy_dir" default="/tmp/mrg_policies" doc="where policy_solver keeps policy files"/>
+  <!-- The same default as guidance.launch (test_launch_files checks that shared arguments agree). -->
+  <arg name="policy_dir"
+       default="$(eval env('HOME') + '/.ros/multi_robot_guidance/policies/' + arg('graph').strip('/').replace('/', '_').rsplit('.', 1)[0])"
+       doc="where the policy files and index.yaml go (one folder per graph file)"/>
   <arg name="max_robots" default="5" doc="maxRobots of the VI solve"/>
   <arg name="start" default="0" doc="start node"/>
   <arg name="start_dir" default="0" doc="start direction bin 0..15 (0 = +x)"/>
@@ -54,6 +57,7 @@
     <param name="goal" value="$(arg goal)"/>
     <param name="robots" value="$(arg robots)"/>
   </node>
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
-        args="-d $(find multi_robot_guidance)/rviz/guidance.rviz"/>
+  <!-- rviz with rviz/guidance.rviz, its view fitted to the map (nodes/rviz_view). -->
+  <node if="$(arg rviz)" pkg="multi_robot_guidance" type="rviz_view" name="rviz"
+        args="--map $(arg map) --config $(find multi_robot_guidance)/rviz/guidance.rviz"/>
 </launch>

@@ -38,6 +38,21 @@ class LaunchFiles(unittest.TestCase):
             args = {a.get("name"): a.get("default") for a in ET.parse(path).getroot().iter("arg")}
             self.assertEqual(args.get("rviz"), "false", "%s has no rviz argument" % name)
 
+    def test_launch_files_share_their_defaults(self):
+        # An argument that several launch files have (map, graph, model, policy_dir, ...) has
+        # one default everywhere, so that one file's defaults describe them all.
+        defaults = {}
+        for path in LAUNCH:
+            for a in ET.parse(path).getroot().iter("arg"):
+                if a.get("default") is not None:
+                    defaults.setdefault(a.get("name"), {})[os.path.basename(path)] = a.get("default")
+        self.assertIn("map", defaults)
+        self.assertEqual(len(defaults["map"]), len(LAUNCH), "a launch file has no map argument")
+        for name, by_file in sorted(defaults.items()):
+            with self.subTest(arg=name):
+                self.assertEqual(len(set(by_file.values())), 1,
+                                 "launch argument %s has different defaults: %s" % (name, by_file))
+
     def test_the_default_graph_is_build_graphs_graph_of_the_default_map(self):
         with tempfile.TemporaryDirectory() as tmp:
             out = os.path.join(tmp, "grid_graph.yaml")
