@@ -24,6 +24,7 @@
 #include "lib/guidance_conversions.h"
 #include "lib/graph_markers.h"
 #include "lib/guidance_markers.h"
+#include "lib/markers.h"
 #include "lib/ros_params.h"
 #include "multi_robot_guidance/GetPolicy.h"
 #include "multi_robot_guidance/GuidanceState.h"
@@ -84,7 +85,12 @@ class GuidanceControllerNode {
       graph_markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("graph_markers", 1, /*latch=*/true);
       mrg_ros::GraphMarkerOptions graph_options;
       graph_options.frame_id = frame_id_;
-      graph_markers_pub_.publish(mrg_ros::graphMarkers(problem_->graph(), ros::Time::now(), graph_options));
+      graph_options.vertex_diameter = 0.6;  // building scale: read in a view of a whole floor
+      graph_options.edge_width = 0.12;
+      graph_options.label_height = 1.0;
+      marker_scale_ = mrg_ros::markerScaleFor(problem_->grid());
+      graph_markers_pub_.publish(mrg_ros::graphMarkers(problem_->graph(), ros::Time::now(),
+                                                       graph_options.scaled(marker_scale_)));
       if (track_params_.lost_timeout > 0) {
         lost_timer_ = nh_.createTimer(ros::Duration(std::min(0.1, track_params_.lost_timeout / 4)),
                                       &GuidanceControllerNode::onLostTimer, this);
@@ -427,7 +433,8 @@ class GuidanceControllerNode {
   void publishMarkers() {
     mrg_ros::GuidanceMarkerOptions options;
     options.frame_id = frame_id_;
-    markers_pub_.publish(mrg_ros::guidanceMarkers(*tracker_, person_position_, ros::Time::now(), options));
+    markers_pub_.publish(mrg_ros::guidanceMarkers(*tracker_, person_position_, ros::Time::now(),
+                                                  options.scaled(marker_scale_)));
   }
 
   ros::NodeHandle nh_, pnh_;
@@ -445,6 +452,7 @@ class GuidanceControllerNode {
   uint32_t pose_location_count_ = 0;
   mrg::PersonTrackParams track_params_;
   std::unique_ptr<mrg::PersonTrack> track_;
+  double marker_scale_ = 1.0;  // markerScaleFor the map
   ros::Time last_tf_stamp_;
   std::optional<mrg::Point2> person_position_;
   ros::Publisher placements_pub_, state_pub_, markers_pub_, assignments_pub_, graph_markers_pub_;

@@ -22,6 +22,15 @@ constexpr double kZLabels = 0.4;
 
 }  // namespace
 
+GraphMarkerOptions GraphMarkerOptions::scaled(double factor) const {
+  GraphMarkerOptions o = *this;
+  for (double* size : {&o.vertex_diameter, &o.edge_width, &o.label_height, &o.voronoi_point_size,
+                       &o.critical_line_width}) {
+    *size *= factor;
+  }
+  return o;
+}
+
 visualization_msgs::MarkerArray graphMarkers(const mrg::Graph& graph, const ros::Time& stamp,
                                              const GraphMarkerOptions& options) {
   visualization_msgs::MarkerArray array;

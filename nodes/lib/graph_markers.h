@@ -29,6 +29,8 @@ struct GraphMarkerOptions {
   double critical_line_width = 0.04; // m
   bool voronoi = true;            // add the "voronoi" marker (buildResultMarkers)
   bool critical_lines = true;     // add the "critical_lines" marker (buildResultMarkers)
+  // Every size times `factor` (markerScaleFor).
+  GraphMarkerOptions scaled(double factor) const;
 };
 
 // DELETEALL, then vertices, edges and labels.

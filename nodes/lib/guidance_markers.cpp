@@ -7,6 +7,15 @@
 
 namespace mrg_ros {
 
+GuidanceMarkerOptions GuidanceMarkerOptions::scaled(double factor) const {
+  GuidanceMarkerOptions o = *this;
+  for (double* size : {&o.robot_diameter, &o.robot_height, &o.arrow_length, &o.arrow_width,
+                       &o.label_height, &o.person_diameter, &o.goal_diameter}) {
+    *size *= factor;
+  }
+  return o;
+}
+
 visualization_msgs::MarkerArray guidanceMarkers(const mrg::GuidanceTracker& tracker,
                                                 const std::optional<mrg::Point2>& person,
                                                 const ros::Time& stamp,

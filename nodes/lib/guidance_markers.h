@@ -23,13 +23,15 @@ namespace mrg_ros {
 
 struct GuidanceMarkerOptions {
   std::string frame_id = "map";
-  double robot_diameter = 0.8;  // m
+  double robot_diameter = 1.2;  // m (twice a graph vertex of the controller's graph markers)
   double robot_height = 1.0;    // m
   double arrow_length = 3.0;    // m, shortened to the distance to the target when nearer
-  double arrow_width = 0.35;    // m, shaft diameter (the head is twice as wide)
-  double label_height = 0.8;    // m, text height of the robot ids
-  double person_diameter = 0.7;  // m
-  double goal_diameter = 1.2;   // m
+  double arrow_width = 0.4;     // m, shaft diameter (the head is twice as wide)
+  double label_height = 1.2;    // m, text height of the robot ids
+  double person_diameter = 1.0;  // m
+  double goal_diameter = 1.8;   // m
+  // Every size times `factor` (markerScaleFor).
+  GuidanceMarkerOptions scaled(double factor) const;
 };
 // Robots of the tracker, the person (at `person` when given, else at its state's node) and the
 // goal.

@@ -1,5 +1,7 @@
 #include "lib/markers.h"
 
+#include <algorithm>
+
 namespace mrg_ros {
 
 visualization_msgs::Marker makeMarker(const std::string& frame_id, const std::string& ns, int id,
@@ -40,6 +42,11 @@ geometry_msgs::Point point(double x, double y, double z) {
   p.y = y;
   p.z = z;
   return p;
+}
+
+double markerScaleFor(const mrg::OccupancyGrid& grid) {
+  const double side = std::max(grid.width, grid.height) * grid.resolution;
+  return std::max(1.0, side / 50.0);
 }
 
 }  // namespace mrg_ros

@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """The launch files as a user meets them: each lists its arguments with `roslaunch --ros-args`
-(every argument has a default, so none fails for want of one), the ones that show something
-take rviz:=true, and the graph they default to is the one build_graph makes of the map they
-default to."""
+(every argument has a default, so none fails for want of one), takes rviz:=true (rviz_view,
+fitted to its map), shares the defaults of the arguments it has in common with the others, and
+the graph they default to is the one build_graph makes of the map they default to."""
 import filecmp
 import glob
 import os
@@ -15,7 +15,6 @@ import xml.etree.ElementTree as ET
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 LAUNCH = sorted(glob.glob(os.path.join(REPO, "launch", "*.launch")))
-SHOWS_SOMETHING = {"graph_builder.launch", "guidance.launch", "guidance_episode.launch"}
 
 
 
@@ -30,13 +29,17 @@ class LaunchFiles(unittest.TestCase):
                 self.assertEqual(done.returncode, 0, done.stdout)
                 self.assertNotIn("is not defined", done.stdout)
 
-    def test_views_take_rviz_true(self):
+    def test_every_launch_file_takes_rviz_true(self):
         for path in LAUNCH:
             name = os.path.basename(path)
-            if name not in SHOWS_SOMETHING:
-                continue
-            args = {a.get("name"): a.get("default") for a in ET.parse(path).getroot().iter("arg")}
+            root = ET.parse(path).getroot()
+            args = {a.get("name"): a.get("default") for a in root.iter("arg")}
             self.assertEqual(args.get("rviz"), "false", "%s has no rviz argument" % name)
+            # rviz runs through rviz_view (its view fitted to the launch file's map), once
+            views = [n for n in root.iter("node") if n.get("if") == "$(arg rviz)"]
+            self.assertEqual(len(views), 1, name)
+            self.assertEqual(views[0].get("type"), "rviz_view", name)
+            self.assertIn("--map $(arg map)", views[0].get("args"), name)
 
     def test_launch_files_share_their_defaults(self):
         # An argument that several launch files have (map, graph, model, policy_dir, ...) has

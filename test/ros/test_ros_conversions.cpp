@@ -17,6 +17,7 @@
 #include "lib/guidance_conversions.h"
 #include "lib/guidance_markers.h"
 #include "lib/map_conversions.h"
+#include "lib/markers.h"
 #include "multi_robot_guidance/guidance/guidance_tracker.h"
 #include "multi_robot_guidance/guidance/heuristic_policy.h"
 #include "multi_robot_guidance/guidance/value_iteration.h"
@@ -359,4 +360,21 @@ TEST(GuidanceMarkers, RobotsArrowsPersonAndGoal) {
   // Without a position the person is drawn at its node.
   const MarkerArray at_node = mrg_ros::guidanceMarkers(tracker, std::nullopt, ros::Time(2.0));
   EXPECT_DOUBLE_EQ(markersIn(at_node, "person")[0]->pose.position.x, 2.0);
+}
+
+TEST(Markers, SizesGrowWithTheMapBeyondFiftyMetres) {
+  mrg::OccupancyGrid grid;
+  grid.width = 500;
+  grid.height = 200;
+  grid.resolution = 0.1;  // 50 m x 20 m: the project maps' size, defaults kept
+  EXPECT_DOUBLE_EQ(mrg_ros::markerScaleFor(grid), 1.0);
+  grid.width = 2100;  // 210 m
+  EXPECT_DOUBLE_EQ(mrg_ros::markerScaleFor(grid), 4.2);
+  const mrg_ros::GuidanceMarkerOptions g = mrg_ros::GuidanceMarkerOptions{}.scaled(2.0);
+  EXPECT_DOUBLE_EQ(g.arrow_length, 2.0 * mrg_ros::GuidanceMarkerOptions{}.arrow_length);
+  EXPECT_DOUBLE_EQ(g.label_height, 2.0 * mrg_ros::GuidanceMarkerOptions{}.label_height);
+  EXPECT_EQ(g.frame_id, "map");
+  const mrg_ros::GraphMarkerOptions v = mrg_ros::GraphMarkerOptions{}.scaled(3.0);
+  EXPECT_DOUBLE_EQ(v.vertex_diameter, 3.0 * mrg_ros::GraphMarkerOptions{}.vertex_diameter);
+  EXPECT_DOUBLE_EQ(v.label_height, 3.0 * mrg_ros::GraphMarkerOptions{}.label_height);
 }
