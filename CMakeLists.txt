@@ -146,6 +146,9 @@ if(CATKIN_ENABLE_TESTING)
     add_dependencies(${node_name} ${PROJECT_NAME}_generate_messages_cpp)
     add_dependencies(tests ${node_name})
     set_target_properties(${node_name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${MRG_TEST_NODE_DIR})
+    # Where the package's programs are (the check nodes run build_graph and map_publisher).
+    target_compile_definitions(${node_name} PRIVATE
+      MRG_PROGRAM_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
   endforeach()
 endif()
 

@@ -68,10 +68,6 @@ class GuidanceControllerNode {
       }
       params.warnUnknown();
       tracker_ = std::make_unique<mrg::GuidanceTracker>(problem_->model());
-      track_ = std::make_unique<mrg::PersonTrack>(problem_->graph(), problem_->grid(),
-                                                  problem_->params().model.visibilityOptions(),
-                                                  track_params_);
-      mrg_ros::writeParams(pnh_, track_params_.fields());
       ROS_INFO("guidance_controller: %s policy; %s", policy_kind_.c_str(),
                problem_->summary().c_str());
 
@@ -79,22 +75,7 @@ class GuidanceControllerNode {
       // Queue 10: one pose can enter two vertices (a gap filled in), answered back to back.
       state_pub_ = pnh_.advertise<multi_robot_guidance::GuidanceState>("guidance_state", 10, /*latch=*/true);
       markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1, /*latch=*/true);
-      assignments_pub_ =
-          nh_.advertise<multi_robot_guidance::RobotAssignments>("robot_assignments", 1, /*latch=*/true);
-      // The graph from the node that always runs, so rviz shows it with any person tracker.
-      graph_markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("graph_markers", 1, /*latch=*/true);
-      mrg_ros::GraphMarkerOptions graph_options;
-      graph_options.frame_id = frame_id_;
-      graph_options.vertex_diameter = 0.6;  // building scale: read in a view of a whole floor
-      graph_options.edge_width = 0.12;
-      graph_options.label_height = 1.0;
-      marker_scale_ = mrg_ros::markerScaleFor(problem_->grid());
-      graph_markers_pub_.publish(mrg_ros::graphMarkers(problem_->graph(), ros::Time::now(),
-                                                       graph_options.scaled(marker_scale_)));
-      if (track_params_.lost_timeout > 0) {
-        lost_timer_ = nh_.createTimer(ros::Duration(std::min(0.1, track_params_.lost_timeout / 4)),
-                                      &GuidanceControllerNode::onLostTimer, this);
-      }
+      startPoseTrackAndAssignments();
       // No Nagle delay: each location is a small message the person waits on (the echo in
       // GuidanceState), so batching would only add latency to every step.
       const ros::TransportHints no_delay = ros::TransportHints().tcpNoDelay();
@@ -118,6 +99,31 @@ class GuidanceControllerNode {
   }
 
  private:
+  // The pose track (~arrival_radius ...) and its lost-track timer, the latched assignments and
+  // the graph markers (published once, latched: from the node that always runs, so rviz shows
+  // the graph with any person tracker).
+  void startPoseTrackAndAssignments() {
+    track_ = std::make_unique<mrg::PersonTrack>(problem_->graph(), problem_->grid(),
+                                                problem_->params().model.visibilityOptions(),
+                                                track_params_);
+    mrg_ros::writeParams(pnh_, track_params_.fields());
+    if (track_params_.lost_timeout > 0) {
+      lost_timer_ = nh_.createTimer(ros::Duration(std::min(0.1, track_params_.lost_timeout / 4)),
+                                    &GuidanceControllerNode::onLostTimer, this);
+    }
+    assignments_pub_ =
+        nh_.advertise<multi_robot_guidance::RobotAssignments>("robot_assignments", 1, /*latch=*/true);
+    graph_markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("graph_markers", 1, /*latch=*/true);
+    mrg_ros::GraphMarkerOptions graph_options;
+    graph_options.frame_id = frame_id_;
+    graph_options.vertex_diameter = 0.6;  // building scale: read in a view of a whole floor
+    graph_options.edge_width = 0.12;
+    graph_options.label_height = 1.0;
+    marker_scale_ = mrg_ros::markerScaleFor(problem_->grid());
+    graph_markers_pub_.publish(mrg_ros::graphMarkers(problem_->graph(), ros::Time::now(),
+                                                     graph_options.scaled(marker_scale_)));
+  }
+
   // ---- the problem ---------------------------------------------------------------------------
   // The problem this node guides on. With the heuristic it is the node's own (~map_file,
   // ~graph_file, ~model and the model fields, ~max_robots). With value iteration it is the one

@@ -122,7 +122,7 @@ std::string shellQuote(const std::string& s) {
 std::string cliPath() {
   const std::string given = privateString("build_graph", "");
   if (!given.empty()) return given;
-  return (fs::read_symlink("/proc/self/exe").parent_path() / "build_graph").string();
+  return (fs::path(MRG_PROGRAM_DIR) / "build_graph").string();
 }
 
 }  // namespace

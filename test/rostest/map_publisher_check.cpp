@@ -82,7 +82,7 @@ TEST(MapPublisher, LatchedMapMatchesTheLoader) {
 }
 
 TEST(MapPublisher, BadMapExitsNonZeroNamingTheFile) {
-  const fs::path exe = fs::read_symlink("/proc/self/exe").parent_path() / "map_publisher";
+  const fs::path exe = fs::path(MRG_PROGRAM_DIR) / "map_publisher";
   ASSERT_TRUE(fs::exists(exe)) << exe;
   const fs::path dir = fs::temp_directory_path() / ("mrg_map_publisher_" + std::to_string(::getpid()));
   fs::create_directories(dir);
