@@ -124,7 +124,6 @@ class GuidanceControllerNode {
     track_ = std::make_unique<mrg::PersonTrack>(problem_->graph(), problem_->grid(),
                                                 problem_->params().model.visibilityOptions(),
                                                 track_params_);
-    mrg_ros::writeParams(pnh_, track_params_.fields());
     if (track_params_.lost_timeout > 0) {
       lost_timer_ = nh_.createTimer(ros::Duration(std::min(0.1, track_params_.lost_timeout / 4)),
                                     &GuidanceControllerNode::onLostTimer, this);
