@@ -79,6 +79,7 @@ CONFIGS = [
     ], [
         ("node", "guidance_controller", ["frame_id", "use_tf", "person_frame", "tf_rate", "policy_timeout",
                                          "pose_margin"]),
+        ("struct", "PersonTrackParams", "Poses -> nodes (PersonTrackParams)"),
     ]),
 ]
 

@@ -9,6 +9,7 @@ auto_start:=false). When the controller restarts, the person re-attaches under a
 episode number (simulated_human ~controller_episode): the watch follows it.
 """
 import argparse
+import math
 import sys
 import threading
 
@@ -91,9 +92,14 @@ def main():
     def show(msg):
         text = "%s robot %d %s" % (stamp(), msg.robot_id, EVENTS.get(msg.event, "event %d" % msg.event))
         if msg.event == RobotPlacement.POINTED:
-            text += " at node %d to node %d" % (msg.node, msg.point_to)
+            text += " at node %d to node %d (arrow %.0f deg)" % (msg.node, msg.point_to,
+                                                              math.degrees(msg.arrow_angle))
         else:
             text += " at node %d" % msg.node
+        if msg.event == RobotPlacement.PLACED:
+            q = msg.pose.orientation
+            text += " (%.2f, %.2f), facing %.0f deg" % (msg.pose.position.x, msg.pose.position.y,
+                                                       math.degrees(2.0 * math.atan2(q.z, q.w)))
         say(text)
 
     def on_placement(msg):
