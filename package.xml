@@ -30,6 +30,8 @@
   <depend>boost</depend>
 
   <exec_depend>rospy</exec_depend>
+  <!-- nodes/rviz_view: rviz:=true of the launch files -->
+  <exec_depend>rviz</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>

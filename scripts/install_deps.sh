@@ -19,6 +19,8 @@ PACKAGES=(
   libopencv-dev libboost-dev libboost-program-options-dev libyaml-cpp-dev libgtest-dev
   libbenchmark-dev
   python3-numpy python3-scipy python3-matplotlib python3-yaml python3-distributed python3-dask
+  # the live views (rviz:=true of every launch file, through rviz_view)
+  rviz
   # fleet guidance: robots driven through move_base actions
   libactionlib-dev python3-actionlib ros-actionlib-msgs libactionlib-msgs-dev python3-actionlib-msgs
   ros-move-base-msgs libmove-base-msgs-dev python3-move-base-msgs

@@ -79,6 +79,6 @@ def main(argv=None):
     try:
         os.execvp("rviz", ["rviz", "-d", out])
     except OSError as e:
-        print("rviz_view: cannot start rviz (%s); it is not in the set-up's packages: "
-              "apt-get install rviz" % e, file=sys.stderr)
+        print("rviz_view: cannot start rviz (%s); scripts/install_deps.sh installs it "
+              "(Debian package rviz)" % e, file=sys.stderr)
         return 1
