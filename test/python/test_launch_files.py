@@ -41,12 +41,20 @@ class LaunchFiles(unittest.TestCase):
             self.assertEqual(views[0].get("type"), "rviz_view", name)
             self.assertIn("--map $(arg map)", views[0].get("args"), name)
 
+    # The only defaults that differ on purpose, with the reason.
+    OWN_DEFAULTS = {
+        ("study.launch", "model"): "the study runs Experiment 2's model settings (exp2)",
+        ("study.launch", "policy_dir"): "the exp2 policies in a folder of their own",
+    }
+
     def test_launch_files_share_their_defaults(self):
         # An argument that several launch files have (map, graph, model, policy_dir, ...) has
         # one default everywhere, so that one file's defaults describe them all.
         defaults = {}
         for path in LAUNCH:
             for a in ET.parse(path).getroot().iter("arg"):
+                if (os.path.basename(path), a.get("name")) in self.OWN_DEFAULTS:
+                    continue
                 if a.get("default") is not None:
                     defaults.setdefault(a.get("name"), {})[os.path.basename(path)] = a.get("default")
         self.assertIn("map", defaults)
