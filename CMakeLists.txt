@@ -23,7 +23,7 @@ endif()
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp std_msgs std_srvs geometry_msgs nav_msgs visualization_msgs
-  tf2 tf2_ros tf2_geometry_msgs message_generation)
+  tf2 tf2_ros tf2_geometry_msgs actionlib actionlib_msgs move_base_msgs message_generation)
 
 # ---- Python package multi_robot_guidance (src/multi_robot_guidance/, setup.py): on the devel
 # space's PYTHONPATH, merged with the generated messages (multi_robot_guidance.msg, .srv).
@@ -51,7 +51,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core
   CATKIN_DEPENDS message_runtime roscpp std_msgs std_srvs geometry_msgs nav_msgs
-                 visualization_msgs tf2 tf2_ros tf2_geometry_msgs
+                 visualization_msgs tf2 tf2_ros tf2_geometry_msgs actionlib actionlib_msgs move_base_msgs
   DEPENDS OpenCV)
 
 # ---- Core library and command-line tools (src/CMakeLists.txt): the algorithms, no ROS --------

@@ -25,6 +25,10 @@
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>
+  <!-- fleet_simulator / fleet_controller: move_base goals of the fleet robots -->
+  <depend>actionlib</depend>
+  <depend>actionlib_msgs</depend>
+  <depend>move_base_msgs</depend>
   <depend>libopencv-dev</depend>
   <depend>yaml-cpp</depend>
   <depend>boost</depend>

@@ -1,0 +1,49 @@
+<launch>
+  <!-- A fleet guiding a person, live: map_publisher (the map), fleet_simulator (the robots
+       robot_0 .. robot_{robots-1} with their move_base servers, tf, screens, background tasks,
+       and the simulated person), fleet_controller (plans online with `planner`) and, with
+       rviz:=true, rviz/guidance.rviz. Start an episode with
+         rosservice call /fleet_simulator/start_episode "{start_node: 0, start_dir: 0, goal: 24, robots: 0}"
+       time_scale > 1 runs simulated time faster (the simulator publishes /clock). -->
+  <arg name="map" default="$(find multi_robot_guidance)/maps/grid.yaml" doc="map_server YAML"/>
+  <arg name="graph" default="$(find multi_robot_guidance)/maps/graphs/grid.yaml"
+       doc="graph YAML of that map (from build_graph)"/>
+  <arg name="robots" default="3" doc="robots of the fleet"/>
+  <arg name="home_bases" default="" doc="their home base vertices, &quot;3,7,12&quot; (empty: spread over the graph)"/>
+  <arg name="planner" default="uct" doc="single_robot, heuristic or uct"/>
+  <arg name="rollouts" default="1000" doc="UCT rollouts per decision (0: the time budget)"/>
+  <arg name="robot_speed" default="0.5" doc="m/s of the robots"/>
+  <arg name="task_seed" default="0" doc="seed of the robots' background tasks"/>
+  <arg name="seed" default="0" doc="seed of the planner and of the simulated person"/>
+  <arg name="time_scale" default="1.0" doc="simulated seconds per wall second"/>
+  <arg name="rviz" default="false" doc="start rviz with rviz/guidance.rviz"/>
+
+  <param name="/use_sim_time" value="true"/>
+  <node pkg="multi_robot_guidance" type="map_publisher" name="map_publisher" required="true">
+    <param name="map_file" value="$(arg map)"/>
+  </node>
+  <node pkg="multi_robot_guidance" type="fleet_simulator" name="fleet_simulator" output="screen" required="true">
+    <param name="map_file" value="$(arg map)"/>
+    <param name="graph_file" value="$(arg graph)"/>
+    <param name="robots" value="$(arg robots)"/>
+    <param name="home_bases" value="$(arg home_bases)"/>
+    <param name="robot_speed" value="$(arg robot_speed)"/>
+    <param name="task_seed" value="$(arg task_seed)"/>
+    <param name="person_seed" value="$(arg seed)"/>
+    <param name="publish_clock" value="true"/>
+    <param name="time_scale" value="$(arg time_scale)"/>
+  </node>
+  <node pkg="multi_robot_guidance" type="fleet_controller" name="fleet_controller" output="screen" required="true">
+    <param name="map_file" value="$(arg map)"/>
+    <param name="graph_file" value="$(arg graph)"/>
+    <param name="robots" value="$(arg robots)"/>
+    <param name="home_bases" value="$(arg home_bases)"/>
+    <param name="robot_speed" value="$(arg robot_speed)"/>
+    <param name="task_seed" value="$(arg task_seed)"/>
+    <param name="planner" value="$(arg planner)"/>
+    <param name="rollouts" value="$(arg rollouts)"/>
+    <param name="seed" value="$(arg seed)"/>
+  </node>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(find multi_robot_guidance)/rviz/guidance.rviz"/>
+</launch>

@@ -1,0 +1,616 @@
+// fleet_simulator: N simulated fleet robots and, optionally, the simulated person they guide.
+// Each robot i lives in the namespace robot_i: a move_base action server (a goal is a graph
+// vertex; the robot drives there along shortest paths at ~robot_speed with the core's
+// FleetDomain::advanceRobot, waits there until a new goal or a cancel, then returns to its
+// background tasks, drawn from ~task_seed as in the batch evaluator), odom, tf map ->
+// robot_i/base_link, status (task and goal), its screen (set_screen, shown on screen and as
+// markers), and the fault services abort_goal and set_alive. The person (~person) walks the
+// graph at ~person_speed by the fleet human model: on their own, in the direction of an arrow
+// shown by a robot at their node, or with a robot whose screen says "follow me". Parameters,
+// topics and services: docs/fleet.md ("ROS nodes").
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <random>
+
+#include <actionlib/server/simple_action_server.h>
+#include <actionlib_msgs/GoalID.h>
+#include <move_base_msgs/MoveBaseAction.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
+#include <std_srvs/SetBool.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include "lib/fleet_setup.h"
+#include "lib/markers.h"
+#include "lib/node_help.h"
+#include "lib/ros_params.h"
+#include "multi_robot_guidance/EpisodeResult.h"
+#include "multi_robot_guidance/FleetGuidanceState.h"
+#include "multi_robot_guidance/FleetRobotStatus.h"
+#include "multi_robot_guidance/PersonLocation.h"
+#include "multi_robot_guidance/RobotScreen.h"
+#include "multi_robot_guidance/SetRobotScreen.h"
+#include "multi_robot_guidance/StartEpisode.h"
+#include "multi_robot_guidance/StartSimulatedEpisode.h"
+#include "multi_robot_guidance/experiment/experiment.h"
+
+namespace {
+
+using Screen = multi_robot_guidance::RobotScreen;
+using MoveBaseServer = actionlib::SimpleActionServer<move_base_msgs::MoveBaseAction>;
+
+struct SimRobot {
+  int id = 0;
+  mrg::RobotState state;
+  bool alive = true;
+  bool goal_active = false;  // a move_base goal is being driven to (help_node is its vertex)
+  Screen screen;
+  double yaw = 0.0;
+  std::unique_ptr<MoveBaseServer> server;
+  ros::Publisher odom_pub, status_pub, screen_pub;
+  ros::Subscriber cancel_sub;
+  ros::ServiceServer screen_srv, abort_srv, alive_srv;
+};
+
+enum class PersonPhase { Idle, WaitingForEcho, Walking };
+
+class FleetSimulatorNode {
+ public:
+  FleetSimulatorNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(std::move(nh)), pnh_(std::move(pnh)) {}
+
+  bool start() {
+    try {
+      mrg_ros::NodeParams params(pnh_);
+      world_ = mrg_ros::loadFleetWorld(params);
+      frame_id_ = params.string("frame_id", "map");
+      rate_ = params.number("rate", 20.0, 1.0, 1000.0);
+      publish_clock_ = params.boolean("publish_clock", false);
+      time_scale_ = params.number("time_scale", 1.0, 0.01, 1000.0);
+      goal_tolerance_ = params.number("goal_tolerance", 0.5, 0.0, 1e6);
+      simulate_person_ = params.boolean("person", true);
+      person_seed_ = static_cast<uint64_t>(params.integer("person_seed", 0, 0, 1 << 30));
+      person_frame_ = params.string("person_frame", "person");
+      controller_ns_ = params.string("controller_ns", "/fleet_controller");
+      resend_period_ = params.number("resend_period", 1.0, 0.01, 1e6);
+      echo_timeout_ = params.number("echo_timeout", 30.0, 0.1, 1e6);
+      params.warnUnknown();
+      domain_ = std::make_unique<mrg::FleetDomain>(world_.graph, world_.visibility, world_.params, world_.home_bases);
+    } catch (const std::exception& e) {
+      ROS_FATAL("fleet_simulator: %s", e.what());
+      return false;
+    }
+    if (publish_clock_) {
+      clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 1);
+      sim_time_ = ros::Time(1.0);
+      publishClock();
+    }
+    const mrg::FleetState start = domain_->startState(0, 0, 0, -1, world_.task_seed);
+    robots_.resize(world_.home_bases.size());
+    for (size_t i = 0; i < robots_.size(); ++i) setUpRobot(static_cast<int>(i), start.robots[i]);
+    markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1);
+    if (simulate_person_) {
+      location_pub_ = nh_.advertise<multi_robot_guidance::PersonLocation>("person_location", 50);
+      result_pub_ = pnh_.advertise<multi_robot_guidance::EpisodeResult>("episode_result", 1, /*latch=*/true);
+      state_sub_ = nh_.subscribe(ros::names::append(controller_ns_, "state"), 10,
+                                 &FleetSimulatorNode::onControllerState, this, ros::TransportHints().tcpNoDelay());
+      // On a queue of its own: it calls the controller, which may call this node's services.
+      ros::NodeHandle start_nh(pnh_);
+      start_nh.setCallbackQueue(&start_queue_);
+      start_srv_ = start_nh.advertiseService("start_episode", &FleetSimulatorNode::onStartEpisode, this);
+      start_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &start_queue_);
+      start_spinner_->start();
+    }
+    last_wall_ = ros::WallTime::now();
+    timer_ = nh_.createWallTimer(ros::WallDuration(1.0 / rate_), &FleetSimulatorNode::onTick, this);
+    ROS_INFO("fleet_simulator: %zu robots (home bases %s), %zu vertices, robot speed %.2f m/s%s",
+             robots_.size(), homesText().c_str(), world_.graph.numVertices(), world_.params.robot_speed,
+             publish_clock_ ? (", publishing /clock at " + std::to_string(time_scale_) + "x").c_str() : "");
+    return true;
+  }
+
+ private:
+  std::string homesText() const {
+    std::string s;
+    for (mrg::VertexId h : world_.home_bases) s += (s.empty() ? "" : ",") + std::to_string(h);
+    return s;
+  }
+
+  void setUpRobot(int i, const mrg::RobotState& initial) {
+    SimRobot& r = robots_[static_cast<size_t>(i)];
+    r.id = i;
+    r.state = initial;
+    r.screen.mode = Screen::NONE;
+    r.screen.toward = -1;
+    ros::NodeHandle rnh(nh_, mrg_ros::robotName(i));
+    r.odom_pub = rnh.advertise<nav_msgs::Odometry>("odom", 10);
+    r.status_pub = rnh.advertise<multi_robot_guidance::FleetRobotStatus>("status", 10, /*latch=*/true);
+    r.screen_pub = rnh.advertise<Screen>("screen", 1, /*latch=*/true);
+    using ScreenReq = multi_robot_guidance::SetRobotScreen::Request;
+    using ScreenRes = multi_robot_guidance::SetRobotScreen::Response;
+    r.screen_srv = rnh.advertiseService<ScreenReq, ScreenRes>(
+        "set_screen", boost::function<bool(ScreenReq&, ScreenRes&)>(
+                          [this, i](ScreenReq& req, ScreenRes& res) { return onSetScreen(i, req, res); }));
+    r.abort_srv = rnh.advertiseService<std_srvs::Trigger::Request, std_srvs::Trigger::Response>(
+        "abort_goal", boost::function<bool(std_srvs::Trigger::Request&, std_srvs::Trigger::Response&)>(
+                          [this, i](std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+                            return onAbort(i, res);
+                          }));
+    r.alive_srv = rnh.advertiseService<std_srvs::SetBool::Request, std_srvs::SetBool::Response>(
+        "set_alive", boost::function<bool(std_srvs::SetBool::Request&, std_srvs::SetBool::Response&)>(
+                         [this, i](std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+                           return onSetAlive(i, req, res);
+                         }));
+    // A cancel of a goal already reached releases the robot to its tasks (an active goal's
+    // cancel comes as a preempt).
+    r.cancel_sub = rnh.subscribe<actionlib_msgs::GoalID>(
+        "move_base/cancel", 10, boost::function<void(const actionlib_msgs::GoalID::ConstPtr&)>(
+                                    [this, i](const actionlib_msgs::GoalID::ConstPtr&) { release(i, "cancelled"); }));
+    r.server = std::make_unique<MoveBaseServer>(rnh, "move_base", false);
+    r.server->registerGoalCallback([this, i]() { onGoal(i); });
+    r.server->registerPreemptCallback([this, i]() { onPreempt(i); });
+    r.server->start();
+    publishScreen(r);
+  }
+
+  // ---- move_base -------------------------------------------------------------------------------
+  void onGoal(int i) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    SimRobot& r = robots_[static_cast<size_t>(i)];
+    const auto goal = r.server->acceptNewGoal();
+    const mrg::Point2 p{goal->target_pose.pose.position.x, goal->target_pose.pose.position.y};
+    const std::string& frame = goal->target_pose.header.frame_id;
+    const mrg::VertexId v = mrg::nearestVertex(world_.graph, p);
+    const mrg::Point2 vp = world_.graph.position(v);
+    std::string why;
+    if (!frame.empty() && frame != frame_id_) {
+      why = "target_pose in frame '" + frame + "', expected '" + frame_id_ + "'";
+    } else if (!std::isfinite(p.x) || !std::isfinite(p.y)) {
+      why = "target_pose is not finite";
+    } else if (std::hypot(p.x - vp.x, p.y - vp.y) > goal_tolerance_) {
+      why = "target (" + std::to_string(p.x) + ", " + std::to_string(p.y) + ") is farther than ~goal_tolerance from every graph vertex";
+    } else if (!r.alive) {
+      why = "robot is not alive (set_alive false)";
+    } else if (!std::isfinite(domain_->robotDistance(r.state, v))) {
+      why = "vertex " + std::to_string(v) + " cannot be reached from where the robot is";
+    }
+    if (!why.empty()) {
+      ROS_WARN("fleet_simulator: %s: goal aborted: %s", mrg_ros::robotName(i).c_str(), why.c_str());
+      r.state.help_node = mrg::kNoVertex;
+      r.goal_active = false;
+      r.server->setAborted(move_base_msgs::MoveBaseResult(), why);
+      return;
+    }
+    r.state.help_node = v;
+    r.goal_active = true;
+    ROS_INFO("fleet_simulator: %s: goal vertex %d", mrg_ros::robotName(i).c_str(), v);
+  }
+
+  void onPreempt(int i) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    SimRobot& r = robots_[static_cast<size_t>(i)];
+    if (r.server->isActive()) r.server->setPreempted();
+    r.goal_active = false;
+    r.state.help_node = mrg::kNoVertex;
+  }
+
+  void release(int i, const char* why) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    SimRobot& r = robots_[static_cast<size_t>(i)];
+    if (r.goal_active) return;
+    if (r.state.help_node != mrg::kNoVertex) {
+      ROS_INFO("fleet_simulator: %s: %s, back to its task at %d", mrg_ros::robotName(i).c_str(), why,
+               r.state.task_node);
+    }
+    r.state.help_node = mrg::kNoVertex;
+  }
+
+  bool onAbort(int i, std_srvs::Trigger::Response& res) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    SimRobot& r = robots_[static_cast<size_t>(i)];
+    if (!r.server->isActive()) {
+      res.success = false;
+      res.message = mrg_ros::robotName(i) + " has no active goal";
+      return true;
+    }
+    r.server->setAborted(move_base_msgs::MoveBaseResult(), "aborted on request (abort_goal)");
+    r.goal_active = false;
+    r.state.help_node = mrg::kNoVertex;
+    res.success = true;
+    res.message = mrg_ros::robotName(i) + ": goal aborted";
+    ROS_WARN("fleet_simulator: %s", res.message.c_str());
+    return true;
+  }
+
+  bool onSetAlive(int i, std_srvs::SetBool::Request& req, std_srvs::SetBool::Response& res) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    SimRobot& r = robots_[static_cast<size_t>(i)];
+    r.alive = req.data;
+    if (!r.alive && r.server->isActive()) r.server->setAborted(move_base_msgs::MoveBaseResult(), "robot died");
+    if (!r.alive) r.goal_active = false;
+    res.success = true;
+    res.message = mrg_ros::robotName(i) + (r.alive ? " alive" : " dead: no tf, odom or status, stands still");
+    ROS_WARN("fleet_simulator: %s", res.message.c_str());
+    return true;
+  }
+
+  bool onSetScreen(int i, multi_robot_guidance::SetRobotScreen::Request& req,
+                   multi_robot_guidance::SetRobotScreen::Response& res) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    SimRobot& r = robots_[static_cast<size_t>(i)];
+    const Screen& s = req.screen;
+    if (s.mode > Screen::FOLLOW_ME || (s.mode != Screen::NONE && !world_.graph.contains(s.toward)) ||
+        !std::isfinite(s.angle)) {
+      res.success = false;
+      res.message = "bad screen: mode " + std::to_string(s.mode) + ", toward " + std::to_string(s.toward);
+      ROS_ERROR("fleet_simulator: %s set_screen: %s", mrg_ros::robotName(i).c_str(), res.message.c_str());
+      return true;
+    }
+    r.screen = s;
+    if (s.mode == Screen::NONE) r.screen.toward = -1;
+    publishScreen(r);
+    res.success = true;
+    return true;
+  }
+
+  void publishScreen(SimRobot& r) {
+    r.screen.header.stamp = ros::Time::now();
+    r.screen.header.frame_id = mrg_ros::robotName(r.id) + "/base_link";
+    r.screen_pub.publish(r.screen);
+  }
+
+  // ---- the step ----------------------------------------------------------------------------------
+  void publishClock() {
+    rosgraph_msgs::Clock c;
+    c.clock = sim_time_;
+    clock_pub_.publish(c);
+  }
+
+  void onTick(const ros::WallTimerEvent&) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const ros::WallTime now_wall = ros::WallTime::now();
+    double dt = (now_wall - last_wall_).toSec() * time_scale_;
+    last_wall_ = now_wall;
+    if (publish_clock_) {
+      sim_time_ += ros::Duration(dt);
+      publishClock();
+    } else {
+      const ros::Time now = ros::Time::now();
+      dt = last_time_.isZero() ? 0.0 : (now - last_time_).toSec();
+      last_time_ = now;
+    }
+    if (dt <= 0.0) return;
+    const ros::Time stamp = publish_clock_ ? sim_time_ : ros::Time::now();
+    std::vector<geometry_msgs::TransformStamped> transforms;
+    for (SimRobot& r : robots_) {
+      if (!r.alive) continue;
+      const mrg::Point2 before = mrg_ros::robotPoint(world_.graph, r.state);
+      domain_->advanceRobot(r.state, r.id, dt, world_.task_seed);
+      const mrg::Point2 after = mrg_ros::robotPoint(world_.graph, r.state);
+      const double moved = std::hypot(after.x - before.x, after.y - before.y);
+      if (moved > 1e-9) r.yaw = std::atan2(after.y - before.y, after.x - before.x);
+      if (r.goal_active && r.state.atNode() && r.state.from == r.state.help_node) {
+        r.goal_active = false;
+        if (r.server->isActive()) r.server->setSucceeded();
+        ROS_INFO("fleet_simulator: %s: arrived at %d", mrg_ros::robotName(r.id).c_str(), r.state.help_node);
+      } else if (r.goal_active && r.server->isActive()) {
+        move_base_msgs::MoveBaseFeedback fb;
+        fb.base_position.header.frame_id = frame_id_;
+        fb.base_position.header.stamp = stamp;
+        fb.base_position.pose = mrg_ros::planarPose(after, r.yaw);
+        r.server->publishFeedback(fb);
+      }
+      const std::string child = mrg_ros::robotName(r.id) + "/base_link";
+      geometry_msgs::TransformStamped t;
+      t.header.stamp = stamp;
+      t.header.frame_id = frame_id_;
+      t.child_frame_id = child;
+      const geometry_msgs::Pose pose = mrg_ros::planarPose(after, r.yaw);
+      t.transform.translation.x = pose.position.x;
+      t.transform.translation.y = pose.position.y;
+      t.transform.rotation = pose.orientation;
+      transforms.push_back(t);
+      nav_msgs::Odometry odom;
+      odom.header = t.header;
+      odom.child_frame_id = child;
+      odom.pose.pose = pose;
+      odom.twist.twist.linear.x = moved / dt;
+      r.odom_pub.publish(odom);
+      publishStatus(r, stamp);
+    }
+    if (simulate_person_) stepPerson(dt, stamp, transforms);
+    tf_.sendTransform(transforms);
+    if (++tick_ % std::max(1, static_cast<int>(rate_ / 5.0)) == 0) publishMarkers(stamp);
+  }
+
+  void publishStatus(const SimRobot& r, const ros::Time& stamp) {
+    multi_robot_guidance::FleetRobotStatus s;
+    s.header.stamp = stamp;
+    s.header.frame_id = frame_id_;
+    s.robot = r.id;
+    s.node = r.state.atNode() ? r.state.from : -1;
+    s.from = r.state.from;
+    s.to = r.state.to;
+    s.progress = r.state.progress;
+    s.home = r.state.home;
+    s.task_node = r.state.task_node;
+    s.task_time_left = r.state.task_time_left;
+    s.task_utility = r.state.task_utility;
+    s.task_count = r.state.task_count;
+    s.goal_node = r.state.help_node;
+    r.status_pub.publish(s);
+  }
+
+  // ---- the person ------------------------------------------------------------------------------
+  bool onStartEpisode(multi_robot_guidance::StartSimulatedEpisode::Request& req,
+                      multi_robot_guidance::StartSimulatedEpisode::Response& res) {
+    if (!world_.graph.contains(req.start_node) || !world_.graph.contains(req.goal)) {
+      res.success = false;
+      res.message = "start_node and goal must be vertices of the graph (0.." +
+                    std::to_string(world_.graph.numVertices() - 1) + ")";
+      return true;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      phase_ = PersonPhase::Idle;
+    }
+    const std::string service = ros::names::append(controller_ns_, "start_episode");
+    if (!ros::service::waitForService(service, ros::Duration(10.0))) {
+      res.success = false;
+      res.message = "the controller's " + service + " is not available";
+      return true;
+    }
+    multi_robot_guidance::StartEpisode srv;
+    srv.request.goal = req.goal;
+    srv.request.robots = req.robots;
+    srv.request.start_node = req.start_node;
+    srv.request.start_dir = req.start_dir;
+    if (!ros::service::call(service, srv) || !srv.response.success) {
+      res.success = false;
+      res.message = "calling " + service + " failed: " + srv.response.message;
+      return true;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    episode_ = srv.response.episode;
+    rng_.seed(mrg::splitmix64(person_seed_ ^ mrg::splitmix64(episode_)));
+    person_ = mrg::PersonState{};
+    person_.node = person_.prev_node = req.start_node;
+    goal_ = req.goal;
+    start_ = req.start_node;
+    start_dir_ = req.start_dir;
+    robots_asked_ = req.robots;
+    seq_ = 0;
+    steps_ = 0;
+    walked_ = 0.0;
+    publishLocation();
+    res.success = true;
+    res.episode = episode_;
+    res.message = "episode " + std::to_string(episode_) + ": person at " + std::to_string(req.start_node) +
+                  ", goal " + std::to_string(req.goal);
+    ROS_INFO("fleet_simulator: %s", res.message.c_str());
+    return true;
+  }
+
+  void publishLocation() {
+    multi_robot_guidance::PersonLocation loc;
+    loc.header.stamp = publish_clock_ ? sim_time_ : ros::Time::now();
+    loc.header.frame_id = frame_id_;
+    loc.seq_in_episode = seq_;
+    loc.node = person_.node;
+    loc.pose = mrg_ros::planarPose(world_.graph.position(person_.node), person_yaw_);
+    location_pub_.publish(loc);
+    phase_ = PersonPhase::WaitingForEcho;
+    sent_wall_ = first_sent_wall_ = ros::WallTime::now();
+  }
+
+  void onControllerState(const multi_robot_guidance::FleetGuidanceState::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_state_ = *msg;
+    have_state_ = true;
+  }
+
+  void finishEpisode(bool reached) {
+    multi_robot_guidance::EpisodeResult r;
+    r.header.stamp = publish_clock_ ? sim_time_ : ros::Time::now();
+    r.episode = episode_;
+    r.start_node = start_;
+    r.start_dir = start_dir_;
+    r.goal = goal_;
+    r.robots = robots_asked_;
+    r.reached_goal = reached;
+    r.distance = walked_;
+    r.steps = steps_;
+    result_pub_.publish(r);
+    phase_ = PersonPhase::Idle;
+    ROS_INFO("fleet_simulator: episode %u over: %s after %d steps, %.1f m", episode_,
+             reached ? "goal reached" : "not reached", steps_, walked_);
+  }
+
+  // What the person sees at their node: a robot standing there showing "follow me" (led) or an
+  // arrow (directed), else nothing.
+  void perceive() {
+    person_.assistance = mrg::Assistance::None;
+    person_.assisting_robot = -1;
+    person_.toward = mrg::kNoVertex;
+    const auto& adj = world_.graph.adjacentNodes(person_.node);
+    for (int pass = 0; pass < 2; ++pass) {
+      const uint8_t mode = pass == 0 ? Screen::FOLLOW_ME : Screen::ARROW;
+      for (const SimRobot& r : robots_) {
+        if (!r.alive || !domain_->atPersonNode(r.state, person_) || r.screen.mode != mode) continue;
+        if (std::find(adj.begin(), adj.end(), r.screen.toward) == adj.end()) continue;
+        person_.assistance = pass == 0 ? mrg::Assistance::Led : mrg::Assistance::Directed;
+        person_.assisting_robot = r.id;
+        person_.toward = r.screen.toward;
+        return;
+      }
+    }
+  }
+
+  void stepPerson(double dt, const ros::Time& stamp, std::vector<geometry_msgs::TransformStamped>& transforms) {
+    if (phase_ == PersonPhase::WaitingForEcho) {
+      const ros::WallTime now = ros::WallTime::now();
+      if (have_state_ && last_state_.episode == episode_ && last_state_.location_seq >= seq_) {
+        if (!last_state_.active) {
+          finishEpisode(person_.node == goal_);
+        } else {
+          perceive();
+          const double u = std::uniform_real_distribution<double>(0.0, 1.0)(rng_);
+          next_ = person_.assistance == mrg::Assistance::Led ? person_.toward : domain_->sampleNext(person_, u);
+          progress_ = 0.0;
+          phase_ = PersonPhase::Walking;
+        }
+      } else if ((now - first_sent_wall_).toSec() > echo_timeout_) {
+        ROS_ERROR("fleet_simulator: no answer from the controller to location %u within ~echo_timeout; "
+                  "episode abandoned", seq_);
+        finishEpisode(false);
+      } else if ((now - sent_wall_).toSec() > resend_period_) {
+        const ros::WallTime first = first_sent_wall_;
+        publishLocation();
+        first_sent_wall_ = first;
+      }
+    }
+    mrg::Point2 at = world_.graph.position(person_.node);
+    if (phase_ == PersonPhase::Walking) {
+      const double len = mrg::euclidDist(world_.graph, person_.node, next_);
+      const bool led = person_.assistance == mrg::Assistance::Led;
+      const double speed = led ? std::min(world_.params.person_speed, world_.params.robot_speed)
+                               : world_.params.person_speed;
+      double limit = len;
+      if (led) {
+        // Walks with the leader: never ahead of it on this edge, and waits while it has not left.
+        const mrg::RobotState& leader = robots_[static_cast<size_t>(person_.assisting_robot)].state;
+        if (leader.atNode() && leader.from == person_.node) limit = 0.0;
+        else if (!leader.atNode() && leader.from == person_.node && leader.to == next_) limit = leader.progress;
+      }
+      progress_ = std::min({progress_ + dt * speed, limit, len});
+      const mrg::Point2 a = world_.graph.position(person_.node), b = world_.graph.position(next_);
+      person_yaw_ = std::atan2(b.y - a.y, b.x - a.x);
+      const double f = len > 0.0 ? progress_ / len : 1.0;
+      at = mrg::Point2{a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)};
+      if (progress_ >= len) {
+        walked_ += len;
+        ++steps_;
+        mrg::FleetDomain::finishPersonMove(person_, next_);
+        ++seq_;
+        publishLocation();
+      }
+    }
+    if (phase_ != PersonPhase::Idle || episode_ > 0) {
+      geometry_msgs::TransformStamped t;
+      t.header.stamp = stamp;
+      t.header.frame_id = frame_id_;
+      t.child_frame_id = person_frame_;
+      const geometry_msgs::Pose pose = mrg_ros::planarPose(at, person_yaw_);
+      t.transform.translation.x = pose.position.x;
+      t.transform.translation.y = pose.position.y;
+      t.transform.rotation = pose.orientation;
+      transforms.push_back(t);
+      person_point_ = at;
+    }
+  }
+
+  // ---- markers ---------------------------------------------------------------------------------
+  void publishMarkers(const ros::Time& stamp) {
+    visualization_msgs::MarkerArray array;
+    array.markers.push_back(mrg_ros::deleteAllMarker(frame_id_, stamp));
+    int id = 0;
+    for (const SimRobot& r : robots_) {
+      const mrg::Point2 p = mrg_ros::robotPoint(world_.graph, r.state);
+      auto body = mrg_ros::makeMarker(frame_id_, "fleet_robots", id++, visualization_msgs::Marker::CYLINDER, stamp);
+      body.pose.position = mrg_ros::point(p.x, p.y, 0.25);
+      body.scale.x = body.scale.y = 0.5;
+      body.scale.z = 0.5;
+      body.color = r.alive ? (r.state.help_node != mrg::kNoVertex ? mrg_ros::colour(1.0f, 0.5f, 0.0f)
+                                                                  : mrg_ros::colour(0.2f, 0.4f, 1.0f))
+                           : mrg_ros::colour(0.3f, 0.3f, 0.3f);
+      array.markers.push_back(body);
+      auto text = mrg_ros::makeMarker(frame_id_, "fleet_screens", id++, visualization_msgs::Marker::TEXT_VIEW_FACING, stamp);
+      text.pose.position = mrg_ros::point(p.x, p.y, 0.9);
+      text.scale.z = 0.35;
+      text.color = mrg_ros::colour(1.0f, 1.0f, 1.0f);
+      std::string label = mrg_ros::robotName(r.id);
+      if (r.screen.mode == Screen::FOLLOW_ME) label += ": follow me";
+      if (r.state.help_node != mrg::kNoVertex) label += " -> " + std::to_string(r.state.help_node);
+      else label += " task " + std::to_string(r.state.task_node);
+      text.text = label;
+      array.markers.push_back(text);
+      if (r.screen.mode == Screen::ARROW) {
+        auto arrow = mrg_ros::makeMarker(frame_id_, "fleet_screens", id++, visualization_msgs::Marker::ARROW, stamp);
+        arrow.points.push_back(mrg_ros::point(p.x, p.y, 0.6));
+        arrow.points.push_back(mrg_ros::point(p.x + std::cos(r.screen.angle), p.y + std::sin(r.screen.angle), 0.6));
+        arrow.scale.x = 0.1;
+        arrow.scale.y = 0.2;
+        arrow.scale.z = 0.2;
+        arrow.color = mrg_ros::colour(1.0f, 1.0f, 0.0f);
+        array.markers.push_back(arrow);
+      }
+    }
+    if (simulate_person_ && episode_ > 0) {
+      auto person = mrg_ros::makeMarker(frame_id_, "fleet_person", id++, visualization_msgs::Marker::SPHERE, stamp);
+      person.pose.position = mrg_ros::point(person_point_.x, person_point_.y, 0.4);
+      person.scale.x = person.scale.y = person.scale.z = 0.4;
+      person.color = mrg_ros::colour(0.1f, 0.9f, 0.1f);
+      array.markers.push_back(person);
+      auto goal = mrg_ros::makeMarker(frame_id_, "fleet_goal", id++, visualization_msgs::Marker::CUBE, stamp);
+      const mrg::Point2 g = world_.graph.position(goal_);
+      goal.pose.position = mrg_ros::point(g.x, g.y, 0.05);
+      goal.scale.x = goal.scale.y = 0.6;
+      goal.scale.z = 0.1;
+      goal.color = mrg_ros::colour(1.0f, 0.0f, 0.0f, 0.8f);
+      array.markers.push_back(goal);
+    }
+    markers_pub_.publish(array);
+  }
+
+  ros::NodeHandle nh_, pnh_;
+  mrg_ros::FleetWorld world_;
+  std::unique_ptr<mrg::FleetDomain> domain_;
+  std::string frame_id_, person_frame_, controller_ns_;
+  double rate_ = 20.0, time_scale_ = 1.0, goal_tolerance_ = 0.5, resend_period_ = 1.0, echo_timeout_ = 30.0;
+  bool publish_clock_ = false, simulate_person_ = true;
+  uint64_t person_seed_ = 0;
+  std::vector<SimRobot> robots_;
+  std::mutex mutex_;
+  ros::Time sim_time_, last_time_;
+  ros::WallTime last_wall_;
+  uint64_t tick_ = 0;
+  ros::Publisher clock_pub_, markers_pub_, location_pub_, result_pub_;
+  ros::Subscriber state_sub_;
+  ros::ServiceServer start_srv_;
+  ros::CallbackQueue start_queue_;
+  std::unique_ptr<ros::AsyncSpinner> start_spinner_;
+  ros::WallTimer timer_;
+  tf2_ros::TransformBroadcaster tf_;
+  // The person.
+  PersonPhase phase_ = PersonPhase::Idle;
+  mrg::PersonState person_;
+  mrg::VertexId next_ = mrg::kNoVertex, goal_ = mrg::kNoVertex, start_ = mrg::kNoVertex;
+  int start_dir_ = 0, robots_asked_ = 0, steps_ = 0;
+  double progress_ = 0.0, walked_ = 0.0, person_yaw_ = 0.0;
+  mrg::Point2 person_point_{0.0, 0.0};
+  uint32_t episode_ = 0, seq_ = 0;
+  std::mt19937_64 rng_;
+  ros::WallTime sent_wall_, first_sent_wall_;
+  multi_robot_guidance::FleetGuidanceState last_state_;
+  bool have_state_ = false;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (mrg_ros::printHelpIfAsked(argc, argv, "fleet_simulator",
+                                "Simulates fleet robots (robot_i/move_base, odom, tf, status, screen) "
+                                "doing background tasks over the graph, and a person who follows "
+                                "their screens (~start_episode).")) {
+    return 0;
+  }
+  ros::init(argc, argv, "fleet_simulator");
+  FleetSimulatorNode node{ros::NodeHandle(), ros::NodeHandle("~")};
+  if (!node.start()) return 1;
+  ros::spin();
+  return 0;
+}
