@@ -440,7 +440,8 @@ class FleetSimulatorNode {
     for (int pass = 0; pass < 2; ++pass) {
       const uint8_t mode = pass == 0 ? Screen::FOLLOW_ME : Screen::ARROW;
       for (const SimRobot& r : robots_) {
-        if (!r.alive || !domain_->atPersonNode(r.state, person_) || r.screen.mode != mode) continue;
+        // At the person's node, or (its goal already received) just leaving it.
+        if (!r.alive || r.state.from != person_.node || r.screen.mode != mode) continue;
         if (std::find(adj.begin(), adj.end(), r.screen.toward) == adj.end()) continue;
         person_.assistance = pass == 0 ? mrg::Assistance::Led : mrg::Assistance::Directed;
         person_.assisting_robot = r.id;
@@ -473,6 +474,7 @@ class FleetSimulatorNode {
         first_sent_wall_ = first;
       }
     }
+    if (!world_.graph.contains(person_.node)) return;  // no episode yet
     mrg::Point2 at = world_.graph.position(person_.node);
     if (phase_ == PersonPhase::Walking) {
       const double len = mrg::euclidDist(world_.graph, person_.node, next_);
@@ -499,7 +501,7 @@ class FleetSimulatorNode {
         publishLocation();
       }
     }
-    if (phase_ != PersonPhase::Idle || episode_ > 0) {
+    {
       geometry_msgs::TransformStamped t;
       t.header.stamp = stamp;
       t.header.frame_id = frame_id_;

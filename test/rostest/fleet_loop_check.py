@@ -1,0 +1,128 @@
+#!/usr/bin/python3
+"""rostest node: the fleet loop (fleet_simulator with its person, fleet_controller).
+  - test_a_episodes: each of ~instances ([start, goal] pairs) runs to its end: the person's
+    EpisodeResult says the goal was reached, or the controller's state says capped (300 s);
+    every ASSIGN the controller published sent a robot that arrives no later than the person
+    could (robot_time <= person_time), or to the person's own node (catching up with them).
+  - test_b_abort: an episode's first move_base goal is aborted (robot_i/abort_goal); the
+    controller replans (its state counts a replan naming the robot) and the episode ends.
+  - test_c_killed_robot: a robot stops reporting (robot_i/set_alive false: no tf); the
+    controller takes it out of the fleet (state.removed) and the next episode still ends.
+Waits on states (latched topics, counters), never on the order of messages of two topics.
+"""
+import threading
+import time
+import unittest
+
+import rospy
+import rostest
+from std_srvs.srv import SetBool, Trigger
+
+from multi_robot_guidance.msg import EpisodeResult, FleetDecision, FleetGuidanceState
+from multi_robot_guidance.srv import StartSimulatedEpisode
+
+
+class FleetLoop(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("fleet_loop_check")
+        cls.lock = threading.Lock()
+        cls.decisions = []
+        cls.results = {}
+        cls.state = None
+        rospy.Subscriber("/fleet_controller/decisions", FleetDecision, cls.on_decision, queue_size=200)
+        rospy.Subscriber("/fleet_controller/state", FleetGuidanceState, cls.on_state, queue_size=10)
+        rospy.Subscriber("/fleet_simulator/episode_result", EpisodeResult, cls.on_result, queue_size=10)
+        rospy.wait_for_service("/fleet_simulator/start_episode", timeout=60.0)
+        rospy.wait_for_service("/fleet_controller/start_episode", timeout=60.0)
+        cls.start = rospy.ServiceProxy("/fleet_simulator/start_episode", StartSimulatedEpisode)
+
+    @classmethod
+    def on_decision(cls, msg):
+        with cls.lock:
+            cls.decisions.append(msg)
+
+    @classmethod
+    def on_state(cls, msg):
+        with cls.lock:
+            cls.state = msg
+
+    @classmethod
+    def on_result(cls, msg):
+        with cls.lock:
+            cls.results[msg.episode] = msg
+
+    def wait_for(self, what, predicate, timeout=40.0):
+        deadline = time.time() + timeout
+        while time.time() < deadline and not rospy.is_shutdown():
+            with self.lock:
+                value = predicate()
+            if value:
+                return value
+            time.sleep(0.05)
+        self.fail("timed out waiting for " + what)
+
+    def run_episode(self, start, goal, during=None):
+        res = self.start(start_node=start, start_dir=0, goal=goal, robots=0)
+        self.assertTrue(res.success, res.message)
+        ep = res.episode
+        if during:
+            during(ep)
+        # The end: the person's result, or the controller's state of this episode no longer active.
+        self.wait_for("the end of episode %d" % ep, lambda: ep in self.results or (
+            self.state is not None and self.state.episode == ep and not self.state.active
+            and (self.state.at_goal or self.state.capped)))
+        state = self.wait_for("the final state of episode %d" % ep, lambda: self.state if (
+            self.state is not None and self.state.episode == ep and not self.state.active) else None)
+        self.assertTrue(state.at_goal or state.capped, "episode %d ended neither at the goal nor capped" % ep)
+        if state.at_goal:
+            self.assertEqual(state.person_node, goal)
+        return ep, state
+
+    def check_assigns(self, ep):
+        with self.lock:
+            assigns = [d for d in self.decisions if d.episode == ep and d.action == "ASSIGN"]
+        for d in assigns:
+            self.assertTrue(d.node == d.person_node or d.robot_time <= d.person_time + 1e-6,
+                            "robot_%d sent to %d: %.1f s away, the person %.1f s" %
+                            (d.robot, d.node, d.robot_time, d.person_time))
+        return assigns
+
+    def test_a_episodes(self):
+        for start, goal in rospy.get_param("~instances"):
+            ep, state = self.run_episode(start, goal)
+            self.check_assigns(ep)
+            with self.lock:
+                n = len([d for d in self.decisions if d.episode == ep])
+            self.assertGreater(n, 0, "no decision published in episode %d" % ep)
+
+    def test_b_abort(self):
+        aborted = []
+
+        def abort_first_goal(ep):
+            d = self.wait_for("a goal sent in episode %d" % ep, lambda: next(
+                (d for d in self.decisions if d.episode == ep and d.action in ("ASSIGN", "LEAD")), None))
+            res = rospy.ServiceProxy("/robot_%d/abort_goal" % d.robot, Trigger)()
+            if res.success:
+                aborted.append(d.robot)
+                self.wait_for("a replan", lambda: self.state is not None and self.state.episode == ep
+                              and self.state.replans >= 1)
+        ep, state = self.run_episode(0, 48, during=abort_first_goal)
+        self.assertTrue(aborted, "no goal was active to abort")
+        self.assertGreaterEqual(state.replans, 1)
+        self.assertIn("robot_%d" % aborted[0], state.last_replan)
+        with self.lock:
+            self.assertTrue(any(d.episode == ep and d.reason.startswith("replan") for d in self.decisions))
+
+    def test_c_killed_robot(self):
+        res = rospy.ServiceProxy("/robot_2/set_alive", SetBool)(data=False)
+        self.assertTrue(res.success)
+        self.wait_for("robot_2 removed", lambda: self.state is not None and 2 in self.state.removed)
+        ep, state = self.run_episode(42, 6)
+        self.assertNotIn(2, state.robots)
+        for d in self.check_assigns(ep):
+            self.assertNotEqual(d.robot, 2)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("multi_robot_guidance", "fleet_loop", FleetLoop)
