@@ -282,6 +282,11 @@ class FleetControllerNode {
     }
     last_action_ = s.last_action;
     released_from_ = s.released_from;
+    for (FleetRobot& r : robots_) {
+      if (!r.pending_release) continue;
+      if (r.help_node != mrg::kNoVertex) r.pending_release = false;  // sent again
+      else if (r.screen == Screen::NONE) releaseRobot(r);
+    }
   }
 
   void carryOut(const mrg::FleetState& s, const mrg::FleetAction& a) {
@@ -305,10 +310,11 @@ class FleetControllerNode {
         break;
       }
       case mrg::FleetActionType::ReleaseRobot:
+        // Cancelled at the end of the decision unless sent again in it (a cancel and a later
+        // goal travel on two topics and could arrive the other way round); a robot showing its
+        // screen stays until the person has left (the next location).
         r.help_node = mrg::kNoVertex;
-        // A robot showing its screen stays until the person has left (the next location).
-        if (r.screen == Screen::NONE) releaseRobot(r);
-        else r.pending_release = true;
+        r.pending_release = true;
         break;
       case mrg::FleetActionType::Wait:
         break;
@@ -316,6 +322,7 @@ class FleetControllerNode {
   }
 
   void sendGoal(FleetRobot& r, mrg::VertexId v, double expected) {
+    r.pending_release = false;
     move_base_msgs::MoveBaseGoal goal;
     goal.target_pose.header.frame_id = frame_id_;
     goal.target_pose.header.stamp = ros::Time::now();
@@ -358,8 +365,11 @@ class FleetControllerNode {
     if (serial != r.goal_serial) return;  // a goal replaced or cancelled by this node
     r.goal_node = mrg::kNoVertex;
     if (st == actionlib::SimpleClientGoalState::SUCCEEDED) return;
-    replan(r, mrg_ros::robotName(id) + "'s goal to " + std::to_string(r.help_node) + " ended " + st.toString() +
-                  (st.getText().empty() ? "" : " (" + st.getText() + ")"));
+    // Replanned from the check timer: a goal sent from inside actionlib's done callback
+    // confuses its client state machine.
+    faults_.push_back({id, mrg_ros::robotName(id) + "'s goal to " + std::to_string(r.help_node) + " ended " +
+                               st.toString() + (st.getText().empty() ? "" : " (" + st.getText() + ")")});
+    check_now_timer_ = nh_.createTimer(ros::Duration(0.001), &FleetControllerNode::onCheck, this, /*oneshot=*/true);
   }
 
   void replan(FleetRobot& r, const std::string& why) {
@@ -374,6 +384,12 @@ class FleetControllerNode {
   }
 
   void onCheck(const ros::TimerEvent&) {
+    const auto faults = std::move(faults_);
+    faults_.clear();
+    for (const auto& f : faults) {
+      FleetRobot& r = robots_[static_cast<size_t>(f.first)];
+      if (r.in_fleet && active_episode_) replan(r, f.second);
+    }
     const ros::Time now = ros::Time::now();
     for (FleetRobot& r : robots_) {
       if (!r.in_fleet) continue;
@@ -480,7 +496,8 @@ class FleetControllerNode {
   ros::Publisher state_pub_, decision_pub_;
   ros::Subscriber location_sub_;
   ros::ServiceServer start_srv_, stop_srv_;
-  ros::Timer check_timer_;
+  ros::Timer check_timer_, check_now_timer_;
+  std::vector<std::pair<int, std::string>> faults_;  // goals that failed: (robot, why)
   uint32_t episode_ = 0, location_seq_ = 0, decisions_ = 0, replans_ = 0;
   std::string last_replan_;
   bool decided_any_ = false, active_episode_ = false, at_goal_ = false, capped_ = false;

@@ -1,13 +1,17 @@
 #!/usr/bin/python3
 """rostest node: the fleet loop (fleet_simulator with its person, fleet_controller).
-  - test_a_episodes: each of ~instances ([start, goal] pairs) runs to its end: the person's
+  - test_a_episodes: each of ~instances ([start, goal] pairs; start -1: where a robot stands
+    then, as the batch evaluator's instances start at a robot) runs to its end: the person's
     EpisodeResult says the goal was reached, or the controller's state says capped (300 s);
     every ASSIGN the controller published sent a robot that arrives no later than the person
-    could (robot_time <= person_time), or to the person's own node (catching up with them).
+    could (robot_time <= person_time), or to the person's own node (catching up with them);
+    after every LEAD(robot, n) the person's next node is n (they walked with the robot).
   - test_b_abort: an episode's first move_base goal is aborted (robot_i/abort_goal); the
     controller replans (its state counts a replan naming the robot) and the episode ends.
   - test_c_killed_robot: a robot stops reporting (robot_i/set_alive false: no tf); the
     controller takes it out of the fleet (state.removed) and the next episode still ends.
+Parameters: ~instances, ~faults (true: run b and c), ~expect_leads (false: true asserts that
+some LEAD was followed, for the single_robot planner, which always leads).
 Waits on states (latched topics, counters), never on the order of messages of two topics.
 """
 import threading
@@ -18,7 +22,7 @@ import rospy
 import rostest
 from std_srvs.srv import SetBool, Trigger
 
-from multi_robot_guidance.msg import EpisodeResult, FleetDecision, FleetGuidanceState
+from multi_robot_guidance.msg import EpisodeResult, FleetDecision, FleetGuidanceState, FleetRobotStatus
 from multi_robot_guidance.srv import StartSimulatedEpisode
 
 
@@ -33,6 +37,9 @@ class FleetLoop(unittest.TestCase):
         rospy.Subscriber("/fleet_controller/decisions", FleetDecision, cls.on_decision, queue_size=200)
         rospy.Subscriber("/fleet_controller/state", FleetGuidanceState, cls.on_state, queue_size=10)
         rospy.Subscriber("/fleet_simulator/episode_result", EpisodeResult, cls.on_result, queue_size=10)
+        cls.status = {}
+        for i in range(rospy.get_param("~robots", 3)):
+            rospy.Subscriber("/robot_%d/status" % i, FleetRobotStatus, cls.on_status, queue_size=10)
         rospy.wait_for_service("/fleet_simulator/start_episode", timeout=60.0)
         rospy.wait_for_service("/fleet_controller/start_episode", timeout=60.0)
         cls.start = rospy.ServiceProxy("/fleet_simulator/start_episode", StartSimulatedEpisode)
@@ -41,6 +48,11 @@ class FleetLoop(unittest.TestCase):
     def on_decision(cls, msg):
         with cls.lock:
             cls.decisions.append(msg)
+
+    @classmethod
+    def on_status(cls, msg):
+        with cls.lock:
+            cls.status[msg.robot] = msg
 
     @classmethod
     def on_state(cls, msg):
@@ -62,7 +74,14 @@ class FleetLoop(unittest.TestCase):
             time.sleep(0.05)
         self.fail("timed out waiting for " + what)
 
+    def standing_robot_node(self, goal):
+        """The node where some robot stands now (not the goal), waiting for one."""
+        return self.wait_for("a robot standing at a node", lambda: next(
+            (st.node for st in self.status.values() if st.node >= 0 and st.node != goal), None))
+
     def run_episode(self, start, goal, during=None):
+        if start < 0:
+            start = self.standing_robot_node(goal)
         res = self.start(start_node=start, start_dir=0, goal=goal, robots=0)
         self.assertTrue(res.success, res.message)
         ep = res.episode
@@ -88,15 +107,37 @@ class FleetLoop(unittest.TestCase):
                             (d.robot, d.node, d.robot_time, d.person_time))
         return assigns
 
+    def check_leads(self, ep):
+        """Every LEAD(robot, n) at node p is followed by the person's next node being n."""
+        with self.lock:
+            ds = [d for d in self.decisions if d.episode == ep]
+        leads = 0
+        for k, d in enumerate(ds):
+            if d.action != "LEAD":
+                continue
+            after = next((e for e in ds[k + 1:] if e.person_node != d.person_node), None)
+            if after is None:
+                continue  # the episode ended on this step
+            leads += 1
+            self.assertEqual(after.person_node, d.node, "led by robot_%d from %d to %d, the person went to %d" %
+                             (d.robot, d.person_node, d.node, after.person_node))
+        return leads
+
     def test_a_episodes(self):
+        leads = 0
         for start, goal in rospy.get_param("~instances"):
             ep, state = self.run_episode(start, goal)
             self.check_assigns(ep)
+            leads += self.check_leads(ep)
             with self.lock:
                 n = len([d for d in self.decisions if d.episode == ep])
             self.assertGreater(n, 0, "no decision published in episode %d" % ep)
+        if rospy.get_param("~expect_leads", False):
+            self.assertGreater(leads, 0, "no LEAD followed by a step in these instances: the test shows nothing")
 
     def test_b_abort(self):
+        if not rospy.get_param("~faults", True):
+            self.skipTest("~faults is false")
         aborted = []
 
         def abort_first_goal(ep):
@@ -115,6 +156,8 @@ class FleetLoop(unittest.TestCase):
             self.assertTrue(any(d.episode == ep and d.reason.startswith("replan") for d in self.decisions))
 
     def test_c_killed_robot(self):
+        if not rospy.get_param("~faults", True):
+            self.skipTest("~faults is false")
         res = rospy.ServiceProxy("/robot_2/set_alive", SetBool)(data=False)
         self.assertTrue(res.success)
         self.wait_for("robot_2 removed", lambda: self.state is not None and 2 in self.state.removed)
