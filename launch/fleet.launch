@@ -2,7 +2,7 @@
   <!-- A fleet guiding a person, live: map_publisher (the map), fleet_simulator (the robots
        robot_0 .. robot_{robots-1} with their move_base servers, tf, screens, background tasks,
        and the simulated person), fleet_controller (plans online with `planner`) and, with
-       rviz:=true, rviz/guidance.rviz. Start an episode with
+       rviz:=true, rviz/fleet.rviz. Start an episode with
          rosservice call /fleet_simulator/start_episode "{start_node: 0, start_dir: 0, goal: 24, robots: 0}"
        time_scale > 1 runs simulated time faster (the simulator publishes /clock). -->
   <arg name="map" default="$(find multi_robot_guidance)/maps/grid.yaml" doc="map_server YAML"/>
@@ -16,7 +16,7 @@
   <arg name="task_seed" default="0" doc="seed of the robots' background tasks"/>
   <arg name="seed" default="0" doc="seed of the planner and of the simulated person"/>
   <arg name="time_scale" default="1.0" doc="simulated seconds per wall second"/>
-  <arg name="rviz" default="false" doc="start rviz with rviz/guidance.rviz"/>
+  <arg name="rviz" default="false" doc="start rviz with rviz/fleet.rviz"/>
 
   <param name="/use_sim_time" value="true"/>
   <node pkg="multi_robot_guidance" type="map_publisher" name="map_publisher" required="true">
@@ -45,5 +45,5 @@
     <param name="seed" value="$(arg seed)"/>
   </node>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
-        args="-d $(find multi_robot_guidance)/rviz/guidance.rviz"/>
+        args="-d $(find multi_robot_guidance)/rviz/fleet.rviz"/>
 </launch>

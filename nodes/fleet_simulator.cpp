@@ -26,6 +26,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "lib/fleet_setup.h"
+#include "lib/graph_markers.h"
 #include "lib/markers.h"
 #include "lib/node_help.h"
 #include "lib/ros_params.h"
@@ -93,6 +94,12 @@ class FleetSimulatorNode {
     robots_.resize(world_.home_bases.size());
     for (size_t i = 0; i < robots_.size(); ++i) setUpRobot(static_cast<int>(i), start.robots[i]);
     markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1);
+    graph_markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("graph_markers", 1, /*latch=*/true);
+    {
+      mrg_ros::GraphMarkerOptions options;
+      options.frame_id = frame_id_;
+      graph_markers_pub_.publish(mrg_ros::graphMarkers(world_.graph, ros::Time::now(), options));
+    }
     if (simulate_person_) {
       location_pub_ = nh_.advertise<multi_robot_guidance::PersonLocation>("person_location", 50);
       result_pub_ = pnh_.advertise<multi_robot_guidance::EpisodeResult>("episode_result", 1, /*latch=*/true);
@@ -580,7 +587,7 @@ class FleetSimulatorNode {
   ros::Time sim_time_, last_time_;
   ros::WallTime last_wall_;
   uint64_t tick_ = 0;
-  ros::Publisher clock_pub_, markers_pub_, location_pub_, result_pub_;
+  ros::Publisher clock_pub_, markers_pub_, graph_markers_pub_, location_pub_, result_pub_;
   ros::Subscriber state_sub_;
   ros::ServiceServer start_srv_;
   ros::CallbackQueue start_queue_;

@@ -15,7 +15,7 @@ import xml.etree.ElementTree as ET
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 LAUNCH = sorted(glob.glob(os.path.join(REPO, "launch", "*.launch")))
-SHOWS_SOMETHING = {"graph_builder.launch", "guidance.launch", "guidance_episode.launch"}
+SHOWS_SOMETHING = {"graph_builder.launch", "guidance.launch", "guidance_episode.launch", "fleet.launch"}
 
 
 

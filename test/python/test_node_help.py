@@ -9,7 +9,8 @@ import unittest
 from multi_robot_guidance.programs import require_program
 
 REPO = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-NODES = ["map_publisher", "graph_builder", "policy_solver", "guidance_controller", "simulated_human"]
+NODES = ["map_publisher", "graph_builder", "policy_solver", "guidance_controller", "simulated_human",
+         "fleet_simulator", "fleet_controller"]
 
 
 
