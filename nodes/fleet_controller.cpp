@@ -379,6 +379,10 @@ class FleetControllerNode {
     last_replan_ = why;
     ROS_WARN("fleet_controller: %s; replanning", why.c_str());
     if (planner_) planner_->reset();
+    // A new decision point: the restrictions that follow DIRECT or a RELEASE (by robot index,
+    // which a removal renumbers) do not carry over.
+    last_action_ = mrg::FleetAction{};
+    released_from_.clear();
     decide("replan: " + why);
     publishState();
   }
