@@ -29,6 +29,8 @@
   <depend>actionlib</depend>
   <depend>actionlib_msgs</depend>
   <depend>move_base_msgs</depend>
+  <!-- fleet_simulator publishes /clock (a dependency of roscpp, found through it) -->
+  <depend>rosgraph_msgs</depend>
   <depend>libopencv-dev</depend>
   <depend>yaml-cpp</depend>
   <depend>boost</depend>
