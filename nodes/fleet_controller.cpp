@@ -73,6 +73,7 @@ class FleetControllerNode {
       node_tolerance_ = params.number("node_tolerance", 0.3, 0.0, 1e6);
       late_factor_ = params.number("late_factor", 2.0, 1.0, 1e6);
       late_margin_ = params.number("late_margin", 5.0, 0.0, 1e6);
+      server_timeout_ = params.number("server_timeout", 10.0, 0.0, 1e6);
       check_rate_ = params.number("check_rate", 10.0, 0.1, 1000.0);
       params.warnUnknown();
     } catch (const std::exception& e) {
@@ -95,6 +96,14 @@ class FleetControllerNode {
                                     robots_[i].status = *m;
                                     robots_[i].have_status = true;
                                   }));
+    }
+    // Goals sent before a client has connected to its server are lost (they would only show as
+    // late): wait for the servers first (the spinner runs already, see main()).
+    for (FleetRobot& r : robots_) {
+      if (!r.client->waitForServer(ros::Duration(server_timeout_))) {
+        ROS_WARN("fleet_controller: %s/move_base not connected within ~server_timeout (%.1f s); goals to it "
+                 "may be lost (and then replanned as late)", mrg_ros::robotName(r.id).c_str(), server_timeout_);
+      }
     }
     rebuildDomain();
     state_pub_ = pnh_.advertise<multi_robot_guidance::FleetGuidanceState>("state", 1, /*latch=*/true);
@@ -490,7 +499,7 @@ class FleetControllerNode {
   std::string planner_kind_, frame_id_;
   mrg::UctParams uct_;
   uint64_t seed_ = 0;
-  double check_rate_ = 10.0, robot_timeout_ = 2.0, node_tolerance_ = 0.3, late_factor_ = 2.0, late_margin_ = 5.0;
+  double server_timeout_ = 10.0, check_rate_ = 10.0, robot_timeout_ = 2.0, node_tolerance_ = 0.3, late_factor_ = 2.0, late_margin_ = 5.0;
   std::vector<FleetRobot> robots_;
   std::vector<int> active_, removed_;
   std::unique_ptr<mrg::FleetDomain> domain_;
@@ -521,7 +530,10 @@ int main(int argc, char** argv) {
   }
   ros::init(argc, argv, "fleet_controller");
   FleetControllerNode node{ros::NodeHandle(), ros::NodeHandle("~")};
+  // One spinner thread (callbacks stay serial); it runs while start() waits for the servers.
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
   if (!node.start()) return 1;
-  ros::spin();
+  ros::waitForShutdown();
   return 0;
 }
