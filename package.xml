@@ -25,6 +25,12 @@
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>
+  <!-- fleet_simulator / fleet_controller: move_base goals of the fleet robots -->
+  <depend>actionlib</depend>
+  <depend>actionlib_msgs</depend>
+  <depend>move_base_msgs</depend>
+  <!-- fleet_simulator publishes /clock (a dependency of roscpp, found through it) -->
+  <depend>rosgraph_msgs</depend>
   <depend>libopencv-dev</depend>
   <depend>yaml-cpp</depend>
   <depend>boost</depend>
