@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "multi_robot_guidance/experiment/experiment.h"
+#include "multi_robot_guidance/util/uct.h"
 
 namespace mrg {
 
@@ -259,20 +260,6 @@ std::vector<ParamField> UctParams::fields() {
 
 namespace {
 
-constexpr uint32_t kNoNode = 0xffffffffu;
-
-struct UctEdge {
-  FleetAction action;
-  uint32_t visits = 0;
-  double total = 0.0;
-  std::vector<std::pair<uint64_t, uint32_t>> outcomes;  // abstract state key -> child node
-};
-
-struct UctNode {
-  uint32_t visits = 0;
-  std::vector<UctEdge> edges;
-};
-
 // Tree edges stand for an action up to the robot of an ASSIGN (chosen when it is applied).
 bool sameTreeAction(const FleetAction& a, const FleetAction& b) {
   if (a.type != b.type) return false;
@@ -315,42 +302,16 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-struct UctPlanner::Tree {
+// The fleet domain as the generic tree search (util/uct.h) sees it: the restricted action set,
+// simulations up to the horizon of the decision, SingleRobot rollouts.
+struct UctPlanner::SearchDomain {
+  using State = FleetState;
+  using Action = FleetAction;
   const FleetDomain* domain = nullptr;
-  const UctParams* params = nullptr;
-  std::vector<UctNode> nodes;
-  uint32_t root = kNoNode;
-  std::mt19937_64 rng;
+  double horizon_end = 0.0;
 
-  uint32_t newNode(const FleetState& s) {
-    UctNode node;
-    for (const FleetAction& a : restrictedActions(*domain, s)) node.edges.push_back(UctEdge{a, 0, 0.0, {}});
-    nodes.push_back(std::move(node));
-    return static_cast<uint32_t>(nodes.size() - 1);
-  }
-
-  // The root's edges made those of the true state `s` (kept statistics where the action is
-  // the same).
-  void refreshRoot(const FleetState& s) {
-    if (root == kNoNode) {
-      root = newNode(s);
-      return;
-    }
-    std::vector<UctEdge> old = std::move(nodes[root].edges);
-    std::vector<UctEdge> edges;
-    for (const FleetAction& a : restrictedActions(*domain, s)) {
-      auto it = std::find_if(old.begin(), old.end(), [&](const UctEdge& e) { return sameTreeAction(e.action, a); });
-      if (it != old.end()) {
-        edges.push_back(std::move(*it));
-        edges.back().action = a;
-      } else {
-        edges.push_back(UctEdge{a, 0, 0.0, {}});
-      }
-    }
-    nodes[root].edges = std::move(edges);
-  }
-
-  // The concrete action of an edge in `s`, or false when it does not apply there.
+  std::vector<FleetAction> actions(const FleetState& s) const { return restrictedActions(*domain, s); }
+  // The robot of an ASSIGN is chosen on the concrete state.
   bool concrete(const FleetState& s, const FleetAction& edge_action, FleetAction* out) const {
     FleetAction a = edge_action;
     if (a.type == FleetActionType::AssignRobot) {
@@ -361,99 +322,20 @@ struct UctPlanner::Tree {
     *out = a;
     return true;
   }
-
-  void simulate(const FleetState& root_state, double horizon_end) {
-    const FleetDomain& d = *domain;
-    FleetState s = root_state;
-    s.task_seed = rng();  // the search does not know the robots' future tasks
-    std::vector<std::pair<uint32_t, uint32_t>> path;  // (node, edge)
-    std::vector<double> rewards;
-    uint32_t node = root;
-    double leaf = 0.0;
-    while (true) {
-      if (d.isTerminal(s) || s.time >= horizon_end) break;
-      // UCB1 over the edges that apply here; an untried one first.
-      const UctNode& n = nodes[node];
-      int chosen = -1;
-      FleetAction action;
-      double best = -kInfinity;
-      const double log_visits = std::log(std::max<uint32_t>(n.visits, 1));
-      for (size_t e = 0; e < n.edges.size(); ++e) {
-        FleetAction a;
-        if (!concrete(s, n.edges[e].action, &a)) continue;
-        const UctEdge& edge = n.edges[e];
-        if (edge.visits == 0) {
-          chosen = static_cast<int>(e);
-          action = a;
-          break;
-        }
-        const double score = edge.total / edge.visits / params->reward_bound +
-                             params->exploration * std::sqrt(log_visits / edge.visits);
-        if (score > best) {
-          best = score;
-          chosen = static_cast<int>(e);
-          action = a;
-        }
-      }
-      if (chosen < 0) {
-        leaf = singleRobotRollout(d, s, horizon_end, rng);
-        break;
-      }
-      const FleetStep step = d.apply(s, action, rng);
-      path.emplace_back(node, static_cast<uint32_t>(chosen));
-      rewards.push_back(step.reward);
-      const uint64_t key = stateKey(d, s);
-      auto& outcomes = nodes[node].edges[static_cast<size_t>(chosen)].outcomes;
-      auto it = std::find_if(outcomes.begin(), outcomes.end(), [key](const auto& o) { return o.first == key; });
-      if (it != outcomes.end()) {
-        node = it->second;
-        continue;
-      }
-      if (nodes.size() < static_cast<size_t>(params->max_nodes)) {
-        const uint32_t child = newNode(s);  // may move nodes: `outcomes` is not used after this
-        nodes[path.back().first].edges[path.back().second].outcomes.emplace_back(key, child);
-      }
-      leaf = singleRobotRollout(d, s, horizon_end, rng);
-      break;
-    }
-    double ret = leaf;
-    for (size_t i = path.size(); i-- > 0;) {
-      ret += rewards[i];
-      UctNode& n = nodes[path[i].first];
-      UctEdge& edge = n.edges[path[i].second];
-      ++n.visits;
-      ++edge.visits;
-      edge.total += std::max(ret, -params->reward_bound);
-    }
+  bool sameEdge(const FleetAction& a, const FleetAction& b) const { return sameTreeAction(a, b); }
+  // The search does not know the robots' future tasks.
+  void beginSimulation(FleetState& s, std::mt19937_64& rng) const { s.task_seed = rng(); }
+  bool stop(const FleetState& s) const { return domain->isTerminal(s) || s.time >= horizon_end; }
+  double apply(FleetState& s, const FleetAction& a, std::mt19937_64& rng) const {
+    return domain->apply(s, a, rng).reward;
   }
-
-  // Keeps only the subtree below `new_root` (renumbered, the root first).
-  void reroot(uint32_t new_root) {
-    std::vector<UctNode> kept;
-    std::vector<uint32_t> order = {new_root};
-    std::vector<uint32_t> remap(nodes.size(), kNoNode);
-    remap[new_root] = 0;
-    for (size_t i = 0; i < order.size(); ++i) {
-      for (const UctEdge& e : nodes[order[i]].edges) {
-        for (const auto& o : e.outcomes) {
-          if (remap[o.second] == kNoNode) {
-            remap[o.second] = static_cast<uint32_t>(order.size());
-            order.push_back(o.second);
-          }
-        }
-      }
-    }
-    kept.reserve(order.size());
-    for (uint32_t old : order) {
-      kept.push_back(std::move(nodes[old]));
-      for (UctEdge& e : kept.back().edges) {
-        for (auto& o : e.outcomes) o.second = remap[o.second];
-      }
-    }
-    nodes = std::move(kept);
-    root = 0;
+  uint64_t key(const FleetState& s) const { return stateKey(*domain, s); }
+  double rollout(const FleetState& s, std::mt19937_64& rng) const {
+    return singleRobotRollout(*domain, s, horizon_end, rng);
   }
 };
+
+struct UctPlanner::Tree : UctTree<UctPlanner::SearchDomain> {};
 
 UctPlanner::UctPlanner(const FleetDomain& domain, const UctParams& params, uint64_t seed)
     : domain_(domain), params_(params), seed_(seed) {
@@ -468,8 +350,6 @@ void UctPlanner::reset() {
   trees_.clear();
   for (int t = 0; t < params_.threads; ++t) {
     auto tree = std::make_unique<Tree>();
-    tree->domain = &domain_;
-    tree->params = &params_;
     tree->rng.seed(splitmix64(seed_ ^ splitmix64(static_cast<uint64_t>(t) + 1)));
     trees_.push_back(std::move(tree));
   }
@@ -490,8 +370,11 @@ double UctPlanner::budgetSeconds(const FleetState& s) const {
 
 FleetAction UctPlanner::decide(const FleetState& s) {
   const auto t0 = std::chrono::steady_clock::now();
-  const double horizon_end = s.time + params_.horizon;
-  for (auto& tree : trees_) tree->refreshRoot(s);
+  SearchDomain search_domain;
+  search_domain.domain = &domain_;
+  search_domain.horizon_end = s.time + params_.horizon;
+  const UctSearchParams search_params = params_.searchParams();
+  for (auto& tree : trees_) tree->refreshRoot(search_domain, s);
   const size_t threads = trees_.size();
   std::vector<uint64_t> done(threads, 0);
   const double budget = budgetSeconds(s);
@@ -500,11 +383,11 @@ FleetAction UctPlanner::decide(const FleetState& s) {
     if (params_.rollouts > 0) {
       const uint64_t count = static_cast<uint64_t>(params_.rollouts) / threads +
                              (t < static_cast<uint64_t>(params_.rollouts) % threads ? 1 : 0);
-      for (uint64_t i = 0; i < count; ++i) tree.simulate(s, horizon_end);
+      for (uint64_t i = 0; i < count; ++i) tree.simulate(search_domain, s, search_params);
       done[t] = count;
     } else {
       do {
-        for (int i = 0; i < 16; ++i) tree.simulate(s, horizon_end);
+        for (int i = 0; i < 16; ++i) tree.simulate(search_domain, s, search_params);
         done[t] += 16;
       } while (secondsSince(t0) < budget);
     }
@@ -516,62 +399,25 @@ FleetAction UctPlanner::decide(const FleetState& s) {
     for (size_t t = 0; t < threads; ++t) workers.emplace_back(search, t);
     for (auto& w : workers) w.join();
   }
-  // The root edges merged over the trees; the most visited wins (ties: the better mean return,
-  // then the earlier edge).
-  const UctNode& root0 = trees_[0]->nodes[trees_[0]->root];
-  int chosen = -1;
-  double best_mean = -kInfinity;
-  uint64_t best_visits = 0;
+  // The root edges merged over the trees; the most visited wins.
+  std::vector<const UctTree<SearchDomain>*> trees;
+  for (const auto& tree : trees_) trees.push_back(tree.get());
   FleetAction action;
-  for (size_t e = 0; e < root0.edges.size(); ++e) {
-    FleetAction a;
-    if (!trees_[0]->concrete(s, root0.edges[e].action, &a)) continue;
-    uint64_t visits = 0;
-    double total = 0.0;
-    for (const auto& tree : trees_) {
-      for (const UctEdge& edge : tree->nodes[tree->root].edges) {
-        if (sameTreeAction(edge.action, a)) {
-          visits += edge.visits;
-          total += edge.total;
-        }
-      }
-    }
-    if (visits == 0) continue;
-    const double mean = total / static_cast<double>(visits);
-    if (chosen < 0 || visits > best_visits || (visits == best_visits && mean > best_mean)) {
-      chosen = static_cast<int>(e);
-      best_mean = mean;
-      best_visits = visits;
-      action = a;
-    }
-  }
+  const bool found = mostVisitedRootAction(search_domain, trees, s, &action);
   stats_.simulations = 0;
   for (uint64_t n : done) stats_.simulations += n;
   stats_.seconds = secondsSince(t0);
-  stats_.nodes = trees_[0]->nodes.size();
+  stats_.nodes = trees_[0]->size();
   ++decisions_;
-  if (chosen < 0) return SingleRobotPlanner(domain_).decide(s);  // nothing searched applies
+  if (!found) return SingleRobotPlanner(domain_).decide(s);  // nothing searched applies
   return action;
 }
 
 void UctPlanner::observe(const FleetAction& a, const FleetState& after) {
+  SearchDomain search_domain;
+  search_domain.domain = &domain_;
   const uint64_t key = stateKey(domain_, after);
-  for (auto& tree : trees_) {
-    if (tree->root == kNoNode) continue;
-    uint32_t child = kNoNode;
-    for (const UctEdge& e : tree->nodes[tree->root].edges) {
-      if (!sameTreeAction(e.action, a)) continue;
-      for (const auto& o : e.outcomes) {
-        if (o.first == key) child = o.second;
-      }
-    }
-    if (child == kNoNode) {
-      tree->nodes.clear();
-      tree->root = kNoNode;
-    } else {
-      tree->reroot(child);
-    }
-  }
+  for (auto& tree : trees_) tree->advance(search_domain, a, key);
 }
 
 }  // namespace mrg

@@ -16,6 +16,7 @@
 
 #include "multi_robot_guidance/fleet/fleet_domain.h"
 #include "multi_robot_guidance/util/parameters.h"
+#include "multi_robot_guidance/util/uct.h"
 
 namespace mrg {
 
@@ -92,6 +93,7 @@ struct UctParams {
   int threads = 1;               // trees searched in parallel (root parallelism), merged at the root
   int max_nodes = 200000;        // per tree; beyond it simulations add no nodes (bounds the memory)
   std::vector<ParamField> fields();
+  UctSearchParams searchParams() const { return {reward_bound, exploration, max_nodes}; }
 };
 
 struct UctStats {
@@ -114,7 +116,8 @@ class UctPlanner : public FleetPlanner {
   // edge the person last walked, or of their shortest edge at the start) / person speed.
   double budgetSeconds(const FleetState& s) const;
 
-  struct Tree;  // one thread's search tree (fleet_planners.cpp)
+  struct SearchDomain;  // the domain as the tree search sees it (fleet_planners.cpp)
+  struct Tree;          // one thread's search tree (fleet_planners.cpp)
 
  private:
   const FleetDomain& domain_;

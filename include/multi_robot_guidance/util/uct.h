@@ -1,0 +1,248 @@
+#pragma once
+// Monte-Carlo tree search with UCB1 (UCT), generic over the planning domain: one home for the
+// tree search of the fleet planner (fleet/fleet_planners.h) and of the 2014 guidance model
+// (experiment/uct_policy.h).
+//
+// A tree node holds one edge per action of the state it was made for; each edge keeps its visits,
+// its summed return and its outcomes (the child node of each abstract next state, looked up by
+// the domain's key). A simulation descends by UCB1 over the edges that apply in the concrete
+// state (an untried one first), adds one node, then rolls out with the domain's default policy;
+// the return (clamped to [-reward_bound, 0]) is backed up along the path.
+//
+// The domain (a class with the types State and Action and these const members):
+//   std::vector<Action> actions(const State& s)        the edges of a new node for s
+//   bool concrete(const State& s, const Action& edge, Action* out)
+//                                                      the action an edge stands for in s, or
+//                                                      false when it does not apply there
+//   bool sameEdge(const Action& a, const Action& b)    a and b are the same tree edge
+//   void beginSimulation(State& s, std::mt19937_64& rng)  before each simulation (e.g. hide the
+//                                                      future the planner does not know)
+//   bool stop(const State& s)                          the simulation ends here (terminal,
+//                                                      horizon), with no rollout
+//   double apply(State& s, const Action& a, std::mt19937_64& rng)   steps s, returns the reward
+//   uint64_t key(const State& s)                       the abstract state the tree looks up
+//   double rollout(const State& s, std::mt19937_64& rng)  the default policy's return from s
+//                                                      (0 where stop(s))
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <random>
+#include <utility>
+#include <vector>
+
+namespace mrg {
+
+struct UctSearchParams {
+  double reward_bound = 500.0;  // returns clamped to [-bound, 0] and scaled by it in UCB
+  double exploration = 0.1;     // UCB constant on returns scaled to [-1, 0]
+  int max_nodes = 200000;       // beyond it simulations add no nodes (bounds the memory)
+};
+
+template <typename Domain>
+class UctTree {
+ public:
+  using State = typename Domain::State;
+  using Action = typename Domain::Action;
+  static constexpr uint32_t kNoNode = 0xffffffffu;
+
+  struct Edge {
+    Action action;
+    uint32_t visits = 0;
+    double total = 0.0;
+    std::vector<std::pair<uint64_t, uint32_t>> outcomes;  // abstract state key -> child node
+  };
+  struct Node {
+    uint32_t visits = 0;
+    std::vector<Edge> edges;
+  };
+
+  std::mt19937_64 rng;
+
+  bool empty() const { return root_ == kNoNode; }
+  size_t size() const { return nodes_.size(); }
+  void clear() {
+    nodes_.clear();
+    root_ = kNoNode;
+  }
+  // The root's edges (valid while the tree is not empty).
+  const std::vector<Edge>& rootEdges() const { return nodes_[root_].edges; }
+
+  // Makes the root's edges those of the true state `s` (a new root when the tree is empty;
+  // else the statistics kept where the edge is the same).
+  void refreshRoot(const Domain& d, const State& s) {
+    if (root_ == kNoNode) {
+      root_ = newNode(d, s);
+      return;
+    }
+    std::vector<Edge> old = std::move(nodes_[root_].edges);
+    std::vector<Edge> edges;
+    for (const Action& a : d.actions(s)) {
+      auto it = std::find_if(old.begin(), old.end(), [&](const Edge& e) { return d.sameEdge(e.action, a); });
+      if (it != old.end()) {
+        edges.push_back(std::move(*it));
+        edges.back().action = a;
+      } else {
+        edges.push_back(Edge{a, 0, 0.0, {}});
+      }
+    }
+    nodes_[root_].edges = std::move(edges);
+  }
+
+  // One simulation from the root, whose state is `root_state` (refreshRoot first).
+  void simulate(const Domain& d, const State& root_state, const UctSearchParams& params) {
+    State s = root_state;
+    d.beginSimulation(s, rng);
+    std::vector<std::pair<uint32_t, uint32_t>> path;  // (node, edge)
+    std::vector<double> rewards;
+    uint32_t node = root_;
+    double leaf = 0.0;
+    while (!d.stop(s)) {
+      // UCB1 over the edges that apply here; an untried one first.
+      const Node& n = nodes_[node];
+      int chosen = -1;
+      Action action{};
+      double best = -std::numeric_limits<double>::infinity();
+      const double log_visits = std::log(std::max<uint32_t>(n.visits, 1));
+      for (size_t e = 0; e < n.edges.size(); ++e) {
+        Action a{};
+        if (!d.concrete(s, n.edges[e].action, &a)) continue;
+        const Edge& edge = n.edges[e];
+        if (edge.visits == 0) {
+          chosen = static_cast<int>(e);
+          action = a;
+          break;
+        }
+        const double score = edge.total / edge.visits / params.reward_bound +
+                             params.exploration * std::sqrt(log_visits / edge.visits);
+        if (score > best) {
+          best = score;
+          chosen = static_cast<int>(e);
+          action = a;
+        }
+      }
+      if (chosen < 0) {
+        leaf = d.rollout(s, rng);
+        break;
+      }
+      const double reward = d.apply(s, action, rng);
+      path.emplace_back(node, static_cast<uint32_t>(chosen));
+      rewards.push_back(reward);
+      const uint64_t key = d.key(s);
+      auto& outcomes = nodes_[node].edges[static_cast<size_t>(chosen)].outcomes;
+      auto it = std::find_if(outcomes.begin(), outcomes.end(), [key](const auto& o) { return o.first == key; });
+      if (it != outcomes.end()) {
+        node = it->second;
+        continue;
+      }
+      if (nodes_.size() < static_cast<size_t>(params.max_nodes)) {
+        const uint32_t child = newNode(d, s);  // may move nodes_: `outcomes` is not used after this
+        nodes_[path.back().first].edges[path.back().second].outcomes.emplace_back(key, child);
+      }
+      leaf = d.rollout(s, rng);
+      break;
+    }
+    double ret = leaf;
+    for (size_t i = path.size(); i-- > 0;) {
+      ret += rewards[i];
+      Node& n = nodes_[path[i].first];
+      Edge& edge = n.edges[path[i].second];
+      ++n.visits;
+      ++edge.visits;
+      edge.total += std::max(ret, -params.reward_bound);
+    }
+  }
+
+  // After the root's edge `a` led to a state with key `key`: keeps only that child's subtree
+  // (renumbered, the root first), or empties the tree when the outcome was never simulated.
+  void advance(const Domain& d, const Action& a, uint64_t key) {
+    if (root_ == kNoNode) return;
+    uint32_t child = kNoNode;
+    for (const Edge& e : nodes_[root_].edges) {
+      if (!d.sameEdge(e.action, a)) continue;
+      for (const auto& o : e.outcomes) {
+        if (o.first == key) child = o.second;
+      }
+    }
+    if (child == kNoNode) {
+      clear();
+    } else {
+      reroot(child);
+    }
+  }
+
+ private:
+  uint32_t newNode(const Domain& d, const State& s) {
+    Node node;
+    for (const Action& a : d.actions(s)) node.edges.push_back(Edge{a, 0, 0.0, {}});
+    nodes_.push_back(std::move(node));
+    return static_cast<uint32_t>(nodes_.size() - 1);
+  }
+
+  void reroot(uint32_t new_root) {
+    std::vector<Node> kept;
+    std::vector<uint32_t> order = {new_root};
+    std::vector<uint32_t> remap(nodes_.size(), kNoNode);
+    remap[new_root] = 0;
+    for (size_t i = 0; i < order.size(); ++i) {
+      for (const Edge& e : nodes_[order[i]].edges) {
+        for (const auto& o : e.outcomes) {
+          if (remap[o.second] == kNoNode) {
+            remap[o.second] = static_cast<uint32_t>(order.size());
+            order.push_back(o.second);
+          }
+        }
+      }
+    }
+    kept.reserve(order.size());
+    for (uint32_t old : order) {
+      kept.push_back(std::move(nodes_[old]));
+      for (Edge& e : kept.back().edges) {
+        for (auto& o : e.outcomes) o.second = remap[o.second];
+      }
+    }
+    nodes_ = std::move(kept);
+    root_ = 0;
+  }
+
+  std::vector<Node> nodes_;
+  uint32_t root_ = kNoNode;
+};
+
+// The action to take in `s` from the root statistics of `trees` (root parallelism: each edge's
+// visits and returns summed over the trees): the most visited edge that applies in s (ties: the
+// better mean return, then the earlier edge of the first tree). False when no applicable edge
+// was visited.
+template <typename Domain>
+bool mostVisitedRootAction(const Domain& d, const std::vector<const UctTree<Domain>*>& trees,
+                           const typename Domain::State& s, typename Domain::Action* out) {
+  using Action = typename Domain::Action;
+  bool found = false;
+  double best_mean = -std::numeric_limits<double>::infinity();
+  uint64_t best_visits = 0;
+  for (const auto& root_edge : trees.front()->rootEdges()) {
+    Action a{};
+    if (!d.concrete(s, root_edge.action, &a)) continue;
+    uint64_t visits = 0;
+    double total = 0.0;
+    for (const UctTree<Domain>* tree : trees) {
+      for (const auto& edge : tree->rootEdges()) {
+        if (d.sameEdge(edge.action, a)) {
+          visits += edge.visits;
+          total += edge.total;
+        }
+      }
+    }
+    if (visits == 0) continue;
+    const double mean = total / static_cast<double>(visits);
+    if (!found || visits > best_visits || (visits == best_visits && mean > best_mean)) {
+      found = true;
+      best_mean = mean;
+      best_visits = visits;
+      *out = a;
+    }
+  }
+  return found;
+}
+
+}  // namespace mrg
