@@ -2,6 +2,8 @@
 #include "multi_robot_guidance/util/hash.h"
 
 #include <algorithm>
+#include <tuple>
+#include <unordered_map>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -278,11 +280,17 @@ uint64_t episodeSeed(uint64_t global_seed, int instance_id, int robots, const st
 
 // ---- Episodes: simulation -----------------------------------------------------------------------
 
+VertexId walkOneStep(const GuidanceModel& model, State& s, VertexId goal, std::mt19937_64& rng, double* walked) {
+  const VertexId next = sampleMotion(model.humanMotion(s, goal), rng);
+  *walked += euclidDist(model.graph(), s.cur_node, next);
+  s = model.moveTo(s, next);
+  return next;
+}
+
 EpisodeOutcome simulateEpisode(const GuidanceModel& model, const Policy& policy, const State& start,
                                std::mt19937_64& rng, const EpisodeOptions& options,
                                std::vector<EpisodeEvent>* trace) {
   const VertexId goal = policy.goal();
-  const Graph& graph = model.graph();
   EpisodeOutcome outcome;
   State s = start;
   int actions_since_move = 0;
@@ -300,11 +308,10 @@ EpisodeOutcome simulateEpisode(const GuidanceModel& model, const Policy& policy,
       continue;
     }
     actions_since_move = 0;
-    const VertexId next = sampleMotion(model.humanMotion(s, goal), rng);
-    outcome.distance += euclidDist(graph, s.cur_node, next);
+    const State before = s;
+    const VertexId next = walkOneStep(model, s, goal, rng, &outcome.distance);
     ++outcome.steps;
-    if (trace) trace->push_back(EpisodeEvent{s, a, next, outcome.distance});
-    s = model.moveTo(s, next);
+    if (trace) trace->push_back(EpisodeEvent{before, a, next, outcome.distance});
     if (s.cur_node != goal && outcome.distance >= options.distance_cap) {
       outcome.capped = true;
       break;
@@ -312,6 +319,59 @@ EpisodeOutcome simulateEpisode(const GuidanceModel& model, const Policy& policy,
   }
   outcome.reached_goal = s.cur_node == goal;
   return outcome;
+}
+
+double expectedDistanceUnderPolicy(const GuidanceModel& model, const Policy& policy, const State& start,
+                                   double epsilon, double floor, size_t max_states) {
+  const VertexId goal = policy.goal();
+  // Reachable states under the policy, each with its successors: (local index, probability, metres).
+  struct Entry {
+    std::vector<std::tuple<size_t, double, double>> next;
+  };
+  std::unordered_map<size_t, size_t> local;
+  std::vector<State> states;
+  std::vector<Entry> entries;
+  const auto indexOf = [&](const State& s) {
+    const auto [it, added] = local.emplace(model.stateIndex(s), states.size());
+    if (added) {
+      if (states.size() >= max_states) {
+        throw std::length_error("expectedDistanceUnderPolicy: more than " + std::to_string(max_states) +
+                                " states reachable");
+      }
+      states.push_back(s);
+      entries.emplace_back();
+    }
+    return it->second;
+  };
+  indexOf(start);
+  for (size_t i = 0; i < states.size(); ++i) {
+    const State s = states[i];
+    if (s.cur_node == goal) continue;
+    const Action a = policy.act(s);
+    if (a.type != ActionType::Wait) {
+      const size_t j = indexOf(model.applyDeterministic(s, a));
+      entries[i].next.emplace_back(j, 1.0, 0.0);
+      continue;
+    }
+    for (const MotionOutcome& o : model.humanMotion(s, goal)) {
+      if (o.probability <= 0.0) continue;
+      const size_t j = indexOf(model.moveTo(s, o.next));
+      entries[i].next.emplace_back(j, o.probability, euclidDist(model.graph(), s.cur_node, o.next));
+    }
+  }
+  std::vector<double> value(states.size(), 0.0);
+  for (double change = kInfinity; change > epsilon;) {
+    change = 0.0;
+    for (size_t i = states.size(); i-- > 0;) {
+      if (states[i].cur_node == goal) continue;
+      double v = 0.0;
+      for (const auto& [j, p, metres] : entries[i].next) v += p * (metres + value[j]);
+      v = std::min(v, floor);
+      change = std::max(change, std::abs(v - value[i]));
+      value[i] = v;
+    }
+  }
+  return value[0];
 }
 
 // ---- Experiment 1 ---------------------------------------------------------------------------------
@@ -346,7 +406,8 @@ void checkExperiment1Input(const GuidanceModel& model, const std::vector<Problem
 // not run); `to_goal` is pathDist(., goal), the normaliser.
 InstanceRuns runInstance(const GuidanceModel& model, const ProblemInstance& inst,
                          const std::vector<double>& to_goal, const ValueIterationPolicy* vi,
-                         const HeuristicPolicy* heuristic, const Experiment1Options& options) {
+                         const HeuristicPolicy* heuristic, const UctPolicy* uct,
+                         const Experiment1Options& options) {
   InstanceRuns runs;
   runs.instance = inst;
   runs.path_distance = to_goal[static_cast<size_t>(inst.start_node)];
@@ -374,6 +435,10 @@ InstanceRuns runInstance(const GuidanceModel& model, const ProblemInstance& inst
       std::mt19937_64 rng(episodeSeed(options.seed, inst.id, k, heuristic->name()));
       runs.heuristic.push_back(simulateEpisode(model, *heuristic, start, rng, options.episode));
     }
+    if (uct) {
+      std::mt19937_64 rng(episodeSeed(options.seed, inst.id, k, uct->name()));
+      runs.uct.push_back(simulateEpisode(model, *uct, start, rng, options.episode));
+    }
   }
   return runs;
 }
@@ -390,6 +455,7 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
   Experiment1Result result;
   result.first_robot_count = options.first_robot_count;
   result.last_robot_count = options.last_robot_count;
+  result.have_uct = options.run_uct;
   result.runs.resize(instances.size());
   std::map<VertexId, std::vector<size_t>> by_goal;
   for (size_t i = 0; i < instances.size(); ++i) by_goal[instances[i].goal_node].push_back(i);
@@ -413,10 +479,16 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
     }
     std::unique_ptr<HeuristicPolicy> heuristic;
     if (options.run_heuristic) heuristic = std::make_unique<HeuristicPolicy>(model, goal);
+    std::unique_ptr<UctPolicy> uct;
+    if (options.run_uct) {
+      GuidanceUctParams uct_params = options.uct;
+      uct_params.seed = options.seed;
+      uct = std::make_unique<UctPolicy>(model, goal, uct_params);
+    }
     const std::vector<double> to_goal = shortestPathDistances(graph, goal);
     for (size_t index : goals[g].second) {
       result.runs[index] =
-          runInstance(model, instances[index], to_goal, vi.get(), heuristic.get(), options);
+          runInstance(model, instances[index], to_goal, vi.get(), heuristic.get(), uct.get(), options);
       std::lock_guard<std::mutex> lock(mutex);
       ++done;
       if (progress) {
@@ -434,7 +506,7 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
   });
   result.vi_seconds = vi_seconds;
   result.summary = summarizeExperiment1(result.runs, options.first_robot_count, options.last_robot_count, options.run_vi,
-                                        options.run_heuristic);
+                                        options.run_heuristic, options.run_uct);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
 }
@@ -442,13 +514,14 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
 // ---- Statistics and tables ----------------------------------------------------------------------
 
 std::vector<RobotCountSummary> summarizeExperiment1(const std::vector<InstanceRuns>& runs, int first_robot_count,
-                                                    int last_robot_count, bool have_vi, bool have_heuristic) {
+                                                    int last_robot_count, bool have_vi, bool have_heuristic,
+                                                    bool have_uct) {
   std::vector<RobotCountSummary> summary;
   for (int k = first_robot_count; k <= last_robot_count; ++k) {
     const size_t i = static_cast<size_t>(k - first_robot_count);
     RobotCountSummary s;
     s.robots = k;
-    std::vector<double> vi, heuristic, expected;
+    std::vector<double> vi, heuristic, expected, uct, uct_minus_vi;
     for (const auto& r : runs) {
       if (have_vi && i < r.vi.size()) {
         vi.push_back(r.vi[i].distance / r.path_distance);
@@ -459,7 +532,16 @@ std::vector<RobotCountSummary> summarizeExperiment1(const std::vector<InstanceRu
         heuristic.push_back(r.heuristic[i].distance / r.path_distance);
         s.heuristic_capped += r.heuristic[i].capped ? 1 : 0;
       }
+      if (have_uct && i < r.uct.size()) {
+        uct.push_back(r.uct[i].distance / r.path_distance);
+        s.uct_capped += r.uct[i].capped ? 1 : 0;
+        if (have_vi && i < r.vi.size()) uct_minus_vi.push_back(uct.back() - vi.back());
+      }
     }
+    s.uct = sampleStats(uct);
+    const SampleStats gap = sampleStats(uct_minus_vi);
+    s.uct_gap = gap.n > 0 ? gap.mean / sampleStats(vi).mean : kNaN;
+    s.uct_gap_se = gap.n > 1 ? gap.standard_error / sampleStats(vi).mean : kNaN;
     s.vi = sampleStats(vi);
     s.heuristic = sampleStats(heuristic);
     s.vi_expected = sampleStats(expected);
@@ -480,6 +562,7 @@ std::string experiment1InstancesCsv(const Experiment1Result& result) {
   for (int k = result.first_robot_count; k <= result.last_robot_count; ++k) {
     out << ",vi_distance_k" << k << ",heuristic_distance_k" << k << ",vi_expected_k" << k << ",vi_capped_k"
         << k << ",heuristic_capped_k" << k;
+    if (result.have_uct) out << ",uct_distance_k" << k << ",uct_capped_k" << k;
   }
   out << "\n";
   for (const auto& r : result.runs) {
@@ -493,6 +576,11 @@ std::string experiment1InstancesCsv(const Experiment1Result& result) {
           << "," << (e ? formatNumber(r.vi_expected[i], "%.6f") : "")
           << "," << (vi ? (r.vi[i].capped ? "1" : "0") : "")
           << "," << (h ? (r.heuristic[i].capped ? "1" : "0") : "");
+      if (result.have_uct) {
+        const bool u = i < r.uct.size();
+        out << "," << (u ? formatNumber(r.uct[i].distance, "%.6f") : "") << ","
+            << (u ? (r.uct[i].capped ? "1" : "0") : "");
+      }
     }
     out << "\n";
   }
@@ -502,14 +590,20 @@ std::string experiment1InstancesCsv(const Experiment1Result& result) {
 std::string experiment1SummaryCsv(const Experiment1Result& result) {
   std::ostringstream out;
   out << "robots,instances,heuristic_mean,heuristic_se,vi_mean,vi_se,ratio,t,dof,p,"
-         "heuristic_capped,vi_capped,vi_expected_mean,vi_expected_se\n";
+         "heuristic_capped,vi_capped,vi_expected_mean,vi_expected_se"
+      << (result.have_uct ? ",uct_mean,uct_se,uct_capped,uct_gap,uct_gap_se" : "") << "\n";
   for (const auto& s : result.summary) {
     out << s.robots << "," << std::max(s.vi.n, s.heuristic.n) << "," << formatNumber(s.heuristic.mean)
         << "," << formatNumber(s.heuristic.standard_error) << "," << formatNumber(s.vi.mean) << ","
         << formatNumber(s.vi.standard_error) << "," << formatNumber(s.ratio) << ","
         << formatNumber(s.ttest.t) << "," << formatNumber(s.ttest.dof) << ","
         << formatNumber(s.ttest.p, "%.3e") << "," << s.heuristic_capped << "," << s.vi_capped << ","
-        << formatNumber(s.vi_expected.mean) << "," << formatNumber(s.vi_expected.standard_error) << "\n";
+        << formatNumber(s.vi_expected.mean) << "," << formatNumber(s.vi_expected.standard_error);
+    if (result.have_uct) {
+      out << "," << formatNumber(s.uct.mean) << "," << formatNumber(s.uct.standard_error) << "," << s.uct_capped
+          << "," << formatNumber(s.uct_gap) << "," << formatNumber(s.uct_gap_se);
+    }
+    out << "\n";
   }
   return out.str();
 }
@@ -534,6 +628,19 @@ std::string experiment1SummaryMarkdown(const Experiment1Result& result, const st
         << (std::isnan(s.ratio) ? "-" : formatNumber(s.ratio, "%.3f")) << " | " << p << " | "
         << (s.heuristic.n ? std::to_string(s.heuristic_capped) : "-") << "/"
         << (s.vi.n ? std::to_string(s.vi_capped) : "-") << " | " << meanSe(s.vi_expected) << " |\n";
+  }
+  if (result.have_uct) {
+    out << "\nTree search (UCT) on the model; gap: mean paired difference of the normalised distances "
+           "over VI's mean.\n\n";
+    out << "| robots | UCT mean ± s.e. | VI mean ± s.e. | UCT - VI gap ± s.e. | episodes capped (UCT) |\n";
+    out << "|---|---|---|---|---|\n";
+    for (const auto& s : result.summary) {
+      const std::string gap = std::isnan(s.uct_gap) ? "-"
+                              : formatNumber(100.0 * s.uct_gap, "%.2f") + " % ± " +
+                                    formatNumber(100.0 * s.uct_gap_se, "%.2f") + " %";
+      out << "| " << s.robots << " | " << meanSe(s.uct) << " | " << meanSe(s.vi) << " | " << gap << " | "
+          << (s.uct.n ? std::to_string(s.uct_capped) : "-") << " |\n";
+    }
   }
   return out.str();
 }

@@ -42,24 +42,28 @@ namespace {
 using mrg::UsageError;
 
 void printUsage(std::ostream& out, mrg::ModelParams model, mrg::ValueIterationParams vi,
-                mrg::EpisodeOptions episode) {
+                mrg::EpisodeOptions episode, mrg::GuidanceUctParams uct) {
   out << "Usage: evaluate --map MAP.yaml --graph GRAPH.yaml [--instances FILE.csv | --num-instances N\n"
          "                [--seed S]] [--robots A..B] --out-dir DIR [options] [parameters]\n"
          "       evaluate --map MAP.yaml --graph GRAPH.yaml --instances FILE.csv --out OUT.csv\n"
          "                --expected-only [options] [parameters]\n"
          "\n"
          "Simulation (the paper's Experiment 1, default mode): each instance is run once per policy\n"
-         "(vi, heuristic) for each robot count, with one VI solve per goal (maxRobots = --max-robots)\n"
+         "(vi, heuristic; uct on request) for each robot count, with one VI solve per goal\n"
+         "(maxRobots = --max-robots)\n"
          "shared by every count. An episode ends at the goal or once --distance-cap metres are walked\n"
          "(the crossing step counted); distances are normalised by pathDist(start, goal). Episode\n"
          "(instance, k, policy) draws from its own generator seeded from (--seed, id, k, policy), so\n"
          "results do not depend on --threads. Writes into --out-dir (created if missing):\n"
          "  instances.csv  id,start_node,start_dir,goal_node,path_distance, then per k:\n"
          "                 vi_distance_kK,heuristic_distance_kK,vi_expected_kK,vi_capped_kK,\n"
-         "                 heuristic_capped_kK (metres; capped 1 = ended by the cap)\n"
+         "                 heuristic_capped_kK (metres; capped 1 = ended by the cap); with uct also\n"
+         "                 uct_distance_kK,uct_capped_kK\n"
          "  summary.csv    per robot count: means and standard errors of the normalised distance\n"
          "                 of both policies, heuristic/VI ratio, Student t-test t, dof, p, capped\n"
-         "                 counts, mean normalised VI expected distance\n"
+         "                 counts, mean normalised VI expected distance; with uct also uct_mean,\n"
+         "                 uct_se, uct_capped, uct_gap, uct_gap_se (gap: mean paired difference\n"
+         "                 UCT - VI of the normalised distances over VI's mean)\n"
          "  summary.md     the same as a Markdown table, with the run's settings and timings\n"
          "  exp1.png       Fig. 4-style plot (scripts/plot_experiment.py; skipped with --no-plot)\n"
          "\n"
@@ -70,7 +74,9 @@ void printUsage(std::ostream& out, mrg::ModelParams model, mrg::ValueIterationPa
          "                      the vertices, start_dir uniform over the 16 bins\n"
          "  --seed S            seed of the random instances and of the episodes (default 0)\n"
          "  --robots A..B       robot counts (default 1..5; a single number for one count)\n"
-         "  --policies LIST     vi,heuristic (default both), or one of them\n"
+         "  --policies LIST     some of vi,heuristic,uct (default vi,heuristic); uct is the tree\n"
+         "                      search on the model (--uct-rollouts simulations per decision, its\n"
+         "                      generator seeded from --seed and the state; see docs/fleet.md)\n"
          "  --title TEXT        title of summary.md and the plot (default: the graph file's name)\n"
          "  --no-plot           do not call plot_experiment.py\n"
          "  --plot-script FILE  plot_experiment.py to use (default: found beside the executable or\n"
@@ -103,7 +109,9 @@ void printUsage(std::ostream& out, mrg::ModelParams model, mrg::ValueIterationPa
       << "\nValue iteration parameters:\n"
       << mrg::describeFields(vi.fields())
       << "\nEpisode parameters (simulation):\n"
-      << mrg::describeFields(episode.fields());
+      << mrg::describeFields(episode.fields())
+      << "\nTree search parameters (--policies with uct):\n"
+      << mrg::describeFields(uct.fields());
 }
 
 struct ToolOptions {
@@ -116,21 +124,9 @@ struct ToolOptions {
   int num_instances = -1;  // -1: not given (default 1000 without --instances)
   uint64_t seed = 0;
   int min_robots = 1, last_robots = -1;  // --robots A..B; -1: up to the problem's max_robots
-  bool run_vi = true, run_heuristic = true;
+  bool run_vi = true, run_heuristic = true, run_uct = false;
   bool plot = true;
 };
-
-uint64_t parseSeed(const std::string& text) {
-  try {
-    size_t used = 0;
-    if (!text.empty() && text[0] == '-') throw std::invalid_argument(text);
-    const unsigned long long value = std::stoull(text, &used);
-    if (used != text.size()) throw std::invalid_argument(text);
-    return value;
-  } catch (const std::exception&) {
-    throw UsageError("--seed: '" + text + "' is not a non-negative integer");
-  }
-}
 
 // The parameter flags into `fields`' structs (among them the problem's max_robots, which the
 // robot range is checked against), the tool's own options into the result.
@@ -154,7 +150,7 @@ ToolOptions parseToolOptions(const std::vector<mrg::ParamField>& fields, const i
         options.num_instances = parseInteger("--num-instances", text);
         if (options.num_instances < 1) throw UsageError("--num-instances: must be at least 1, got " + std::to_string(options.num_instances));
       })
-      .option("--seed", [&](const std::string& text) { options.seed = parseSeed(text); })
+      .option("--seed", [&](const std::string& text) { options.seed = mrg::parseSeed("--seed", text); })
       .option("--robots", [&](const std::string& text) {
         const auto dots = text.find("..");
         if (dots == std::string::npos) {
@@ -168,15 +164,16 @@ ToolOptions parseToolOptions(const std::vector<mrg::ParamField>& fields, const i
         }
       })
       .option("--policies", [&](const std::string& text) {
-        options.run_vi = options.run_heuristic = false;
+        options.run_vi = options.run_heuristic = options.run_uct = false;
         std::stringstream list(text);
         std::string name;
         while (std::getline(list, name, ',')) {
           if (name == "vi") options.run_vi = true;
           else if (name == "heuristic") options.run_heuristic = true;
-          else throw UsageError("--policies: unknown policy '" + name + "' (vi, heuristic)");
+          else if (name == "uct") options.run_uct = true;
+          else throw UsageError("--policies: unknown policy '" + name + "' (vi, heuristic, uct)");
         }
-        if (!options.run_vi && !options.run_heuristic) throw UsageError("--policies: empty list");
+        if (!options.run_vi && !options.run_heuristic && !options.run_uct) throw UsageError("--policies: empty list");
       })
       .option("--title", &options.title)
       .flag("--no-plot", &options.plot, false)
@@ -330,7 +327,8 @@ std::string shellQuote(const std::string& text) {
 }
 
 std::string settingsText(const ToolOptions& options, const mrg::GuidanceProblemParams& problem_params,
-                         const mrg::ValueIterationParams& vi_params, const mrg::EpisodeOptions& episode) {
+                         const mrg::ValueIterationParams& vi_params, const mrg::EpisodeOptions& episode,
+                         const mrg::GuidanceUctParams& uct_params) {
   mrg::ModelParams m = problem_params.model;
   mrg::ValueIterationParams v = vi_params;
   mrg::EpisodeOptions e = episode;
@@ -345,12 +343,18 @@ std::string settingsText(const ToolOptions& options, const mrg::GuidanceProblemP
       << "; one VI solve per goal with maxRobots = " << problem_params.max_robots << "; model preset "
       << problem_params.preset << "\n";
   out << "- parameters:\n```\n" << mrg::describeFields(m.fields()) << mrg::describeFields(v.fields())
-      << mrg::describeFields(e.fields()) << "```\n";
+      << mrg::describeFields(e.fields());
+  if (options.run_uct) {
+    mrg::GuidanceUctParams u = uct_params;
+    out << mrg::describeFields(u.fields());
+  }
+  out << "```\n";
   return out.str();
 }
 
 int runSimulation(const ToolOptions& options, const mrg::GuidanceProblemParams& problem_params,
-                  const mrg::ValueIterationParams& vi_params, const mrg::EpisodeOptions& episode) {
+                  const mrg::ValueIterationParams& vi_params, const mrg::EpisodeOptions& episode,
+                  const mrg::GuidanceUctParams& uct_params) {
   namespace fs = std::filesystem;
   const auto t0 = std::chrono::steady_clock::now();
   const auto t_model = std::chrono::steady_clock::now();
@@ -380,6 +384,8 @@ int runSimulation(const ToolOptions& options, const mrg::GuidanceProblemParams& 
   run.threads = options.threads;
   run.run_vi = options.run_vi;
   run.run_heuristic = options.run_heuristic;
+  run.run_uct = options.run_uct;
+  run.uct = uct_params;
   run.episode = episode;
   run.vi = vi_params;
   auto last_report = std::chrono::steady_clock::now();
@@ -399,7 +405,7 @@ int runSimulation(const ToolOptions& options, const mrg::GuidanceProblemParams& 
   mrg::writeFileAtomically((dir / "summary.csv").string(), mrg::experiment1SummaryCsv(result));
   std::ostringstream md;
   md << mrg::experiment1SummaryMarkdown(result, title) << "\n"
-     << settingsText(options, problem_params, vi_params, episode)
+     << settingsText(options, problem_params, vi_params, episode, uct_params)
      << "- time: " << std::setprecision(1) << result.wall_seconds << " s wall on " << mrg::workerThreads(options.threads, std::numeric_limits<size_t>::max())
      << " threads, " << result.goals_solved << " VI solves taking " << result.vi_seconds << " s in all ("
      << (result.goals_solved ? result.vi_seconds / result.goals_solved : 0.0) << " s each)\n";
@@ -428,16 +434,19 @@ int run(const std::vector<std::string>& args) {
   mrg::GuidanceProblemParams problem_params = mrg::problemParamsFromPreset(args);
   mrg::ValueIterationParams vi_params;
   mrg::EpisodeOptions episode;
+  mrg::GuidanceUctParams uct_params;
   std::vector<mrg::ParamField> fields = problem_params.fields();  // the model's and --max-robots
   for (const auto& f : vi_params.fields()) fields.push_back(f);
   for (const auto& f : episode.fields()) fields.push_back(f);
+  for (const auto& f : uct_params.fields()) fields.push_back(f);
   const ToolOptions options = parseToolOptions(fields, problem_params.max_robots, args);
   if (options.help) {
-    printUsage(std::cout, mrg::ModelParams{}, mrg::ValueIterationParams{}, mrg::EpisodeOptions{});
+    printUsage(std::cout, mrg::ModelParams{}, mrg::ValueIterationParams{}, mrg::EpisodeOptions{},
+               mrg::GuidanceUctParams{});
     return 0;
   }
   refuseOverwritingInputs(options);
-  if (!options.expected_only) return runSimulation(options, problem_params, vi_params, episode);
+  if (!options.expected_only) return runSimulation(options, problem_params, vi_params, episode, uct_params);
   return runExpectedOnly(options, problem_params, vi_params);
 }
 

@@ -20,6 +20,7 @@
 #include "multi_robot_guidance/guidance/policy.h"
 #include "multi_robot_guidance/experiment/statistics.h"
 #include "multi_robot_guidance/guidance/value_iteration.h"
+#include "multi_robot_guidance/experiment/uct_policy.h"
 
 namespace mrg {
 
@@ -92,12 +93,25 @@ uint64_t splitmix64(uint64_t x);
 // std::invalid_argument for an empty distribution or one with no positive probability.
 VertexId sampleMotion(const std::vector<MotionOutcome>& outcomes, std::mt19937_64& rng);
 
+// One move of the person from s (not the goal) on wait: a node drawn from
+// model.humanMotion(s, goal) (one draw of rng), s moved there (Alg. 1), the edge's length added
+// to *walked. Returns the node walked to.
+VertexId walkOneStep(const GuidanceModel& model, State& s, VertexId goal, std::mt19937_64& rng, double* walked);
+
 // Runs the policy from `start` until the policy's goal or the cap: the policy acts until it
 // waits, then the person moves to a node drawn from model.humanMotion. `trace` (optional)
 // receives every action.
 EpisodeOutcome simulateEpisode(const GuidanceModel& model, const Policy& policy, const State& start,
                                std::mt19937_64& rng, const EpisodeOptions& options = {},
                                std::vector<EpisodeEvent>* trace = nullptr);
+
+// The exact expected distance walked from `start` under `policy` (any Policy; a random one is
+// asked once per state): the states reachable from start under it are gathered (at most
+// max_states, else std::length_error), then their values are swept (Gauss-Seidel) until no value
+// changes by more than epsilon metres, each kept at most `floor` metres (VI's value floor).
+// For the value-iteration policy this is its own minus V within epsilon.
+double expectedDistanceUnderPolicy(const GuidanceModel& model, const Policy& policy, const State& start,
+                                   double epsilon = 0.01, double floor = 500.0, size_t max_states = 2000000);
 
 // The seed of one episode (splitmix64 mixing of the four inputs).
 uint64_t episodeSeed(uint64_t global_seed, int instance_id, int robots, const std::string& policy_name);
@@ -113,8 +127,10 @@ struct Experiment1Options {
   int threads = 0;     // 0 = std::thread::hardware_concurrency()
   bool run_vi = true;
   bool run_heuristic = true;
+  bool run_uct = false;  // the tree search on the model (experiment/uct_policy.h)
   EpisodeOptions episode;
   ValueIterationParams vi;
+  GuidanceUctParams uct;  // its seed is replaced by `seed`
 };
 
 // Results of one instance; the vectors are indexed by robots - first_robot_count.
@@ -123,6 +139,7 @@ struct InstanceRuns {
   double path_distance = 0.0;  // pathDist(start, goal), the normaliser
   std::vector<EpisodeOutcome> vi;
   std::vector<EpisodeOutcome> heuristic;
+  std::vector<EpisodeOutcome> uct;
   std::vector<double> vi_expected;  // minus V(start state): expected metres under VI
 };
 
@@ -135,6 +152,12 @@ struct RobotCountSummary {
   TTestResult ttest;        // Student's two-sample t-test, heuristic vs VI
   int vi_capped = 0;
   int heuristic_capped = 0;
+  SampleStats uct;          // normalised distance of the tree search (n = 0 when not run)
+  int uct_capped = 0;
+  // The tree search against VI, paired by instance: mean of the per-instance differences of the
+  // normalised distances over VI's mean (the relative gap), and its standard error.
+  double uct_gap = 0.0;
+  double uct_gap_se = 0.0;
 };
 
 struct Experiment1Progress {
@@ -149,6 +172,7 @@ using Experiment1ProgressCallback = std::function<void(const Experiment1Progress
 struct Experiment1Result {
   int first_robot_count = 1;  // the sweep's robot counts, as in Experiment1Options
   int last_robot_count = 5;
+  bool have_uct = false;  // the tree search ran (its columns are in the tables)
   std::vector<InstanceRuns> runs;  // in the order of the instances given
   std::vector<RobotCountSummary> summary;  // per robot count, first_robot_count first
   size_t goals_solved = 0;
@@ -169,14 +193,17 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
 std::vector<RobotCountSummary> summarizeExperiment1(const std::vector<InstanceRuns>& runs,
                                                     int first_robot_count, int last_robot_count,
                                                     bool have_vi = true,
-                                                    bool have_heuristic = true);
+                                                    bool have_heuristic = true,
+                                                    bool have_uct = false);
 
 // Output tables. Per-instance CSV (the reference instance files' naming): id,start_node,
 // start_dir,goal_node,path_distance, then for each k: vi_distance_kK,heuristic_distance_kK,
-// vi_expected_kK,vi_capped_kK,heuristic_capped_kK (empty where a policy was not run).
+// vi_expected_kK,vi_capped_kK,heuristic_capped_kK (empty where a policy was not run), and where
+// the tree search ran uct_distance_kK,uct_capped_kK.
 std::string experiment1InstancesCsv(const Experiment1Result& result);
 // Per robot count: robots, means and s.e. of both policies, ratio, t, p, capped counts,
-// mean normalised expected distance.
+// mean normalised expected distance; where the tree search ran also uct_mean, uct_se,
+// uct_capped, uct_gap, uct_gap_se.
 std::string experiment1SummaryCsv(const Experiment1Result& result);
 // The same as a Markdown table (the reference README's layout), with a title line.
 std::string experiment1SummaryMarkdown(const Experiment1Result& result, const std::string& title);
