@@ -52,6 +52,22 @@ TEST(UctPolicy, DecisionsDependOnlyOnTheStateAndTheSeed) {
   EXPECT_THROW(UctPolicy(model, 8, fixedRollouts(0, 5)), std::invalid_argument);
 }
 
+TEST(UctPolicy, NoPlacementWhileAPlacedRobotGuides) {
+  // The restricted action set: with a robot visible ahead or pointing at the current node, the
+  // search only waits (unrestricted, it placed more robots in such states).
+  const GuidanceModel model(gridGraph(), freeGrid(), ModelParams{}, 2);
+  const UctPolicy uct(model, 8, fixedRollouts(200, 1));
+  int guided = 0;
+  for (size_t i = 0; i < model.numStates(); i += 3) {
+    const State s = model.state(i);
+    if (s.cur_node == 8 || s.robots_left == 0 || s.point_to == kPointUnassigned) continue;
+    if (s.vis_robot == kNoVertex && s.point_to == kPointNone) continue;
+    ASSERT_EQ(uct.act(s).type, ActionType::Wait) << toString(s);
+    ++guided;
+  }
+  EXPECT_GT(guided, 100);
+}
+
 TEST(UctPolicy, ExactEvaluationOfAPolicyMatchesValueIteration) {
   // The evaluator the next test relies on: for the VI policy it gives minus V.
   const GuidanceModel model(gridGraph(), freeGrid(), ModelParams{}, 2);
@@ -65,8 +81,8 @@ TEST(UctPolicy, ExactEvaluationOfAPolicyMatchesValueIteration) {
 TEST(UctPolicy, ExpectedDistanceNearValueIteration) {
   // Every start node and direction with 1 and 2 robots: the exact expected distance under the
   // tree search (fixed rollouts and seed) against VI's, summed over the starts. Measured: 1.6 %
-  // above VI with one robot, 6.6 % with two (5.2 % with 30,000 rollouts): the 5 % holds for one
-  // robot only, the bound for two is 8 %.
+  // above VI with one robot, 5.8 % with two: the 5 % holds for one robot only, the bound for two
+  // is 8 %.
   const GuidanceModel model(gridGraph(), freeGrid(), ModelParams{}, 2);
   const VertexId goal = 8;
   const ValueIterationPolicy vi(model, std::make_shared<ValueIterationSolution>(solveValueIteration(model, goal)));

@@ -1,5 +1,6 @@
 #include "multi_robot_guidance/experiment/uct_policy.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "multi_robot_guidance/experiment/experiment.h"
@@ -21,6 +22,18 @@ std::vector<ParamField> GuidanceUctParams::fields() {
 
 namespace {
 
+// A_s without placeRobot while a placed robot still guides the person (visible ahead, or
+// pointing at the current node): the restriction of the authors' planner (docs/fleet.md).
+std::vector<Action> searchActions(const GuidanceModel& model, const State& s, VertexId goal) {
+  std::vector<Action> actions = model.actions(s, goal);
+  if (s.vis_robot != kNoVertex || s.point_to >= 0) {
+    actions.erase(std::remove_if(actions.begin(), actions.end(),
+                                 [](const Action& a) { return a.type == ActionType::PlaceRobot; }),
+                  actions.end());
+  }
+  return actions;
+}
+
 // The 2014 model as the generic tree search sees it: the model's actions, WAIT drawing the
 // person's move from the human model (reward: minus the metres walked), tree lookups by the
 // exact state index, heuristic rollouts.
@@ -35,7 +48,7 @@ struct GuidanceSearchDomain {
   VertexId goal = kNoVertex;
   double bound = 0.0;
 
-  std::vector<Action> actions(const State& s) const { return model->actions(s.state, goal); }
+  std::vector<Action> actions(const State& s) const { return searchActions(*model, s.state, goal); }
   bool concrete(const State& s, const Action& edge, Action* out) const {
     (void)s;
     *out = edge;
@@ -95,7 +108,7 @@ std::vector<UctRootAction> UctPolicy::search(const State& s) const {
 
 Action UctPolicy::act(const State& s) const {
   if (!model_.isValid(s)) throw std::out_of_range("UctPolicy::act: invalid state " + toString(s));
-  const std::vector<Action> actions = model_.actions(s, goal_);
+  const std::vector<Action> actions = searchActions(model_, s, goal_);
   if (actions.empty()) return Action{};  // the goal
   if (actions.size() == 1) return actions.front();
   const GuidanceSearchDomain domain{&model_, &rollout_policy_, goal_, params_.reward_bound};
