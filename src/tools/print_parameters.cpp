@@ -36,8 +36,8 @@ constexpr int kExitUsage = 2;  // as every tool: 2 for a bad command line
 const char* kUsage =
     "usage: print_parameters [--help]\n"
     "Prints every parameter field list (GraphBuilderParams, PreprocessParams, GraphSanityParams,\n"
-    "ModelParams per preset, ValueIterationParams, EpisodeOptions, FleetParams (its aamas2015 preset), UctParams)\n"
-    "as JSON: struct, preset and\n"
+    "ModelParams per preset, ValueIterationParams, EpisodeOptions, FleetParams (its aamas2015 preset), UctParams,\n"
+    "GuidanceUctParams) as JSON: struct, preset and\n"
     "per field name, kind, unit, default, min, max, description.\n";
 
 std::string jsonString(const std::string& text) {
@@ -124,6 +124,7 @@ int main(int argc, char** argv) {
   mrg::EpisodeOptions episode;
   mrg::FleetParams fleet = mrg::FleetParams::preset("aamas2015");
   mrg::UctParams uct;
+  mrg::GuidanceUctParams guidance_uct;
 
   std::ostream& out = std::cout;
   out << "[\n";
@@ -136,6 +137,7 @@ int main(int argc, char** argv) {
   printStruct(out, false, "EpisodeOptions", "", episode.fields());
   printStruct(out, false, "FleetParams", "", fleet.fields());  // one preset: its values are the defaults
   printStruct(out, false, "UctParams", "", uct.fields());
+  printStruct(out, false, "GuidanceUctParams", "", guidance_uct.fields());
   out << "\n]\n";
   return out.good() ? 0 : 1;
 }
