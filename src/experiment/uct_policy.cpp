@@ -55,7 +55,10 @@ struct GuidanceSearchDomain {
     return true;
   }
   bool sameEdge(const Action& a, const Action& b) const { return a == b; }
-  void beginSimulation(State& s, std::mt19937_64& rng) const { (void)s, (void)rng; }
+  void beginSimulation(State& s, std::mt19937_64& rng) const {  // the model has no hidden future
+    (void)s;
+    (void)rng;
+  }
   bool stop(const State& s) const { return s.state.cur_node == goal || s.walked >= bound; }
   double apply(State& s, const Action& a, std::mt19937_64& rng) const {
     if (a.type != ActionType::Wait) {

@@ -3,7 +3,8 @@
 // model, as the authors' check of their online planner: from each state it is asked about it runs
 // a fixed number of simulations of the hand-coded human model (the tree over the model's exact
 // states, the heuristic policy as the rollout policy, returns the metres walked up to the value
-// floor) and takes the most simulated action. A decision depends only on the state and the seed
+// floor; no placeRobot while a placed robot still guides, as in the authors' restricted set)
+// and takes the most simulated action. A decision depends only on the state and the seed
 // (the search's generator is seeded from both), so the policy is reproducible and thread-safe.
 #include <cstdint>
 #include <vector>
