@@ -254,6 +254,40 @@ TEST(Summary, MeansRatioTTestAndCaps) {
   EXPECT_NE(md.find("| 1 | 9.025 ± 6.025 | 1.100 ± 0.100 | 8.205 | 3.2e-01 | 1/0 |"), std::string::npos) << md;
 }
 
+TEST(Summary, TreeSearchGapToValueIterationIsPaired) {
+  // Two instances (path 10 and 20): VI normalised {1.2, 1.0}, UCT {1.5, 1.1}: per-instance
+  // differences {0.3, 0.1}, mean 0.2 (s.e. 0.1) over VI's mean 1.1.
+  InstanceRuns a, b;
+  a.path_distance = 10.0;
+  b.path_distance = 20.0;
+  a.vi = {EpisodeOutcome{12.0, 3, 1, true, false}};
+  b.vi = {EpisodeOutcome{20.0, 2, 1, true, false}};
+  a.uct = {EpisodeOutcome{15.0, 4, 1, true, false}};
+  b.uct = {EpisodeOutcome{22.0, 3, 1, false, true}};
+  const auto summary = summarizeExperiment1({a, b}, 1, 1, true, false, true);
+  ASSERT_EQ(summary.size(), 1u);
+  const RobotCountSummary& s = summary[0];
+  EXPECT_NEAR(s.uct.mean, 1.3, 1e-12);
+  EXPECT_NEAR(s.uct_gap, 0.2 / 1.1, 1e-12);
+  EXPECT_NEAR(s.uct_gap_se, 0.1 / 1.1, 1e-12);
+  EXPECT_EQ(s.uct_capped, 1);
+  EXPECT_TRUE(std::isnan(summarizeExperiment1({a, b}, 1, 1, true, false, false)[0].uct_gap));
+
+  Experiment1Result result;
+  result.first_robot_count = result.last_robot_count = 1;
+  result.have_uct = true;
+  result.runs = {a, b};
+  result.summary = summary;
+  const std::string csv = experiment1InstancesCsv(result);
+  EXPECT_NE(csv.find("heuristic_capped_k1,uct_distance_k1,uct_capped_k1\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",22.000000,1\n"), std::string::npos) << csv;
+  EXPECT_NE(experiment1SummaryCsv(result).find(",uct_mean,uct_se,uct_capped,uct_gap,uct_gap_se\n"), std::string::npos);
+  const std::string md = experiment1SummaryMarkdown(result, "test");
+  EXPECT_NE(md.find("| 1 | 1.300 ± 0.200 | 1.100 ± 0.100 | 18.18 % ± 9.09 % | 1 |"), std::string::npos) << md;
+  result.have_uct = false;
+  EXPECT_EQ(experiment1InstancesCsv(result).find("uct"), std::string::npos);
+}
+
 TEST(Format, Durations) {
   EXPECT_EQ(formatDuration(12.4), "12s");
   EXPECT_EQ(formatDuration(185), "3m 05s");
