@@ -216,13 +216,23 @@ TEST(Seeds, DependOnEveryInput) {
   EXPECT_EQ(seeds.size(), 5u);
 }
 
-TEST(Summary, MeansRatioTTestAndCaps) {
-  // Two instances of path length 10 and 20; one robot count.
+namespace {
+
+// Two instances of path length 10 and 20 with one VI episode each: 12 m and 20 m walked.
+std::pair<InstanceRuns, InstanceRuns> twoViRuns() {
   InstanceRuns a, b;
   a.path_distance = 10.0;
   b.path_distance = 20.0;
   a.vi = {EpisodeOutcome{12.0, 3, 1, true, false}};
   b.vi = {EpisodeOutcome{20.0, 2, 1, true, false}};
+  return {a, b};
+}
+
+}  // namespace
+
+TEST(Summary, MeansRatioTTestAndCaps) {
+  // Two instances of path length 10 and 20; one robot count.
+  auto [a, b] = twoViRuns();
   a.heuristic = {EpisodeOutcome{30.0, 9, 1, true, false}};
   b.heuristic = {EpisodeOutcome{301.0, 99, 1, false, true}};
   a.vi_expected = {15.0};
@@ -257,11 +267,7 @@ TEST(Summary, MeansRatioTTestAndCaps) {
 TEST(Summary, TreeSearchGapToValueIterationIsPaired) {
   // Two instances (path 10 and 20): VI normalised {1.2, 1.0}, UCT {1.5, 1.1}: per-instance
   // differences {0.3, 0.1}, mean 0.2 (s.e. 0.1) over VI's mean 1.1.
-  InstanceRuns a, b;
-  a.path_distance = 10.0;
-  b.path_distance = 20.0;
-  a.vi = {EpisodeOutcome{12.0, 3, 1, true, false}};
-  b.vi = {EpisodeOutcome{20.0, 2, 1, true, false}};
+  auto [a, b] = twoViRuns();
   a.uct = {EpisodeOutcome{15.0, 4, 1, true, false}};
   b.uct = {EpisodeOutcome{22.0, 3, 1, false, true}};
   const auto summary = summarizeExperiment1({a, b}, 1, 1, true, false, true);

@@ -1,9 +1,10 @@
 // evaluate: problem instances on a map + graph -> per-instance results of the guidance policies.
 //
 // Default mode (Experiment 1 of the paper): every instance (from --instances, or --num-instances
-// random ones for --seed) is run once per policy (VI and the heuristic) for each robot count of
-// --robots, by a simulated person drawing each move from the human motion model; writes
-// instances.csv, summary.csv, summary.md and (with scripts/plot_experiment.py) exp1.png into
+// random ones for --seed) is run once per policy (VI and the heuristic; with --policies ...,uct
+// also the tree search on the model) for each robot count of --robots, by a simulated person
+// drawing each move from the human motion model; writes instances.csv, summary.csv, summary.md
+// and (with scripts/plot_experiment.py) exp1.png into
 // --out-dir. Progress with an estimate of the time left goes to stderr.
 //
 // --expected-only: the value-iteration expected distance (minus V of the start state) for every
