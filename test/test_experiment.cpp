@@ -1,16 +1,25 @@
 // Experiment 1 machinery: instances, seeds, sampling, tables.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <set>
+#include <sstream>
+#include <utility>
 
 #include "multi_robot_guidance/experiment/experiment.h"
 #include "multi_robot_guidance/guidance/heuristic_policy.h"
 #include "multi_robot_guidance/guidance/value_iteration.h"
+#include "fifo_release.h"
 
 using namespace mrg;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -107,6 +116,36 @@ TEST(Instances, CsvErrorsNameFileLineAndProblem) {
             std::string::npos);
   EXPECT_NE(message("").find("empty"), std::string::npos);
   EXPECT_THROW(loadInstancesCsv("/nonexistent/instances.csv"), InstanceFormatError);
+}
+
+// Hostile input: an instance file that is a FIFO (the old reader blocked in open until a writer
+// came) or a link to /dev/zero (read until std::bad_alloc) is refused before reading, naming the
+// file and what it is.
+TEST(Instances, CsvThatIsNoRegularFileIsRefusedBeforeReading) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("mrg_instances_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const auto message = [](const std::string& path) {
+    try {
+      loadInstancesCsv(path);
+    } catch (const InstanceFormatError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string fifo = (dir / "fifo.csv").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  {
+    mrg_test::ReleaseFifoLater release(fifo);
+    EXPECT_EQ(message(fifo), fifo + ": instance file is a FIFO (named pipe), not a regular file");
+  }
+  const std::string zero = (dir / "zero.csv").string();
+  fs::create_symlink("/dev/zero", zero);
+  EXPECT_EQ(message(zero), zero + ": instance file is a character device, not a regular file");
+  const std::string file = (dir / "ok.csv").string();
+  std::ofstream(file) << "id,start_node,start_dir,goal_node\n0,1,3,2\n";
+  EXPECT_EQ(loadInstancesCsv(file).size(), 1u);
+  EXPECT_EQ(message((dir / "absent.csv").string()), (dir / "absent.csv").string() + ": cannot open the instance file");
+  fs::remove_all(dir);
 }
 
 // Hostile input: an integer field too large for its type is refused, never narrowed (4294967297
@@ -559,4 +598,90 @@ TEST(Experiment1, PathDistanceZeroIsNotReportedAsUnreachable) {
   // The other instances of this graph run.
   const Experiment1Result fine = runExperiment1(model, {ProblemInstance{0, 3, 0, 0}, ProblemInstance{1, 0, 4, 3}}, options);
   EXPECT_EQ(fine.runs.size(), 2u);
+}
+
+// evaluate keeps a million instances' runs on disk (InstanceRunsStore) and streams the tables:
+// the same bytes and the same summary bits as the runs held in memory, the tree search's runs
+// and its paired gap to VI too.
+TEST(Experiment1, RunsStoredOnDiskGiveTheTablesOfRunsInMemory) {
+  namespace fs = std::filesystem;
+  const GuidanceModel model(gridGraph(), openGrid(), ModelParams{}, 3);
+  const auto instances = randomInstances(model.graph(), 60, 77);
+  const fs::path dir = fs::temp_directory_path() / ("mrg_test_experiment_store_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (const auto& [heuristic, uct] : {std::pair{true, false}, std::pair{false, false}, std::pair{false, true}}) {
+    Experiment1Options options;
+    options.first_robot_count = 2;  // the records are per robot count of the sweep
+    options.last_robot_count = 3;
+    options.seed = 5;
+    options.threads = 2;
+    options.run_heuristic = heuristic;
+    options.run_uct = uct;
+    options.uct.rollouts = 20;
+    const Experiment1Result memory = runExperiment1(model, instances, options);
+    InstanceRunsStore store(dir.string(), instances.size(), 2, 3, uct);
+    Experiment1Result streamed = runExperiment1Streaming(
+        model, instances, options, [&](size_t i, const InstanceRuns& r) { store.put(i, r); });
+    EXPECT_TRUE(streamed.runs.empty());
+    EXPECT_TRUE(fs::is_empty(dir)) << "the scratch file has no name";
+    streamed.summary = summarizeExperiment1(store.visitor(), 2, 3, true, heuristic, uct);
+    std::ostringstream csv;
+    writeExperiment1InstancesCsv(csv, store.visitor(), 2, 3, uct);
+    EXPECT_EQ(csv.str(), experiment1InstancesCsv(memory));
+    EXPECT_EQ(experiment1SummaryCsv(streamed), experiment1SummaryCsv(memory));
+    size_t i = 0;
+    store.forEach([&](const InstanceRuns& r) {
+      const InstanceRuns& m = memory.runs[i++];
+      EXPECT_EQ(r.instance.id, m.instance.id);
+      EXPECT_EQ(r.instance.start_dir, m.instance.start_dir);
+      ASSERT_EQ(r.vi.size(), m.vi.size());
+      ASSERT_EQ(r.heuristic.size(), m.heuristic.size());
+      ASSERT_EQ(r.uct.size(), uct ? 2u : 0u);
+      for (size_t k = 0; k < r.uct.size(); ++k) {
+        EXPECT_EQ(r.uct[k].distance, m.uct[k].distance);
+        EXPECT_EQ(r.uct[k].steps, m.uct[k].steps);
+        EXPECT_EQ(r.uct[k].capped, m.uct[k].capped);
+        EXPECT_EQ(r.uct[k].reached_goal, m.uct[k].reached_goal);
+      }
+      for (size_t k = 0; k < r.vi.size(); ++k) {
+        EXPECT_EQ(r.vi[k].steps, m.vi[k].steps);
+        EXPECT_EQ(r.vi[k].robots_placed, m.vi[k].robots_placed);
+        EXPECT_EQ(r.vi[k].reached_goal, m.vi[k].reached_goal);
+        EXPECT_EQ(r.vi_expected[k], m.vi_expected[k]);
+      }
+    });
+    EXPECT_EQ(i, instances.size());
+    // The summary's bits are those of the statistics of the held samples.
+    ASSERT_EQ(streamed.summary.size(), 2u);
+    for (size_t k = 0; k < 2; ++k) {
+      std::vector<double> vi, h, u, u_minus_vi;
+      for (const auto& r : memory.runs) {
+        vi.push_back(r.vi[k].distance / r.path_distance);
+        if (heuristic) h.push_back(r.heuristic[k].distance / r.path_distance);
+        if (uct) u.push_back(r.uct[k].distance / r.path_distance);
+        if (uct) u_minus_vi.push_back(u.back() - vi.back());
+      }
+      const RobotCountSummary& s = streamed.summary[k];
+      EXPECT_EQ(s.robots, static_cast<int>(k) + 2);
+      EXPECT_EQ(s.vi.mean, sampleStats(vi).mean);
+      EXPECT_EQ(s.vi.standard_error, sampleStats(vi).standard_error);
+      if (heuristic) {
+        EXPECT_EQ(s.ttest.t, studentTTest(h, vi).t);
+      } else {
+        EXPECT_EQ(s.heuristic.n, 0u);
+        EXPECT_TRUE(std::isnan(s.ttest.p));
+      }
+      if (uct) {
+        EXPECT_EQ(s.uct.mean, sampleStats(u).mean);
+        EXPECT_EQ(s.uct.standard_error, sampleStats(u).standard_error);
+        EXPECT_EQ(s.uct_gap, sampleStats(u_minus_vi).mean / sampleStats(vi).mean);
+        EXPECT_EQ(s.uct_gap_se, sampleStats(u_minus_vi).standard_error / sampleStats(vi).mean);
+      } else {
+        EXPECT_EQ(s.uct.n, 0u);
+        EXPECT_TRUE(std::isnan(s.uct_gap));
+      }
+    }
+  }
+  fs::remove_all(dir);
 }

@@ -127,6 +127,35 @@ TEST_F(GuidanceTrackerTest, FullEpisodeEvents) {
   EXPECT_EQ(tracker_.state().cur_node, 4);
 }
 
+// Where a robot faces: towards the person's node when placed ahead, against the person's
+// heading when placed at the person's node; the arrow's angle towards its target.
+TEST_F(GuidanceTrackerTest, RobotsFaceThePersonsApproach) {
+  auto ahead = std::make_shared<ScriptedPolicy>(4, [](const State& s) {
+    if (s.point_to == kPointUnassigned) return direct(3);
+    if (s.cur_node == 0 && s.robots_left == 2 && s.vis_robot == kNoVertex) return place(2);
+    return wait();
+  });
+  TrackerUpdate u = tracker_.start(ahead, 2, 0, 0);
+  ASSERT_EQ(u.events.size(), 1u);
+  EXPECT_NEAR(u.events[0].yaw, kPi, 1e-12);  // at (9, 1), the person at (1, 1): facing -x
+  tracker_.observe(1);
+  u = tracker_.observe(2);
+  ASSERT_EQ(u.events.size(), 1u);  // pointed: the same stance
+  EXPECT_NEAR(u.events[0].yaw, kPi, 1e-12);
+  EXPECT_NEAR(arrowAngle(f_.graph, 2, 3), kPi / 2, 1e-12);  // (9, 1) -> (9, 5)
+  EXPECT_TRUE(std::isnan(arrowAngle(f_.graph, 2, kNoVertex)));
+
+  auto here = std::make_shared<ScriptedPolicy>(4, [](const State& s) {
+    if (s.cur_node == 0 && s.robots_left == 2 && s.point_to == kPointNone) return place(0);
+    return wait();
+  });
+  u = tracker_.start(here, 2, 0, 4);  // heading +y: the robot faces -y, where the person came from
+  ASSERT_FALSE(u.events.empty());
+  EXPECT_EQ(u.events.back().type, RobotEvent::Type::Placed);
+  EXPECT_NEAR(u.events.back().yaw, -kPi / 2, 1e-12);
+  EXPECT_NEAR(tracker_.robots().at(0).yaw, -kPi / 2, 1e-12);
+}
+
 TEST_F(GuidanceTrackerTest, RobotOutOfSightIsReleased) {
   auto policy = std::make_shared<ScriptedPolicy>(4, [](const State& s) {
     if (s.cur_node == 0 && s.robots_left == 2 && s.vis_robot == kNoVertex) return place(2);
@@ -255,3 +284,34 @@ TEST_F(GuidanceTrackerTest, NoEpisodeMeansIgnoredWithWarning) {
 }
 
 }  // namespace
+
+// A graph of two parts (a wing the map does not join): guidance works within one. A start in
+// the other part is refused with a message saying so; a first location there is ignored, and the
+// episode starts at the first location in the goal's part.
+TEST(GuidanceTrackerParts, StartAndGoalInDifferentPartsAreRefused) {
+  Fixture f;
+  const VertexId wing_a = f.graph.addVertex(11, 1);  // 6
+  const VertexId wing_b = f.graph.addVertex(11, 5);  // 7
+  f.graph.addEdge(wing_a, wing_b);
+  const GuidanceModel model(f.graph, f.grid, ModelParams{}, 2);
+  GuidanceTracker tracker(model);
+  const auto policy = std::make_shared<ScriptedPolicy>(4, [](const State&) { return wait(); });
+  try {
+    tracker.start(policy, 1, wing_a, 0);
+    ADD_FAILURE() << "a start in the other part was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "GuidanceTracker::start: start node 6 and goal node 4 are in different parts of the graph "
+                 "(connected components of 2 and 6 vertices, of 2): guidance works within one part");
+  }
+  EXPECT_EQ(unreachableReason(f.graph, 0, 4), "");
+  tracker.start(policy, 1, kNoVertex, 0);
+  const TrackerUpdate away = tracker.observe(wing_b, 0);
+  EXPECT_TRUE(away.ignored);
+  EXPECT_NE(away.warning.find("start node 7 and goal node 4 are in different parts"), std::string::npos) << away.warning;
+  EXPECT_FALSE(tracker.hasState());
+  const TrackerUpdate here = tracker.observe(0, 0);
+  EXPECT_FALSE(here.ignored);
+  EXPECT_TRUE(tracker.hasState());
+  EXPECT_EQ(tracker.state().cur_node, 0);
+}

@@ -1,5 +1,6 @@
 #include "multi_robot_guidance/experiment/experiment.h"
 #include "multi_robot_guidance/util/hash.h"
+#include "multi_robot_guidance/util/files.h"
 
 #include <algorithm>
 #include <tuple>
@@ -7,8 +8,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <exception>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <memory>
@@ -17,6 +18,7 @@
 #include <sstream>
 
 #include "multi_robot_guidance/guidance/heuristic_policy.h"
+#include "multi_robot_guidance/util/atomic_file.h"
 #include "multi_robot_guidance/util/parallel.h"
 
 namespace mrg {
@@ -239,11 +241,16 @@ std::vector<ProblemInstance> parseInstancesCsv(const std::string& text, const st
 }
 
 std::vector<ProblemInstance> loadInstancesCsv(const std::string& path, const Graph* graph) {
-  std::ifstream file(path);
-  if (!file) throw InstanceFormatError(path + ": cannot open the instance file");
-  std::stringstream buffer;
-  buffer << file.rdbuf();
-  return parseInstancesCsv(buffer.str(), path, graph);
+  std::string text;
+  try {
+    text = readWholeFile(path);
+  } catch (const FileReadError& e) {
+    using Problem = FileReadError::Problem;
+    throw InstanceFormatError(path + (e.problem == Problem::CannotOpen   ? ": cannot open the instance file"
+                                      : e.problem == Problem::ReadFailed ? ": error while reading the instance file"
+                                                                         : ": instance file " + e.detail));
+  }
+  return parseInstancesCsv(text, path, graph);
 }
 
 // ---- Episodes ---------------------------------------------------------------------------------
@@ -416,7 +423,8 @@ InstanceRuns runInstance(const GuidanceModel& model, const ProblemInstance& inst
   // checked before) but through edges of length 0, and the ratio is undefined: a distinct error.
   if (std::isinf(runs.path_distance) || std::isnan(runs.path_distance)) {
     throw std::invalid_argument("runExperiment1: instance " + std::to_string(inst.id) +
-                                ": the goal cannot be reached from the start");
+                                ": the goal cannot be reached from the start (" +
+                                unreachableReason(model.graph(), inst.start_node, inst.goal_node) + ")");
   }
   if (!(runs.path_distance > 0.0)) {
     throw std::invalid_argument("runExperiment1: instance " + std::to_string(inst.id) + ": start " +
@@ -445,9 +453,10 @@ InstanceRuns runInstance(const GuidanceModel& model, const ProblemInstance& inst
 
 }  // namespace
 
-Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<ProblemInstance>& instances,
-                                 const Experiment1Options& options,
-                                 const Experiment1ProgressCallback& progress) {
+Experiment1Result runExperiment1Streaming(const GuidanceModel& model,
+                                          const std::vector<ProblemInstance>& instances,
+                                          const Experiment1Options& options, const InstanceRunsSink& sink,
+                                          const Experiment1ProgressCallback& progress) {
   const auto wall_start = std::chrono::steady_clock::now();
   const Graph& graph = model.graph();
   checkExperiment1Input(model, instances, options);
@@ -456,12 +465,11 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
   result.first_robot_count = options.first_robot_count;
   result.last_robot_count = options.last_robot_count;
   result.have_uct = options.run_uct;
-  result.runs.resize(instances.size());
   std::map<VertexId, std::vector<size_t>> by_goal;
   for (size_t i = 0; i < instances.size(); ++i) by_goal[instances[i].goal_node].push_back(i);
   std::vector<std::pair<VertexId, std::vector<size_t>>> goals(by_goal.begin(), by_goal.end());
 
-  std::mutex mutex;  // guards the progress counters and the callback
+  std::mutex mutex;  // guards the sink, the progress counters and the callback
   size_t done = 0;
   double vi_seconds = 0.0;
 
@@ -487,9 +495,10 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
     }
     const std::vector<double> to_goal = shortestPathDistances(graph, goal);
     for (size_t index : goals[g].second) {
-      result.runs[index] =
+      const InstanceRuns runs =
           runInstance(model, instances[index], to_goal, vi.get(), heuristic.get(), uct.get(), options);
       std::lock_guard<std::mutex> lock(mutex);
+      if (sink) sink(index, runs);
       ++done;
       if (progress) {
         Experiment1Progress p;
@@ -505,10 +514,167 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
     }
   });
   result.vi_seconds = vi_seconds;
+  result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<ProblemInstance>& instances,
+                                 const Experiment1Options& options,
+                                 const Experiment1ProgressCallback& progress) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::vector<InstanceRuns> runs(instances.size());
+  Experiment1Result result = runExperiment1Streaming(
+      model, instances, options, [&](size_t index, const InstanceRuns& r) { runs[index] = r; }, progress);
+  result.runs = std::move(runs);
   result.summary = summarizeExperiment1(result.runs, options.first_robot_count, options.last_robot_count, options.run_vi,
                                         options.run_heuristic, options.run_uct);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
+}
+
+// ---- Many instances: the runs on disk -----------------------------------------------------------
+
+namespace {
+
+// One instance's record: id, start_node, start_dir, goal_node (int32 each), path_distance
+// (f64), then per robot count: flags (u8), the VI episode (distance f64, steps i32, robots
+// placed i32), the heuristic's (the same), the VI expected distance (f64); in a store with the
+// tree search also its flags (u8) and episode (the same as VI's).
+constexpr size_t kRecordHead = 4 * 4 + 8;
+constexpr size_t kRecordPerCount = 1 + 2 * (8 + 4 + 4) + 8;
+constexpr size_t kRecordPerCountUct = 1 + 8 + 4 + 4;
+enum RecordFlag : uint8_t {
+  kHasVi = 1, kViCapped = 2, kViReached = 4, kHasHeuristic = 8, kHeuristicCapped = 16,
+  kHeuristicReached = 32, kHasExpected = 64
+};
+enum UctRecordFlag : uint8_t { kHasUct = 1, kUctCapped = 2, kUctReached = 4 };
+
+template <typename T>
+void putField(char*& p, T value) {
+  std::memcpy(p, &value, sizeof value);
+  p += sizeof value;
+}
+
+template <typename T>
+T takeField(const char*& p) {
+  T value;
+  std::memcpy(&value, p, sizeof value);
+  p += sizeof value;
+  return value;
+}
+
+void putOutcome(char*& p, const EpisodeOutcome& e) {
+  putField<double>(p, e.distance);
+  putField<int32_t>(p, e.steps);
+  putField<int32_t>(p, e.robots_placed);
+}
+
+EpisodeOutcome takeOutcome(const char*& p, bool capped, bool reached) {
+  EpisodeOutcome e;
+  e.distance = takeField<double>(p);
+  e.steps = takeField<int32_t>(p);
+  e.robots_placed = takeField<int32_t>(p);
+  e.capped = capped;
+  e.reached_goal = reached;
+  return e;
+}
+
+InstanceRunsVisitor visitorOf(const std::vector<InstanceRuns>& runs) {
+  return [&runs](const std::function<void(const InstanceRuns&)>& visit) {
+    for (const auto& r : runs) visit(r);
+  };
+}
+
+}  // namespace
+
+struct InstanceRunsStore::Scratch {
+  explicit Scratch(const std::string& dir) : file(dir) {}
+  ScratchFile file;
+};
+
+InstanceRunsStore::InstanceRunsStore(const std::string& dir, size_t count, int first_robot_count,
+                                     int last_robot_count, bool with_uct)
+    : scratch_(std::make_unique<Scratch>(dir)),
+      count_(count),
+      first_robot_count_(first_robot_count),
+      last_robot_count_(last_robot_count),
+      with_uct_(with_uct),
+      record_size_(kRecordHead + (kRecordPerCount + (with_uct ? kRecordPerCountUct : 0)) *
+                                     static_cast<size_t>(std::max(0, last_robot_count - first_robot_count + 1))) {}
+
+InstanceRunsStore::~InstanceRunsStore() = default;
+
+void InstanceRunsStore::put(size_t index, const InstanceRuns& runs) {
+  if (index >= count_) {
+    throw std::out_of_range("InstanceRunsStore: instance " + std::to_string(index) + " of " + std::to_string(count_));
+  }
+  std::vector<char> record(record_size_);
+  char* p = record.data();
+  putField<int32_t>(p, runs.instance.id);
+  putField<int32_t>(p, runs.instance.start_node);
+  putField<int32_t>(p, runs.instance.start_dir);
+  putField<int32_t>(p, runs.instance.goal_node);
+  putField<double>(p, runs.path_distance);
+  for (size_t i = 0; i < static_cast<size_t>(last_robot_count_ - first_robot_count_ + 1); ++i) {
+    const bool vi = i < runs.vi.size(), h = i < runs.heuristic.size(), e = i < runs.vi_expected.size();
+    const EpisodeOutcome none;
+    const EpisodeOutcome& v = vi ? runs.vi[i] : none;
+    const EpisodeOutcome& hh = h ? runs.heuristic[i] : none;
+    putField<uint8_t>(p, static_cast<uint8_t>((vi ? kHasVi : 0) | (v.capped ? kViCapped : 0) |
+                                              (v.reached_goal ? kViReached : 0) | (h ? kHasHeuristic : 0) |
+                                              (hh.capped ? kHeuristicCapped : 0) |
+                                              (hh.reached_goal ? kHeuristicReached : 0) | (e ? kHasExpected : 0)));
+    putOutcome(p, v);
+    putOutcome(p, hh);
+    putField<double>(p, e ? runs.vi_expected[i] : 0.0);
+    if (with_uct_) {
+      const bool u = i < runs.uct.size();
+      const EpisodeOutcome& t = u ? runs.uct[i] : none;
+      putField<uint8_t>(p, static_cast<uint8_t>((u ? kHasUct : 0) | (t.capped ? kUctCapped : 0) |
+                                                (t.reached_goal ? kUctReached : 0)));
+      putOutcome(p, t);
+    }
+  }
+  scratch_->file.write(static_cast<uint64_t>(index) * record_size_, record.data(), record_size_);
+}
+
+void InstanceRunsStore::forEach(const std::function<void(const InstanceRuns&)>& visit) const {
+  constexpr size_t kBlock = 4096;  // records per read
+  std::vector<char> block;
+  const size_t counts = static_cast<size_t>(std::max(0, last_robot_count_ - first_robot_count_ + 1));
+  for (size_t first = 0; first < count_; first += kBlock) {
+    const size_t n = std::min(kBlock, count_ - first);
+    block.resize(n * record_size_);
+    scratch_->file.read(static_cast<uint64_t>(first) * record_size_, block.data(), block.size());
+    for (size_t r = 0; r < n; ++r) {
+      const char* p = block.data() + r * record_size_;
+      InstanceRuns runs;
+      runs.instance.id = takeField<int32_t>(p);
+      runs.instance.start_node = takeField<int32_t>(p);
+      runs.instance.start_dir = takeField<int32_t>(p);
+      runs.instance.goal_node = takeField<int32_t>(p);
+      runs.path_distance = takeField<double>(p);
+      for (size_t i = 0; i < counts; ++i) {
+        const uint8_t flags = takeField<uint8_t>(p);
+        const EpisodeOutcome v = takeOutcome(p, flags & kViCapped, flags & kViReached);
+        const EpisodeOutcome h = takeOutcome(p, flags & kHeuristicCapped, flags & kHeuristicReached);
+        const double expected = takeField<double>(p);
+        if (flags & kHasVi) runs.vi.push_back(v);
+        if (flags & kHasHeuristic) runs.heuristic.push_back(h);
+        if (flags & kHasExpected) runs.vi_expected.push_back(expected);
+        if (with_uct_) {
+          const uint8_t uct_flags = takeField<uint8_t>(p);
+          const EpisodeOutcome u = takeOutcome(p, uct_flags & kUctCapped, uct_flags & kUctReached);
+          if (uct_flags & kHasUct) runs.uct.push_back(u);
+        }
+      }
+      visit(runs);
+    }
+  }
+}
+
+InstanceRunsVisitor InstanceRunsStore::visitor() const {
+  return [this](const std::function<void(const InstanceRuns&)>& visit) { forEach(visit); };
 }
 
 // ---- Statistics and tables ----------------------------------------------------------------------
@@ -516,38 +682,62 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
 std::vector<RobotCountSummary> summarizeExperiment1(const std::vector<InstanceRuns>& runs, int first_robot_count,
                                                     int last_robot_count, bool have_vi, bool have_heuristic,
                                                     bool have_uct) {
+  return summarizeExperiment1(visitorOf(runs), first_robot_count, last_robot_count, have_vi, have_heuristic,
+                              have_uct);
+}
+
+std::vector<RobotCountSummary> summarizeExperiment1(const InstanceRunsVisitor& runs, int first_robot_count,
+                                                    int last_robot_count, bool have_vi, bool have_heuristic,
+                                                    bool have_uct) {
+  const size_t counts = static_cast<size_t>(std::max(0, last_robot_count - first_robot_count + 1));
+  struct Samples {  // normalised distances (distance / pathDist) of one robot count
+    TwoPassStats vi, heuristic, expected, uct;
+    TwoPassStats uct_minus_vi;  // paired by instance: UCT - VI
+    int vi_capped = 0, heuristic_capped = 0, uct_capped = 0;
+  };
+  std::vector<Samples> samples(counts);
+  // The first pass sums (and counts the capped episodes), the second the squared deviations.
+  for (const bool again : {false, true}) {
+    const auto feed = [again](TwoPassStats& stats, double x) { again ? stats.addAgain(x) : stats.add(x); };
+    runs([&](const InstanceRuns& r) {
+      for (size_t i = 0; i < counts; ++i) {
+        Samples& s = samples[i];
+        if (have_vi && i < r.vi.size()) {
+          feed(s.vi, r.vi[i].distance / r.path_distance);
+          if (!again) s.vi_capped += r.vi[i].capped ? 1 : 0;
+        }
+        if (have_vi && i < r.vi_expected.size()) feed(s.expected, r.vi_expected[i] / r.path_distance);
+        if (have_heuristic && i < r.heuristic.size()) {
+          feed(s.heuristic, r.heuristic[i].distance / r.path_distance);
+          if (!again) s.heuristic_capped += r.heuristic[i].capped ? 1 : 0;
+        }
+        if (have_uct && i < r.uct.size()) {
+          const double u = r.uct[i].distance / r.path_distance;
+          feed(s.uct, u);
+          if (!again) s.uct_capped += r.uct[i].capped ? 1 : 0;
+          if (have_vi && i < r.vi.size()) feed(s.uct_minus_vi, u - r.vi[i].distance / r.path_distance);
+        }
+      }
+    });
+  }
   std::vector<RobotCountSummary> summary;
-  for (int k = first_robot_count; k <= last_robot_count; ++k) {
-    const size_t i = static_cast<size_t>(k - first_robot_count);
+  for (size_t i = 0; i < counts; ++i) {
     RobotCountSummary s;
-    s.robots = k;
-    std::vector<double> vi, heuristic, expected, uct, uct_minus_vi;
-    for (const auto& r : runs) {
-      if (have_vi && i < r.vi.size()) {
-        vi.push_back(r.vi[i].distance / r.path_distance);
-        s.vi_capped += r.vi[i].capped ? 1 : 0;
-      }
-      if (have_vi && i < r.vi_expected.size()) expected.push_back(r.vi_expected[i] / r.path_distance);
-      if (have_heuristic && i < r.heuristic.size()) {
-        heuristic.push_back(r.heuristic[i].distance / r.path_distance);
-        s.heuristic_capped += r.heuristic[i].capped ? 1 : 0;
-      }
-      if (have_uct && i < r.uct.size()) {
-        uct.push_back(r.uct[i].distance / r.path_distance);
-        s.uct_capped += r.uct[i].capped ? 1 : 0;
-        if (have_vi && i < r.vi.size()) uct_minus_vi.push_back(uct.back() - vi.back());
-      }
-    }
-    s.uct = sampleStats(uct);
-    const SampleStats gap = sampleStats(uct_minus_vi);
-    s.uct_gap = gap.n > 0 ? gap.mean / sampleStats(vi).mean : kNaN;
-    s.uct_gap_se = gap.n > 1 ? gap.standard_error / sampleStats(vi).mean : kNaN;
-    s.vi = sampleStats(vi);
-    s.heuristic = sampleStats(heuristic);
-    s.vi_expected = sampleStats(expected);
-    s.ratio = (!vi.empty() && !heuristic.empty()) ? s.heuristic.mean / s.vi.mean : kNaN;
-    if (!vi.empty() && !heuristic.empty() && vi.size() + heuristic.size() >= 3) {
-      s.ttest = studentTTest(heuristic, vi);
+    s.robots = first_robot_count + static_cast<int>(i);
+    s.vi = samples[i].vi.result();
+    s.heuristic = samples[i].heuristic.result();
+    s.vi_expected = samples[i].expected.result();
+    s.vi_capped = samples[i].vi_capped;
+    s.heuristic_capped = samples[i].heuristic_capped;
+    s.uct = samples[i].uct.result();
+    s.uct_capped = samples[i].uct_capped;
+    const SampleStats gap = samples[i].uct_minus_vi.result();
+    s.uct_gap = gap.n > 0 ? gap.mean / s.vi.mean : kNaN;
+    s.uct_gap_se = gap.n > 1 ? gap.standard_error / s.vi.mean : kNaN;
+    const bool both = s.vi.n > 0 && s.heuristic.n > 0;
+    s.ratio = both ? s.heuristic.mean / s.vi.mean : kNaN;
+    if (both && s.vi.n + s.heuristic.n >= 3) {
+      s.ttest = studentTTestFromStats(s.heuristic, s.vi);
     } else {
       s.ttest.t = s.ttest.dof = s.ttest.p = kNaN;
     }
@@ -556,34 +746,40 @@ std::vector<RobotCountSummary> summarizeExperiment1(const std::vector<InstanceRu
   return summary;
 }
 
-std::string experiment1InstancesCsv(const Experiment1Result& result) {
-  std::ostringstream out;
+void writeExperiment1InstancesCsv(std::ostream& out, const InstanceRunsVisitor& runs, int first_robot_count,
+                                  int last_robot_count, bool have_uct) {
   out << "id,start_node,start_dir,goal_node,path_distance";
-  for (int k = result.first_robot_count; k <= result.last_robot_count; ++k) {
+  for (int k = first_robot_count; k <= last_robot_count; ++k) {
     out << ",vi_distance_k" << k << ",heuristic_distance_k" << k << ",vi_expected_k" << k << ",vi_capped_k"
         << k << ",heuristic_capped_k" << k;
-    if (result.have_uct) out << ",uct_distance_k" << k << ",uct_capped_k" << k;
+    if (have_uct) out << ",uct_distance_k" << k << ",uct_capped_k" << k;
   }
   out << "\n";
-  for (const auto& r : result.runs) {
+  runs([&](const InstanceRuns& r) {
     out << r.instance.id << "," << r.instance.start_node << "," << r.instance.start_dir << ","
         << r.instance.goal_node << "," << formatNumber(r.path_distance, "%.6f");
-    for (int k = result.first_robot_count; k <= result.last_robot_count; ++k) {
-      const size_t i = static_cast<size_t>(k - result.first_robot_count);
+    for (int k = first_robot_count; k <= last_robot_count; ++k) {
+      const size_t i = static_cast<size_t>(k - first_robot_count);
       const bool vi = i < r.vi.size(), h = i < r.heuristic.size(), e = i < r.vi_expected.size();
       out << "," << (vi ? formatNumber(r.vi[i].distance, "%.6f") : "")
           << "," << (h ? formatNumber(r.heuristic[i].distance, "%.6f") : "")
           << "," << (e ? formatNumber(r.vi_expected[i], "%.6f") : "")
           << "," << (vi ? (r.vi[i].capped ? "1" : "0") : "")
           << "," << (h ? (r.heuristic[i].capped ? "1" : "0") : "");
-      if (result.have_uct) {
+      if (have_uct) {
         const bool u = i < r.uct.size();
         out << "," << (u ? formatNumber(r.uct[i].distance, "%.6f") : "") << ","
             << (u ? (r.uct[i].capped ? "1" : "0") : "");
       }
     }
     out << "\n";
-  }
+  });
+}
+
+std::string experiment1InstancesCsv(const Experiment1Result& result) {
+  std::ostringstream out;
+  writeExperiment1InstancesCsv(out, visitorOf(result.runs), result.first_robot_count, result.last_robot_count,
+                               result.have_uct);
   return out.str();
 }
 

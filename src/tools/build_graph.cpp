@@ -40,8 +40,13 @@ void printUsage(std::ostream& out, mrg::GraphBuilderParams builder, mrg::Preproc
          "  --images DIR        also write the stage pictures 01_voronoi.png .. 09_graph.png\n"
          "  --image-scale N     pixels per map cell in the pictures (default 0: automatic, the\n"
          "                      longer side at least 1000 px)\n"
-         "  --print-params      print the parameters (after the flags given) as ROS parameter\n"
-         "                      YAML, as in config/graph_builder.yaml, and exit\n"
+         "  --preset NAME       parameter preset, set before --config and the flags: paper (the\n"
+         "                      default: the paper's algorithm) or slam (a SLAM-made map: safe\n"
+         "                      preprocessing, the SLAM fixes, every free part covered)\n"
+         "  --config FILE       parameter file (name: value per line, as --print-params writes;\n"
+         "                      'preset: NAME' in it when no --preset is given), before the flags\n"
+         "  --print-params      print the parameters (after the preset, file and flags given) as\n"
+         "                      ROS parameter YAML, as in config/graph_builder.yaml, and exit\n"
          "  --help              this text\n"
          "\n"
          "Graph building parameters (defaults in parentheses):\n"
@@ -51,6 +56,7 @@ void printUsage(std::ostream& out, mrg::GraphBuilderParams builder, mrg::Preproc
 }
 
 struct ToolOptions {
+  std::string preset;  // "preset NAME[ + FILE]"
   bool print_params = false;
   std::string map_path;
   std::string out_path;
@@ -63,6 +69,7 @@ ToolOptions parseToolOptions(const std::vector<mrg::ParamField>& fields,
                              const std::vector<std::string>& args) {
   ToolOptions options;
   mrg::CommandLine command_line;
+  options.preset = mrg::applyGraphPresetAndConfig(args, fields, command_line);
   command_line.params(fields)
       .flag("--print-params", &options.print_params)
       .option("--map", &options.map_path)
@@ -92,9 +99,7 @@ void checkOutputs(const ToolOptions& options) {
   std::vector<mrg::ToolFile> outputs = {{"--out", options.out_path}};
   if (!options.images_dir.empty()) {
     outputs.push_back({"--images", options.images_dir});
-    std::vector<std::string> names = mrg::stageImageNames();
-    names.insert(names.begin(), "00_preprocessing.png");
-    for (const std::string& name : names) {
+    for (const std::string& name : mrg::pipelineImageNames()) {
       outputs.push_back({"the picture", (fs::path(options.images_dir) / name).string()});
     }
   }
@@ -106,9 +111,12 @@ void checkOutputs(const ToolOptions& options) {
     throw mrg::FileError(options.out_path + ": directory " + out_dir.string() + " does not exist");
   }
   if (fs::is_directory(out, ec)) throw mrg::FileError(options.out_path + ": is a directory");
-  // Created now, so that a directory that cannot be made fails before the graph is written.
+  // The picture folder is replaced whole at the end (its new set is written into a temporary
+  // folder beside it): it may hold only pictures, and its parent is created now, so that a
+  // folder that cannot be made fails before the graph is written.
   if (!options.images_dir.empty()) {
-    mrg::makeDirectories(options.images_dir);
+    mrg::checkPipelineImageDir(options.images_dir);
+    mrg::makeDirectories(fs::absolute(options.images_dir).lexically_normal().parent_path().string());
     for (size_t i = 2; i < outputs.size(); ++i) {
       if (fs::is_directory(outputs[i].path, ec)) throw mrg::FileError(outputs[i].path + ": is a directory");
     }
@@ -162,6 +170,7 @@ int run(const std::vector<std::string>& args) {
   const std::vector<mrg::ParamField> fields = params.fields();
   const ToolOptions options = parseToolOptions(fields, args);
   if (options.print_params) {
+    std::cout << "# " << options.preset << "\n";
     printParamsYaml(std::cout, fields);
     return 0;
   }
@@ -175,7 +184,7 @@ int run(const std::vector<std::string>& args) {
   mrg::StageImageOptions image_options;
   image_options.scale = options.image_scale;
   checkImageScale(options, map, image_options);
-  std::cout << stamp(watch) << "parameters:";
+  std::cout << stamp(watch) << "parameters (" << options.preset << "):";
   for (const auto& f : params.builder.fields()) std::cout << " " << f.name << "=" << f.valueString();
   std::cout << "\n";
   std::vector<std::string> builder_lines;
@@ -202,7 +211,7 @@ int run(const std::vector<std::string>& args) {
   std::cout << stamp(watch) << "graph: " << result.graph.numVertices() << " vertices, "
             << result.graph.numEdges() << " edges -> " << options.out_path << "\n";
   if (!options.images_dir.empty()) {
-    for (const auto& [path, bytes] : pictures) mrg::writeFileAtomically(path, bytes, true);
+    mrg::replacePipelineImages(options.images_dir, pictures);
     std::cout << stamp(watch) << "stage images: " << pictures.size() << " PNGs ("
               << mrg::stageImageScale(pipeline.grid, image_options) << " px per cell) -> "
               << options.images_dir << "\n";

@@ -22,6 +22,7 @@
 #include "multi_robot_guidance/fleet/fleet_domain.h"
 #include "multi_robot_guidance/fleet/fleet_planners.h"
 #include "multi_robot_guidance/guidance/guidance_model.h"
+#include "multi_robot_guidance/guidance/person_track.h"
 #include "multi_robot_guidance/guidance/value_iteration.h"
 #include "multi_robot_guidance/map/map_preprocessing.h"
 #include "multi_robot_guidance/topology/graph_sanity.h"
@@ -36,9 +37,9 @@ constexpr int kExitUsage = 2;  // as every tool: 2 for a bad command line
 const char* kUsage =
     "usage: print_parameters [--help]\n"
     "Prints every parameter field list (GraphBuilderParams, PreprocessParams, GraphSanityParams,\n"
-    "ModelParams per preset, ValueIterationParams, EpisodeOptions, FleetParams (its aamas2015 preset), UctParams,\n"
-    "GuidanceUctParams) as JSON: struct, preset and\n"
-    "per field name, kind, unit, default, min, max, description.\n";
+    "ModelParams per preset, ValueIterationParams, EpisodeOptions, PersonTrackParams, FleetParams\n"
+    "(its aamas2015 preset), UctParams, GuidanceUctParams) as JSON: struct, preset and per field\n"
+    "name, kind, unit, default, min, max, description.\n";
 
 std::string jsonString(const std::string& text) {
   std::string out = "\"";
@@ -125,6 +126,7 @@ int main(int argc, char** argv) {
   mrg::FleetParams fleet = mrg::FleetParams::preset("aamas2015");
   mrg::UctParams uct;
   mrg::GuidanceUctParams guidance_uct;
+  mrg::PersonTrackParams person_track;
 
   std::ostream& out = std::cout;
   out << "[\n";
@@ -135,6 +137,7 @@ int main(int argc, char** argv) {
   printStruct(out, false, "ModelParams", "exp2", exp2.fields());
   printStruct(out, false, "ValueIterationParams", "", value_iteration.fields());
   printStruct(out, false, "EpisodeOptions", "", episode.fields());
+  printStruct(out, false, "PersonTrackParams", "", person_track.fields());
   printStruct(out, false, "FleetParams", "", fleet.fields());  // one preset: its values are the defaults
   printStruct(out, false, "UctParams", "", uct.fields());
   printStruct(out, false, "GuidanceUctParams", "", guidance_uct.fields());

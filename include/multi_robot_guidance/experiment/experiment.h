@@ -10,6 +10,8 @@
 // or on the order in which episodes run.
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <ostream>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -48,8 +50,9 @@ std::vector<ProblemInstance> randomInstances(const Graph& graph, int count, uint
 // byte-order mark is skipped), LF or CRLF line endings. Throws InstanceFormatError naming the
 // file, the line and what is wrong (UTF-16 or NUL bytes, CR-only line endings, a column named
 // twice, missing column, not an integer, an integer out of range -- named with its column --,
-// node outside the graph, direction outside 0..15, start == goal, duplicate id). `graph` may be
-// null: nodes are then only checked against the range of a vertex id.
+// node outside the graph, direction outside 0..15, start == goal, duplicate id; for the file: not
+// a regular file, above kMaxWholeFileBytes). `graph` may be null: nodes are then only checked
+// against the range of a vertex id.
 std::vector<ProblemInstance> loadInstancesCsv(const std::string& path, const Graph* graph = nullptr);
 std::vector<ProblemInstance> parseInstancesCsv(const std::string& text, const std::string& source_name,
                                                const Graph* graph = nullptr);
@@ -189,11 +192,58 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
                                  const Experiment1Options& options,
                                  const Experiment1ProgressCallback& progress = {});
 
+// ---- Many instances, without holding their runs ------------------------------------------------
+// A million instances' runs take about 1 GB in memory (and as much again as CSV text): the
+// evaluate tool keeps them in an InstanceRunsStore on disk instead and streams the tables.
+
+// Receives each instance's runs as it finishes (serialised, from worker threads); `index` is
+// the instance's position in the instances given. They finish goal by goal, not in order.
+using InstanceRunsSink = std::function<void(size_t index, const InstanceRuns& runs)>;
+// runExperiment1 handing every instance's runs to `sink` instead of keeping them: the result
+// has no runs and no summary (summarizeExperiment1 of the runs as the sink kept them).
+Experiment1Result runExperiment1Streaming(const GuidanceModel& model,
+                                          const std::vector<ProblemInstance>& instances,
+                                          const Experiment1Options& options, const InstanceRunsSink& sink,
+                                          const Experiment1ProgressCallback& progress = {});
+
+// Calls its argument with every instance's runs, in instance order; may be called more than once
+// (the summary reads the runs twice), each time in the same order.
+using InstanceRunsVisitor = std::function<void(const std::function<void(const InstanceRuns&)>&)>;
+
+// Every instance's runs as fixed-size records in a ScratchFile (util/atomic_file.h) in `dir`,
+// which disappears with the store (or its process): put in any order from any thread, read
+// back in instance order. Memory does not grow with the number of instances. With `with_uct`
+// the records carry the tree search's runs too (without, they are dropped). Throws FileError
+// naming `dir`.
+class InstanceRunsStore {
+ public:
+  InstanceRunsStore(const std::string& dir, size_t count, int first_robot_count, int last_robot_count,
+                    bool with_uct = false);
+  ~InstanceRunsStore();
+  void put(size_t index, const InstanceRuns& runs);
+  // Every instance's runs in instance order (each one put before).
+  void forEach(const std::function<void(const InstanceRuns&)>& visit) const;
+  InstanceRunsVisitor visitor() const;
+
+ private:
+  struct Scratch;
+  std::unique_ptr<Scratch> scratch_;
+  size_t count_ = 0;
+  int first_robot_count_ = 1, last_robot_count_ = 0;
+  bool with_uct_ = false;
+  size_t record_size_ = 0;
+};
+
 // Fig. 4 statistics from the runs (robot counts first_robot_count..last_robot_count).
 std::vector<RobotCountSummary> summarizeExperiment1(const std::vector<InstanceRuns>& runs,
                                                     int first_robot_count, int last_robot_count,
                                                     bool have_vi = true,
                                                     bool have_heuristic = true,
+                                                    bool have_uct = false);
+// The same statistics (the same bits) from runs that are visited, not held: two passes.
+std::vector<RobotCountSummary> summarizeExperiment1(const InstanceRunsVisitor& runs,
+                                                    int first_robot_count, int last_robot_count,
+                                                    bool have_vi, bool have_heuristic,
                                                     bool have_uct = false);
 
 // Output tables. Per-instance CSV (the reference instance files' naming): id,start_node,
@@ -201,6 +251,9 @@ std::vector<RobotCountSummary> summarizeExperiment1(const std::vector<InstanceRu
 // vi_expected_kK,vi_capped_kK,heuristic_capped_kK (empty where a policy was not run), and where
 // the tree search ran uct_distance_kK,uct_capped_kK.
 std::string experiment1InstancesCsv(const Experiment1Result& result);
+// The same text written row by row as the runs are visited.
+void writeExperiment1InstancesCsv(std::ostream& out, const InstanceRunsVisitor& runs,
+                                  int first_robot_count, int last_robot_count, bool have_uct = false);
 // Per robot count: robots, means and s.e. of both policies, ratio, t, p, capped counts,
 // mean normalised expected distance; where the tree search ran also uct_mean, uct_se,
 // uct_capped, uct_gap, uct_gap_se.

@@ -65,9 +65,19 @@ double euclidDist(const Graph& g, VertexId u, VertexId v);
 // Angle of the direction u -> v: atan2(v.y - u.y, v.x - u.x) (the paper writes arctan).
 double nodeAngle(const Graph& g, VertexId u, VertexId v);
 
+// Whether segments a-b and c-d (vertex positions) cross at a point inside both: false when they
+// share an end, touch or overlap collinearly. Crossing edges are what makes an open hall's
+// graph unreadable (graph_sanity.h counts them; the builder's crossing pass removes them).
+bool edgesCross(const Graph& g, VertexId a, VertexId b, VertexId c, VertexId d);
+
 // Dijkstra (Boost.Graph) over Euclidean edge lengths from `source`; kInfinity where unreachable.
 std::vector<double> shortestPathDistances(const Graph& g, VertexId source);
 double pathDist(const Graph& g, VertexId u, VertexId v);
+// "" when `goal` can be reached from `start`; else why not, for the refusals of guidance (which
+// works within one connected part of a graph: a building's wings the map does not join):
+// "start node S and goal node G are in different parts of the graph (connected components of
+// A and B vertices, of C): guidance works within one part".
+std::string unreachableReason(const Graph& g, VertexId start, VertexId goal);
 // Vertices of a shortest path u .. v (inclusive); empty when unreachable. Ties between equal
 // paths go to the lower predecessor id, so the result is deterministic.
 std::vector<VertexId> shortestPath(const Graph& g, VertexId u, VertexId v);
