@@ -11,6 +11,7 @@
 #include <memory>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "multi_robot_guidance/experiment/experiment.h"
 #include "multi_robot_guidance/guidance/heuristic_policy.h"
@@ -254,13 +255,23 @@ TEST(Seeds, DependOnEveryInput) {
   EXPECT_EQ(seeds.size(), 5u);
 }
 
-TEST(Summary, MeansRatioTTestAndCaps) {
-  // Two instances of path length 10 and 20; one robot count.
+namespace {
+
+// Two instances of path length 10 and 20 with one VI episode each: 12 m and 20 m walked.
+std::pair<InstanceRuns, InstanceRuns> twoViRuns() {
   InstanceRuns a, b;
   a.path_distance = 10.0;
   b.path_distance = 20.0;
   a.vi = {EpisodeOutcome{12.0, 3, 1, true, false}};
   b.vi = {EpisodeOutcome{20.0, 2, 1, true, false}};
+  return {a, b};
+}
+
+}  // namespace
+
+TEST(Summary, MeansRatioTTestAndCaps) {
+  // Two instances of path length 10 and 20; one robot count.
+  auto [a, b] = twoViRuns();
   a.heuristic = {EpisodeOutcome{30.0, 9, 1, true, false}};
   b.heuristic = {EpisodeOutcome{301.0, 99, 1, false, true}};
   a.vi_expected = {15.0};
@@ -290,6 +301,36 @@ TEST(Summary, MeansRatioTTestAndCaps) {
   EXPECT_NE(csv.find(",20.000000,301.000000,22.000000,0,1\n"), std::string::npos);
   const std::string md = experiment1SummaryMarkdown(result, "test");
   EXPECT_NE(md.find("| 1 | 9.025 ± 6.025 | 1.100 ± 0.100 | 8.205 | 3.2e-01 | 1/0 |"), std::string::npos) << md;
+}
+
+TEST(Summary, TreeSearchGapToValueIterationIsPaired) {
+  // Two instances (path 10 and 20): VI normalised {1.2, 1.0}, UCT {1.5, 1.1}: per-instance
+  // differences {0.3, 0.1}, mean 0.2 (s.e. 0.1) over VI's mean 1.1.
+  auto [a, b] = twoViRuns();
+  a.uct = {EpisodeOutcome{15.0, 4, 1, true, false}};
+  b.uct = {EpisodeOutcome{22.0, 3, 1, false, true}};
+  const auto summary = summarizeExperiment1({a, b}, 1, 1, true, false, true);
+  ASSERT_EQ(summary.size(), 1u);
+  const RobotCountSummary& s = summary[0];
+  EXPECT_NEAR(s.uct.mean, 1.3, 1e-12);
+  EXPECT_NEAR(s.uct_gap, 0.2 / 1.1, 1e-12);
+  EXPECT_NEAR(s.uct_gap_se, 0.1 / 1.1, 1e-12);
+  EXPECT_EQ(s.uct_capped, 1);
+  EXPECT_TRUE(std::isnan(summarizeExperiment1({a, b}, 1, 1, true, false, false)[0].uct_gap));
+
+  Experiment1Result result;
+  result.first_robot_count = result.last_robot_count = 1;
+  result.have_uct = true;
+  result.runs = {a, b};
+  result.summary = summary;
+  const std::string csv = experiment1InstancesCsv(result);
+  EXPECT_NE(csv.find("heuristic_capped_k1,uct_distance_k1,uct_capped_k1\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",22.000000,1\n"), std::string::npos) << csv;
+  EXPECT_NE(experiment1SummaryCsv(result).find(",uct_mean,uct_se,uct_capped,uct_gap,uct_gap_se\n"), std::string::npos);
+  const std::string md = experiment1SummaryMarkdown(result, "test");
+  EXPECT_NE(md.find("| 1 | 1.300 ± 0.200 | 1.100 ± 0.100 | 18.18 % ± 9.09 % | 1 |"), std::string::npos) << md;
+  result.have_uct = false;
+  EXPECT_EQ(experiment1InstancesCsv(result).find("uct"), std::string::npos);
 }
 
 TEST(Format, Durations) {
@@ -560,7 +601,8 @@ TEST(Experiment1, PathDistanceZeroIsNotReportedAsUnreachable) {
 }
 
 // evaluate keeps a million instances' runs on disk (InstanceRunsStore) and streams the tables:
-// the same bytes and the same summary bits as the runs held in memory.
+// the same bytes and the same summary bits as the runs held in memory, the tree search's runs
+// and its paired gap to VI too.
 TEST(Experiment1, RunsStoredOnDiskGiveTheTablesOfRunsInMemory) {
   namespace fs = std::filesystem;
   const GuidanceModel model(gridGraph(), openGrid(), ModelParams{}, 3);
@@ -568,22 +610,24 @@ TEST(Experiment1, RunsStoredOnDiskGiveTheTablesOfRunsInMemory) {
   const fs::path dir = fs::temp_directory_path() / ("mrg_test_experiment_store_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
-  for (const bool heuristic : {true, false}) {
+  for (const auto& [heuristic, uct] : {std::pair{true, false}, std::pair{false, false}, std::pair{false, true}}) {
     Experiment1Options options;
     options.first_robot_count = 2;  // the records are per robot count of the sweep
     options.last_robot_count = 3;
     options.seed = 5;
     options.threads = 2;
     options.run_heuristic = heuristic;
+    options.run_uct = uct;
+    options.uct.rollouts = 20;
     const Experiment1Result memory = runExperiment1(model, instances, options);
-    InstanceRunsStore store(dir.string(), instances.size(), 2, 3);
+    InstanceRunsStore store(dir.string(), instances.size(), 2, 3, uct);
     Experiment1Result streamed = runExperiment1Streaming(
         model, instances, options, [&](size_t i, const InstanceRuns& r) { store.put(i, r); });
     EXPECT_TRUE(streamed.runs.empty());
     EXPECT_TRUE(fs::is_empty(dir)) << "the scratch file has no name";
-    streamed.summary = summarizeExperiment1(store.visitor(), 2, 3, true, heuristic);
+    streamed.summary = summarizeExperiment1(store.visitor(), 2, 3, true, heuristic, uct);
     std::ostringstream csv;
-    writeExperiment1InstancesCsv(csv, store.visitor(), 2, 3);
+    writeExperiment1InstancesCsv(csv, store.visitor(), 2, 3, uct);
     EXPECT_EQ(csv.str(), experiment1InstancesCsv(memory));
     EXPECT_EQ(experiment1SummaryCsv(streamed), experiment1SummaryCsv(memory));
     size_t i = 0;
@@ -593,6 +637,13 @@ TEST(Experiment1, RunsStoredOnDiskGiveTheTablesOfRunsInMemory) {
       EXPECT_EQ(r.instance.start_dir, m.instance.start_dir);
       ASSERT_EQ(r.vi.size(), m.vi.size());
       ASSERT_EQ(r.heuristic.size(), m.heuristic.size());
+      ASSERT_EQ(r.uct.size(), uct ? 2u : 0u);
+      for (size_t k = 0; k < r.uct.size(); ++k) {
+        EXPECT_EQ(r.uct[k].distance, m.uct[k].distance);
+        EXPECT_EQ(r.uct[k].steps, m.uct[k].steps);
+        EXPECT_EQ(r.uct[k].capped, m.uct[k].capped);
+        EXPECT_EQ(r.uct[k].reached_goal, m.uct[k].reached_goal);
+      }
       for (size_t k = 0; k < r.vi.size(); ++k) {
         EXPECT_EQ(r.vi[k].steps, m.vi[k].steps);
         EXPECT_EQ(r.vi[k].robots_placed, m.vi[k].robots_placed);
@@ -604,10 +655,12 @@ TEST(Experiment1, RunsStoredOnDiskGiveTheTablesOfRunsInMemory) {
     // The summary's bits are those of the statistics of the held samples.
     ASSERT_EQ(streamed.summary.size(), 2u);
     for (size_t k = 0; k < 2; ++k) {
-      std::vector<double> vi, h;
+      std::vector<double> vi, h, u, u_minus_vi;
       for (const auto& r : memory.runs) {
         vi.push_back(r.vi[k].distance / r.path_distance);
         if (heuristic) h.push_back(r.heuristic[k].distance / r.path_distance);
+        if (uct) u.push_back(r.uct[k].distance / r.path_distance);
+        if (uct) u_minus_vi.push_back(u.back() - vi.back());
       }
       const RobotCountSummary& s = streamed.summary[k];
       EXPECT_EQ(s.robots, static_cast<int>(k) + 2);
@@ -618,6 +671,15 @@ TEST(Experiment1, RunsStoredOnDiskGiveTheTablesOfRunsInMemory) {
       } else {
         EXPECT_EQ(s.heuristic.n, 0u);
         EXPECT_TRUE(std::isnan(s.ttest.p));
+      }
+      if (uct) {
+        EXPECT_EQ(s.uct.mean, sampleStats(u).mean);
+        EXPECT_EQ(s.uct.standard_error, sampleStats(u).standard_error);
+        EXPECT_EQ(s.uct_gap, sampleStats(u_minus_vi).mean / sampleStats(vi).mean);
+        EXPECT_EQ(s.uct_gap_se, sampleStats(u_minus_vi).standard_error / sampleStats(vi).mean);
+      } else {
+        EXPECT_EQ(s.uct.n, 0u);
+        EXPECT_TRUE(std::isnan(s.uct_gap));
       }
     }
   }

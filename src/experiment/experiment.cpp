@@ -3,6 +3,8 @@
 #include "multi_robot_guidance/util/files.h"
 
 #include <algorithm>
+#include <tuple>
+#include <unordered_map>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -285,11 +287,17 @@ uint64_t episodeSeed(uint64_t global_seed, int instance_id, int robots, const st
 
 // ---- Episodes: simulation -----------------------------------------------------------------------
 
+VertexId walkOneStep(const GuidanceModel& model, State& s, VertexId goal, std::mt19937_64& rng, double* walked) {
+  const VertexId next = sampleMotion(model.humanMotion(s, goal), rng);
+  *walked += euclidDist(model.graph(), s.cur_node, next);
+  s = model.moveTo(s, next);
+  return next;
+}
+
 EpisodeOutcome simulateEpisode(const GuidanceModel& model, const Policy& policy, const State& start,
                                std::mt19937_64& rng, const EpisodeOptions& options,
                                std::vector<EpisodeEvent>* trace) {
   const VertexId goal = policy.goal();
-  const Graph& graph = model.graph();
   EpisodeOutcome outcome;
   State s = start;
   int actions_since_move = 0;
@@ -307,11 +315,10 @@ EpisodeOutcome simulateEpisode(const GuidanceModel& model, const Policy& policy,
       continue;
     }
     actions_since_move = 0;
-    const VertexId next = sampleMotion(model.humanMotion(s, goal), rng);
-    outcome.distance += euclidDist(graph, s.cur_node, next);
+    const State before = s;
+    const VertexId next = walkOneStep(model, s, goal, rng, &outcome.distance);
     ++outcome.steps;
-    if (trace) trace->push_back(EpisodeEvent{s, a, next, outcome.distance});
-    s = model.moveTo(s, next);
+    if (trace) trace->push_back(EpisodeEvent{before, a, next, outcome.distance});
     if (s.cur_node != goal && outcome.distance >= options.distance_cap) {
       outcome.capped = true;
       break;
@@ -319,6 +326,59 @@ EpisodeOutcome simulateEpisode(const GuidanceModel& model, const Policy& policy,
   }
   outcome.reached_goal = s.cur_node == goal;
   return outcome;
+}
+
+double expectedDistanceUnderPolicy(const GuidanceModel& model, const Policy& policy, const State& start,
+                                   double epsilon, double floor, size_t max_states) {
+  const VertexId goal = policy.goal();
+  // Reachable states under the policy, each with its successors: (local index, probability, metres).
+  struct Entry {
+    std::vector<std::tuple<size_t, double, double>> next;
+  };
+  std::unordered_map<size_t, size_t> local;
+  std::vector<State> states;
+  std::vector<Entry> entries;
+  const auto indexOf = [&](const State& s) {
+    const auto [it, added] = local.emplace(model.stateIndex(s), states.size());
+    if (added) {
+      if (states.size() >= max_states) {
+        throw std::length_error("expectedDistanceUnderPolicy: more than " + std::to_string(max_states) +
+                                " states reachable");
+      }
+      states.push_back(s);
+      entries.emplace_back();
+    }
+    return it->second;
+  };
+  indexOf(start);
+  for (size_t i = 0; i < states.size(); ++i) {
+    const State s = states[i];
+    if (s.cur_node == goal) continue;
+    const Action a = policy.act(s);
+    if (a.type != ActionType::Wait) {
+      const size_t j = indexOf(model.applyDeterministic(s, a));
+      entries[i].next.emplace_back(j, 1.0, 0.0);
+      continue;
+    }
+    for (const MotionOutcome& o : model.humanMotion(s, goal)) {
+      if (o.probability <= 0.0) continue;
+      const size_t j = indexOf(model.moveTo(s, o.next));
+      entries[i].next.emplace_back(j, o.probability, euclidDist(model.graph(), s.cur_node, o.next));
+    }
+  }
+  std::vector<double> value(states.size(), 0.0);
+  for (double change = kInfinity; change > epsilon;) {
+    change = 0.0;
+    for (size_t i = states.size(); i-- > 0;) {
+      if (states[i].cur_node == goal) continue;
+      double v = 0.0;
+      for (const auto& [j, p, metres] : entries[i].next) v += p * (metres + value[j]);
+      v = std::min(v, floor);
+      change = std::max(change, std::abs(v - value[i]));
+      value[i] = v;
+    }
+  }
+  return value[0];
 }
 
 // ---- Experiment 1 ---------------------------------------------------------------------------------
@@ -353,7 +413,8 @@ void checkExperiment1Input(const GuidanceModel& model, const std::vector<Problem
 // not run); `to_goal` is pathDist(., goal), the normaliser.
 InstanceRuns runInstance(const GuidanceModel& model, const ProblemInstance& inst,
                          const std::vector<double>& to_goal, const ValueIterationPolicy* vi,
-                         const HeuristicPolicy* heuristic, const Experiment1Options& options) {
+                         const HeuristicPolicy* heuristic, const UctPolicy* uct,
+                         const Experiment1Options& options) {
   InstanceRuns runs;
   runs.instance = inst;
   runs.path_distance = to_goal[static_cast<size_t>(inst.start_node)];
@@ -382,6 +443,10 @@ InstanceRuns runInstance(const GuidanceModel& model, const ProblemInstance& inst
       std::mt19937_64 rng(episodeSeed(options.seed, inst.id, k, heuristic->name()));
       runs.heuristic.push_back(simulateEpisode(model, *heuristic, start, rng, options.episode));
     }
+    if (uct) {
+      std::mt19937_64 rng(episodeSeed(options.seed, inst.id, k, uct->name()));
+      runs.uct.push_back(simulateEpisode(model, *uct, start, rng, options.episode));
+    }
   }
   return runs;
 }
@@ -399,6 +464,7 @@ Experiment1Result runExperiment1Streaming(const GuidanceModel& model,
   Experiment1Result result;
   result.first_robot_count = options.first_robot_count;
   result.last_robot_count = options.last_robot_count;
+  result.have_uct = options.run_uct;
   std::map<VertexId, std::vector<size_t>> by_goal;
   for (size_t i = 0; i < instances.size(); ++i) by_goal[instances[i].goal_node].push_back(i);
   std::vector<std::pair<VertexId, std::vector<size_t>>> goals(by_goal.begin(), by_goal.end());
@@ -421,10 +487,16 @@ Experiment1Result runExperiment1Streaming(const GuidanceModel& model,
     }
     std::unique_ptr<HeuristicPolicy> heuristic;
     if (options.run_heuristic) heuristic = std::make_unique<HeuristicPolicy>(model, goal);
+    std::unique_ptr<UctPolicy> uct;
+    if (options.run_uct) {
+      GuidanceUctParams uct_params = options.uct;
+      uct_params.seed = options.seed;
+      uct = std::make_unique<UctPolicy>(model, goal, uct_params);
+    }
     const std::vector<double> to_goal = shortestPathDistances(graph, goal);
     for (size_t index : goals[g].second) {
       const InstanceRuns runs =
-          runInstance(model, instances[index], to_goal, vi.get(), heuristic.get(), options);
+          runInstance(model, instances[index], to_goal, vi.get(), heuristic.get(), uct.get(), options);
       std::lock_guard<std::mutex> lock(mutex);
       if (sink) sink(index, runs);
       ++done;
@@ -455,7 +527,7 @@ Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<P
       model, instances, options, [&](size_t index, const InstanceRuns& r) { runs[index] = r; }, progress);
   result.runs = std::move(runs);
   result.summary = summarizeExperiment1(result.runs, options.first_robot_count, options.last_robot_count, options.run_vi,
-                                        options.run_heuristic);
+                                        options.run_heuristic, options.run_uct);
   result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
 }
@@ -466,13 +538,16 @@ namespace {
 
 // One instance's record: id, start_node, start_dir, goal_node (int32 each), path_distance
 // (f64), then per robot count: flags (u8), the VI episode (distance f64, steps i32, robots
-// placed i32), the heuristic's (the same), the VI expected distance (f64).
+// placed i32), the heuristic's (the same), the VI expected distance (f64); in a store with the
+// tree search also its flags (u8) and episode (the same as VI's).
 constexpr size_t kRecordHead = 4 * 4 + 8;
 constexpr size_t kRecordPerCount = 1 + 2 * (8 + 4 + 4) + 8;
+constexpr size_t kRecordPerCountUct = 1 + 8 + 4 + 4;
 enum RecordFlag : uint8_t {
   kHasVi = 1, kViCapped = 2, kViReached = 4, kHasHeuristic = 8, kHeuristicCapped = 16,
   kHeuristicReached = 32, kHasExpected = 64
 };
+enum UctRecordFlag : uint8_t { kHasUct = 1, kUctCapped = 2, kUctReached = 4 };
 
 template <typename T>
 void putField(char*& p, T value) {
@@ -518,12 +593,14 @@ struct InstanceRunsStore::Scratch {
 };
 
 InstanceRunsStore::InstanceRunsStore(const std::string& dir, size_t count, int first_robot_count,
-                                     int last_robot_count)
+                                     int last_robot_count, bool with_uct)
     : scratch_(std::make_unique<Scratch>(dir)),
       count_(count),
       first_robot_count_(first_robot_count),
       last_robot_count_(last_robot_count),
-      record_size_(kRecordHead + kRecordPerCount * static_cast<size_t>(std::max(0, last_robot_count - first_robot_count + 1))) {}
+      with_uct_(with_uct),
+      record_size_(kRecordHead + (kRecordPerCount + (with_uct ? kRecordPerCountUct : 0)) *
+                                     static_cast<size_t>(std::max(0, last_robot_count - first_robot_count + 1))) {}
 
 InstanceRunsStore::~InstanceRunsStore() = default;
 
@@ -550,6 +627,13 @@ void InstanceRunsStore::put(size_t index, const InstanceRuns& runs) {
     putOutcome(p, v);
     putOutcome(p, hh);
     putField<double>(p, e ? runs.vi_expected[i] : 0.0);
+    if (with_uct_) {
+      const bool u = i < runs.uct.size();
+      const EpisodeOutcome& t = u ? runs.uct[i] : none;
+      putField<uint8_t>(p, static_cast<uint8_t>((u ? kHasUct : 0) | (t.capped ? kUctCapped : 0) |
+                                                (t.reached_goal ? kUctReached : 0)));
+      putOutcome(p, t);
+    }
   }
   scratch_->file.write(static_cast<uint64_t>(index) * record_size_, record.data(), record_size_);
 }
@@ -578,6 +662,11 @@ void InstanceRunsStore::forEach(const std::function<void(const InstanceRuns&)>& 
         if (flags & kHasVi) runs.vi.push_back(v);
         if (flags & kHasHeuristic) runs.heuristic.push_back(h);
         if (flags & kHasExpected) runs.vi_expected.push_back(expected);
+        if (with_uct_) {
+          const uint8_t uct_flags = takeField<uint8_t>(p);
+          const EpisodeOutcome u = takeOutcome(p, uct_flags & kUctCapped, uct_flags & kUctReached);
+          if (uct_flags & kHasUct) runs.uct.push_back(u);
+        }
       }
       visit(runs);
     }
@@ -591,16 +680,20 @@ InstanceRunsVisitor InstanceRunsStore::visitor() const {
 // ---- Statistics and tables ----------------------------------------------------------------------
 
 std::vector<RobotCountSummary> summarizeExperiment1(const std::vector<InstanceRuns>& runs, int first_robot_count,
-                                                    int last_robot_count, bool have_vi, bool have_heuristic) {
-  return summarizeExperiment1(visitorOf(runs), first_robot_count, last_robot_count, have_vi, have_heuristic);
+                                                    int last_robot_count, bool have_vi, bool have_heuristic,
+                                                    bool have_uct) {
+  return summarizeExperiment1(visitorOf(runs), first_robot_count, last_robot_count, have_vi, have_heuristic,
+                              have_uct);
 }
 
 std::vector<RobotCountSummary> summarizeExperiment1(const InstanceRunsVisitor& runs, int first_robot_count,
-                                                    int last_robot_count, bool have_vi, bool have_heuristic) {
+                                                    int last_robot_count, bool have_vi, bool have_heuristic,
+                                                    bool have_uct) {
   const size_t counts = static_cast<size_t>(std::max(0, last_robot_count - first_robot_count + 1));
   struct Samples {  // normalised distances (distance / pathDist) of one robot count
-    TwoPassStats vi, heuristic, expected;
-    int vi_capped = 0, heuristic_capped = 0;
+    TwoPassStats vi, heuristic, expected, uct;
+    TwoPassStats uct_minus_vi;  // paired by instance: UCT - VI
+    int vi_capped = 0, heuristic_capped = 0, uct_capped = 0;
   };
   std::vector<Samples> samples(counts);
   // The first pass sums (and counts the capped episodes), the second the squared deviations.
@@ -618,6 +711,12 @@ std::vector<RobotCountSummary> summarizeExperiment1(const InstanceRunsVisitor& r
           feed(s.heuristic, r.heuristic[i].distance / r.path_distance);
           if (!again) s.heuristic_capped += r.heuristic[i].capped ? 1 : 0;
         }
+        if (have_uct && i < r.uct.size()) {
+          const double u = r.uct[i].distance / r.path_distance;
+          feed(s.uct, u);
+          if (!again) s.uct_capped += r.uct[i].capped ? 1 : 0;
+          if (have_vi && i < r.vi.size()) feed(s.uct_minus_vi, u - r.vi[i].distance / r.path_distance);
+        }
       }
     });
   }
@@ -630,6 +729,11 @@ std::vector<RobotCountSummary> summarizeExperiment1(const InstanceRunsVisitor& r
     s.vi_expected = samples[i].expected.result();
     s.vi_capped = samples[i].vi_capped;
     s.heuristic_capped = samples[i].heuristic_capped;
+    s.uct = samples[i].uct.result();
+    s.uct_capped = samples[i].uct_capped;
+    const SampleStats gap = samples[i].uct_minus_vi.result();
+    s.uct_gap = gap.n > 0 ? gap.mean / s.vi.mean : kNaN;
+    s.uct_gap_se = gap.n > 1 ? gap.standard_error / s.vi.mean : kNaN;
     const bool both = s.vi.n > 0 && s.heuristic.n > 0;
     s.ratio = both ? s.heuristic.mean / s.vi.mean : kNaN;
     if (both && s.vi.n + s.heuristic.n >= 3) {
@@ -643,11 +747,12 @@ std::vector<RobotCountSummary> summarizeExperiment1(const InstanceRunsVisitor& r
 }
 
 void writeExperiment1InstancesCsv(std::ostream& out, const InstanceRunsVisitor& runs, int first_robot_count,
-                                  int last_robot_count) {
+                                  int last_robot_count, bool have_uct) {
   out << "id,start_node,start_dir,goal_node,path_distance";
   for (int k = first_robot_count; k <= last_robot_count; ++k) {
     out << ",vi_distance_k" << k << ",heuristic_distance_k" << k << ",vi_expected_k" << k << ",vi_capped_k"
         << k << ",heuristic_capped_k" << k;
+    if (have_uct) out << ",uct_distance_k" << k << ",uct_capped_k" << k;
   }
   out << "\n";
   runs([&](const InstanceRuns& r) {
@@ -661,6 +766,11 @@ void writeExperiment1InstancesCsv(std::ostream& out, const InstanceRunsVisitor& 
           << "," << (e ? formatNumber(r.vi_expected[i], "%.6f") : "")
           << "," << (vi ? (r.vi[i].capped ? "1" : "0") : "")
           << "," << (h ? (r.heuristic[i].capped ? "1" : "0") : "");
+      if (have_uct) {
+        const bool u = i < r.uct.size();
+        out << "," << (u ? formatNumber(r.uct[i].distance, "%.6f") : "") << ","
+            << (u ? (r.uct[i].capped ? "1" : "0") : "");
+      }
     }
     out << "\n";
   });
@@ -668,21 +778,28 @@ void writeExperiment1InstancesCsv(std::ostream& out, const InstanceRunsVisitor& 
 
 std::string experiment1InstancesCsv(const Experiment1Result& result) {
   std::ostringstream out;
-  writeExperiment1InstancesCsv(out, visitorOf(result.runs), result.first_robot_count, result.last_robot_count);
+  writeExperiment1InstancesCsv(out, visitorOf(result.runs), result.first_robot_count, result.last_robot_count,
+                               result.have_uct);
   return out.str();
 }
 
 std::string experiment1SummaryCsv(const Experiment1Result& result) {
   std::ostringstream out;
   out << "robots,instances,heuristic_mean,heuristic_se,vi_mean,vi_se,ratio,t,dof,p,"
-         "heuristic_capped,vi_capped,vi_expected_mean,vi_expected_se\n";
+         "heuristic_capped,vi_capped,vi_expected_mean,vi_expected_se"
+      << (result.have_uct ? ",uct_mean,uct_se,uct_capped,uct_gap,uct_gap_se" : "") << "\n";
   for (const auto& s : result.summary) {
     out << s.robots << "," << std::max(s.vi.n, s.heuristic.n) << "," << formatNumber(s.heuristic.mean)
         << "," << formatNumber(s.heuristic.standard_error) << "," << formatNumber(s.vi.mean) << ","
         << formatNumber(s.vi.standard_error) << "," << formatNumber(s.ratio) << ","
         << formatNumber(s.ttest.t) << "," << formatNumber(s.ttest.dof) << ","
         << formatNumber(s.ttest.p, "%.3e") << "," << s.heuristic_capped << "," << s.vi_capped << ","
-        << formatNumber(s.vi_expected.mean) << "," << formatNumber(s.vi_expected.standard_error) << "\n";
+        << formatNumber(s.vi_expected.mean) << "," << formatNumber(s.vi_expected.standard_error);
+    if (result.have_uct) {
+      out << "," << formatNumber(s.uct.mean) << "," << formatNumber(s.uct.standard_error) << "," << s.uct_capped
+          << "," << formatNumber(s.uct_gap) << "," << formatNumber(s.uct_gap_se);
+    }
+    out << "\n";
   }
   return out.str();
 }
@@ -707,6 +824,19 @@ std::string experiment1SummaryMarkdown(const Experiment1Result& result, const st
         << (std::isnan(s.ratio) ? "-" : formatNumber(s.ratio, "%.3f")) << " | " << p << " | "
         << (s.heuristic.n ? std::to_string(s.heuristic_capped) : "-") << "/"
         << (s.vi.n ? std::to_string(s.vi_capped) : "-") << " | " << meanSe(s.vi_expected) << " |\n";
+  }
+  if (result.have_uct) {
+    out << "\nTree search (UCT) on the model; gap: mean paired difference of the normalised distances "
+           "over VI's mean.\n\n";
+    out << "| robots | UCT mean ± s.e. | VI mean ± s.e. | UCT - VI gap ± s.e. | episodes capped (UCT) |\n";
+    out << "|---|---|---|---|---|\n";
+    for (const auto& s : result.summary) {
+      const std::string gap = std::isnan(s.uct_gap) ? "-"
+                              : formatNumber(100.0 * s.uct_gap, "%.2f") + " % ± " +
+                                    formatNumber(100.0 * s.uct_gap_se, "%.2f") + " %";
+      out << "| " << s.robots << " | " << meanSe(s.uct) << " | " << meanSe(s.vi) << " | " << gap << " | "
+          << (s.uct.n ? std::to_string(s.uct_capped) : "-") << " |\n";
+    }
   }
   return out.str();
 }

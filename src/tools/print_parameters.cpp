@@ -38,8 +38,8 @@ const char* kUsage =
     "usage: print_parameters [--help]\n"
     "Prints every parameter field list (GraphBuilderParams, PreprocessParams, GraphSanityParams,\n"
     "ModelParams per preset, ValueIterationParams, EpisodeOptions, PersonTrackParams, FleetParams\n"
-    "(its aamas2015 preset), UctParams) as JSON: struct, preset and per field name, kind, unit,\n"
-    "default, min, max, description.\n";
+    "(its aamas2015 preset), UctParams, GuidanceUctParams) as JSON: struct, preset and per field\n"
+    "name, kind, unit, default, min, max, description.\n";
 
 std::string jsonString(const std::string& text) {
   std::string out = "\"";
@@ -125,6 +125,7 @@ int main(int argc, char** argv) {
   mrg::EpisodeOptions episode;
   mrg::FleetParams fleet = mrg::FleetParams::preset("aamas2015");
   mrg::UctParams uct;
+  mrg::GuidanceUctParams guidance_uct;
   mrg::PersonTrackParams person_track;
 
   std::ostream& out = std::cout;
@@ -139,6 +140,7 @@ int main(int argc, char** argv) {
   printStruct(out, false, "PersonTrackParams", "", person_track.fields());
   printStruct(out, false, "FleetParams", "", fleet.fields());  // one preset: its values are the defaults
   printStruct(out, false, "UctParams", "", uct.fields());
+  printStruct(out, false, "GuidanceUctParams", "", guidance_uct.fields());
   out << "\n]\n";
   return out.good() ? 0 : 1;
 }
