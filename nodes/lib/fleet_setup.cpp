@@ -68,15 +68,6 @@ mrg::Point2 robotPoint(const mrg::Graph& g, const mrg::RobotState& r) {
   return mrg::Point2{a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)};
 }
 
-geometry_msgs::Pose planarPose(const mrg::Point2& p, double yaw) {
-  geometry_msgs::Pose pose;
-  pose.position.x = p.x;
-  pose.position.y = p.y;
-  pose.orientation.z = std::sin(yaw / 2.0);
-  pose.orientation.w = std::cos(yaw / 2.0);
-  return pose;
-}
-
 double poseYaw(const geometry_msgs::Pose& pose) {
   const auto& q = pose.orientation;
   return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));

@@ -7,6 +7,7 @@
 
 #include <geometry_msgs/Pose.h>
 
+#include "lib/guidance_conversions.h"
 #include "lib/ros_params.h"
 #include "multi_robot_guidance/fleet/fleet_domain.h"
 #include "multi_robot_guidance/graph/graph.h"
@@ -34,8 +35,7 @@ std::string robotName(int robot);
 
 // The robot's position in the map frame (on its edge, `progress` m from `from`).
 mrg::Point2 robotPoint(const mrg::Graph& g, const mrg::RobotState& r);
-// The map pose at point p with heading yaw.
-geometry_msgs::Pose planarPose(const mrg::Point2& p, double yaw);
+// The heading of a planar pose (planarPose, its inverse, is in guidance_conversions.h).
 double poseYaw(const geometry_msgs::Pose& pose);
 
 // A robot seen at `p`: at the nearest vertex when it is within `tolerance` m of it, else on the
