@@ -295,9 +295,9 @@ class FleetSimulatorNode {
     std::vector<geometry_msgs::TransformStamped> transforms;
     for (SimRobot& r : robots_) {
       if (!r.alive) continue;
-      const mrg::Point2 before = mrg_ros::robotPoint(world_.graph, r.state);
+      const mrg::Point2 before = mrg::robotPosition(world_.graph, r.state);
       domain_->advanceRobot(r.state, r.id, dt, world_.task_seed);
-      const mrg::Point2 after = mrg_ros::robotPoint(world_.graph, r.state);
+      const mrg::Point2 after = mrg::robotPosition(world_.graph, r.state);
       const double moved = std::hypot(after.x - before.x, after.y - before.y);
       if (moved > 1e-9) r.yaw = std::atan2(after.y - before.y, after.x - before.x);
       if (r.goal_active && r.state.atNode() && r.state.from == r.state.help_node) {
@@ -528,7 +528,7 @@ class FleetSimulatorNode {
     array.markers.push_back(mrg_ros::deleteAllMarker(frame_id_, stamp));
     int id = 0;
     for (const SimRobot& r : robots_) {
-      const mrg::Point2 p = mrg_ros::robotPoint(world_.graph, r.state);
+      const mrg::Point2 p = mrg::robotPosition(world_.graph, r.state);
       auto body = mrg_ros::makeMarker(frame_id_, "fleet_robots", id++, visualization_msgs::Marker::CYLINDER, stamp);
       body.pose.position = mrg_ros::point(p.x, p.y, 0.25);
       body.scale.x = body.scale.y = 0.5;

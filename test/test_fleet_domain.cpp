@@ -243,3 +243,20 @@ TEST(FleetDomain, SpreadHomeBasesAndBadInput) {
   EXPECT_DOUBLE_EQ(p.robot_speed, 0.5);
   EXPECT_THROW(applyFlags(p.fields(), {"--robot-speed", "-1"}), ParameterError);
 }
+
+TEST(FleetDomain, RobotPositionLiesOnItsEdge) {
+  const Graph g = gridGraph();  // vertex 0 at the origin, 1 two metres along +x
+  RobotState r;
+  r.from = r.to = 1;
+  EXPECT_DOUBLE_EQ(robotPosition(g, r).x, g.position(1).x);
+  r.from = 0;
+  r.to = 1;
+  r.progress = 0.5;
+  const Point2 a = g.position(0), b = g.position(1);
+  const double len = std::hypot(b.x - a.x, b.y - a.y);
+  EXPECT_NEAR(robotPosition(g, r).x, a.x + 0.5 / len * (b.x - a.x), 1e-12);
+  EXPECT_NEAR(robotPosition(g, r).y, a.y + 0.5 / len * (b.y - a.y), 1e-12);
+  r.progress = 10.0 * len;  // never beyond the edge's end
+  EXPECT_NEAR(robotPosition(g, r).x, b.x, 1e-12);
+  EXPECT_NEAR(robotPosition(g, r).y, b.y, 1e-12);
+}

@@ -59,20 +59,6 @@ FleetWorld loadFleetWorld(NodeParams& params) {
 
 std::string robotName(int robot) { return "robot_" + std::to_string(robot); }
 
-mrg::Point2 robotPoint(const mrg::Graph& g, const mrg::RobotState& r) {
-  const mrg::Point2 a = g.position(r.from);
-  if (r.atNode()) return a;
-  const mrg::Point2 b = g.position(r.to);
-  const double len = std::hypot(b.x - a.x, b.y - a.y);
-  const double f = len > 0.0 ? std::min(1.0, r.progress / len) : 0.0;
-  return mrg::Point2{a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)};
-}
-
-double poseYaw(const geometry_msgs::Pose& pose) {
-  const auto& q = pose.orientation;
-  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
-}
-
 void placeOnGraph(const mrg::FleetDomain& d, const mrg::Point2& p, mrg::VertexId destination,
                   double tolerance, mrg::RobotState& r) {
   const mrg::Graph& g = d.graph();

@@ -33,10 +33,6 @@ FleetWorld loadFleetWorld(NodeParams& params);
 // its tf frame robot_<i>/base_link.
 std::string robotName(int robot);
 
-// The robot's position in the map frame (on its edge, `progress` m from `from`).
-mrg::Point2 robotPoint(const mrg::Graph& g, const mrg::RobotState& r);
-// The heading of a planar pose (planarPose, its inverse, is in guidance_conversions.h).
-double poseYaw(const geometry_msgs::Pose& pose);
 
 // A robot seen at `p`: at the nearest vertex when it is within `tolerance` m of it, else on the
 // nearest edge (from the endpoint it is farther along from, heading toward the endpoint closer

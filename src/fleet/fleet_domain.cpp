@@ -446,4 +446,13 @@ std::vector<VertexId> spreadHomeBases(const Graph& graph, int count) {
   return bases;
 }
 
+Point2 robotPosition(const Graph& g, const RobotState& r) {
+  const Point2 a = g.position(r.from);
+  if (r.atNode()) return a;
+  const Point2 b = g.position(r.to);
+  const double len = std::hypot(b.x - a.x, b.y - a.y);
+  const double f = len > 0.0 ? std::min(1.0, r.progress / len) : 0.0;
+  return Point2{a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)};
+}
+
 }  // namespace mrg

@@ -67,6 +67,9 @@ struct RobotState {
   bool atNode() const { return from == to; }
 };
 
+// The robot's position in the map frame (on its edge, `progress` m from `from`).
+Point2 robotPosition(const Graph& g, const RobotState& r);
+
 enum class FleetActionType : uint8_t { Wait = 0, AssignRobot, DirectPerson, LeadPerson, ReleaseRobot };
 struct FleetAction {
   FleetActionType type = FleetActionType::Wait;
