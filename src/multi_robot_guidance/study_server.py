@@ -166,10 +166,16 @@ class Guide:
                                   % (self.ns, self.process.returncode))
             try:
                 rospy.wait_for_service(name, timeout=1.0)
-                break
+                # The episode's first placement comes at once and robot_placements is not
+                # latched: start only when the topics to and from the controller are connected.
+                if all(t.get_num_connections() > 0 for t in self.subs + [self.pose_pub]):
+                    break
+                time.sleep(0.05)
             except rospy.ROSException:
-                if time.time() > deadline:
-                    raise ServerError("no %s within %.0f s" % (name, self.server.controller_wait))
+                pass
+            if time.time() > deadline:
+                raise ServerError("no %s (with its topics connected) within %.0f s"
+                                  % (name, self.server.controller_wait))
         response = rospy.ServiceProxy(name, StartEpisode)(StartEpisodeRequest(
             goal=goal, robots=robots, start_node=start_node, start_dir=start_dir))
         if not response.success:
