@@ -456,6 +456,27 @@ class HumanModel:
         return State(next_node, new_dir, vis, point_to, s.robots_left)
 
 
+def perceive(model, node, robots, warn=None):
+    """(visRobotLoc, pointToDir) as a person at `node` sees the robots standing: `robots` is a
+    list of (robot node, arrow's node or a negative value while it shows none, placement order).
+    A robot at `node` gives pointToDir (its arrow's node, which must be adjacent; a robot without
+    an arrow counts as no robot here); the most recently placed robot at another node visible
+    from `node` gives visRobotLoc. warn(text) is told about an arrow to a node that is not
+    adjacent (ignored). Used by the simulated_human node and the study's scripted participants."""
+    point_to = POINT_NONE
+    vis_robot, vis_order = NO_VERTEX, -1
+    adjacent = model.graph.adjacent(node)
+    for robot_node, arrow, order in robots:
+        if robot_node == node:
+            if arrow in adjacent:
+                point_to = arrow
+            elif arrow >= 0 and warn is not None:
+                warn("the robot at %d points to %d, not adjacent; ignored" % (node, arrow))
+        elif model.visible[node, robot_node] and order > vis_order:
+            vis_robot, vis_order = robot_node, order
+    return vis_robot, point_to
+
+
 def sample(distribution, rng):
     """One draw from [(node, probability)] with a random.Random; the last positive outcome
     takes any rounding shortfall."""

@@ -334,19 +334,8 @@ class SimulatedHuman:
         """(visRobotLoc, pointToDir) as the person sees them."""
         with self.cv:
             robots = list(self.robots.get(episode, {}).values())
-        point_to = hm.POINT_NONE
-        vis_robot, vis_order = hm.NO_VERTEX, -1
-        adjacent = self.graph.adjacent(node)
-        for robot_node, arrow, order in robots:
-            if robot_node == node:
-                if arrow in adjacent:
-                    point_to = arrow
-                elif arrow >= 0:
-                    rospy.logwarn("simulated_human: the robot at %d points to %d, not adjacent; ignored",
-                                  node, arrow)
-            elif self.model.visible[node, robot_node] and order > vis_order:
-                vis_robot, vis_order = robot_node, order
-        return vis_robot, point_to
+        return hm.perceive(self.model, node, robots,
+                           lambda text: rospy.logwarn("simulated_human: %s", text))
 
     def walk_edge(self, a, b):
         (ax, ay), (bx, by) = self.graph.positions[a], self.graph.positions[b]

@@ -35,6 +35,10 @@ SCHEMA = [
     ("events", "pid TEXT NOT NULL, trial INTEGER NOT NULL, t DOUBLE PRECISION NOT NULL, "
      "kind TEXT NOT NULL, episode INTEGER, robot_id INTEGER, node INTEGER, point_to INTEGER, "
      "x DOUBLE PRECISION, y DOUBLE PRECISION, latency_ms DOUBLE PRECISION, detail TEXT"),
+    ("decisions", "pid TEXT NOT NULL, trial INTEGER NOT NULL, episode INTEGER NOT NULL, "
+     "t DOUBLE PRECISION NOT NULL, node INTEGER NOT NULL, dir INTEGER NOT NULL, "
+     "vis_robot INTEGER NOT NULL, point_to INTEGER NOT NULL, robots_left INTEGER NOT NULL, "
+     "goal INTEGER NOT NULL, next INTEGER NOT NULL"),
     ("answers", "pid TEXT NOT NULL, trial INTEGER NOT NULL, question TEXT NOT NULL, "
      "value INTEGER NOT NULL, shown DOUBLE PRECISION, answered DOUBLE PRECISION NOT NULL, "
      "PRIMARY KEY (pid, trial, question)"),

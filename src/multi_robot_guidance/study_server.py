@@ -301,7 +301,10 @@ class Participant:
                 "pending": [], "robots": {}, "x": start[0], "y": start[1],
                 "yaw": hm.bin_center_angle(route.start_dir), "seq": 0, "distance": 0.0,
                 "started": time.time(), "node": None, "placed": 0, "last_pose_t": None,
-                "done": False, "at_goal": False}
+                "done": False, "at_goal": False,
+                # the latest GuidanceState (the one in force at its node), the RobotPlacement
+                # messages of the episode received, a node state not yet announced to the page
+                "state": None, "events_seen": 0, "announce": None}
         start_node, robots = route.start_node, route.robots
         resumed = self.server.resume_point(self.pid, trial) if self.record else None
         if resumed is not None:
@@ -390,6 +393,7 @@ class Participant:
             return
         if msg.episode != w["episode"]:
             return
+        self.record_decision(w, msg)
         if msg.cur_node != w["node"] and msg.locations_processed > 0:
             w["node"] = msg.cur_node
             latency = (time.time() - w["last_pose_t"]) * 1000.0 if w["last_pose_t"] else None
@@ -398,6 +402,34 @@ class Participant:
         if msg.at_goal:
             w["at_goal"] = True
             self.check_goal()
+
+    def record_decision(self, w, msg):
+        """At a node change of the controller's state: the decision taken at the node left (the
+        latest state there, after the controller acted: the robots it placed, the arrow it
+        showed) and the node reached, into `decisions`; a new node is announced to the page
+        (announce_node) once the placements its state follows from have been sent."""
+        last = w["state"]
+        w["state"] = msg
+        if msg.cur_node < 0 or (last is not None and last.cur_node == msg.cur_node):
+            return
+        if last is not None and last.cur_node >= 0:
+            self.put("INSERT INTO decisions (pid, trial, episode, t, node, dir, vis_robot, point_to, "
+                     "robots_left, goal, next) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                     (self.pid, w["trial"], msg.episode, time.time(), last.cur_node, last.cur_dir,
+                      last.vis_robot, last.point_to, last.robots_left, last.goal, msg.cur_node))
+        w["announce"] = msg
+        self.announce_node(w)
+
+    def announce_node(self, w):
+        """Tells the page {"type": "node", "trial", "node"} once the controller has acted on the
+        person's arrival at a node (its state there has come, and every RobotPlacement message
+        that state follows from, GuidanceState.events_published, has been sent to the page
+        before): a scripted participant decides only then, as simulated_human waits for the
+        state's echo; the page itself ignores it."""
+        state = w["announce"]
+        if state is not None and w["events_seen"] >= state.events_published:
+            w["announce"] = None
+            self.send({"type": "node", "trial": w["trial"], "node": state.cur_node})
 
     def check_goal(self):
         """The walk ends once the controller has the person at the goal node and the avatar is
@@ -417,6 +449,13 @@ class Participant:
             return
         if msg.episode != w["episode"]:
             return
+        w["events_seen"] += 1
+        try:
+            self.show_placement(w, msg)
+        finally:
+            self.announce_node(w)
+
+    def show_placement(self, w, msg):
         graph = self.server.maps[w["map"]].graph
         if not 0 <= msg.node < graph.num_vertices():
             self.server.log("participant %s: placement at unknown node %d ignored" % (self.pid, msg.node))

@@ -1,8 +1,9 @@
-"""What the study server's tests share (test_study_server.py, test_study_browser.py): a ROS
-master of their own on a free port, the graph of the practice map, a study file, the server
-started as the study_server node would be, and scripted participants that talk to it over the
-websocket the way the page does and walk the graph's shortest path at a given speed. With
-STUDY_LOG=FILE the servers' logs are appended to FILE (for debugging a failure)."""
+"""What the study server's tests share (test_study_server.py, test_study_browser.py,
+test_study_e2e.py): a ROS master of their own on a free port, the graph of the practice map, a
+study file, the server started as the study_server node would be, and scripted participants that
+talk to it over the websocket the way the page does: Bot walks the graph's shortest path at a
+given speed, ModelBot walks by the hand-coded human model, reacting to the robots the page shows.
+With STUDY_LOG=FILE the servers' logs are appended to FILE (for debugging a failure)."""
 import asyncio
 import json
 import math
@@ -131,6 +132,7 @@ class Bot:
         self.placements = []  # robot messages
         self.code = None
         self.steps = []
+        self.enrolled = asyncio.Event()  # set at the first step the server shows
 
     async def run(self):
         ws = self.ws = await tornado.websocket.websocket_connect(self.url)
@@ -141,11 +143,14 @@ class Bot:
             if text is None:
                 return
             m = json.loads(text)
-            if m["type"] == "robot":
-                self.placements.append(m)
+            self.receive(m)
             if m["type"] != "step":
                 continue
             self.steps.append(m["kind"])
+            self.enrolled.set()
+            if walker is not None and m["kind"] != "walk":
+                walker.cancel()  # the walk is over (it stood at the goal until now)
+                walker = None
             if m["kind"] == "consent":
                 await ws.write_message(json.dumps({"type": "consent"}))
             elif m["kind"] == "walk":
@@ -161,6 +166,35 @@ class Bot:
                 ws.close()
                 return
 
+    def receive(self, m):
+        """Every message from the server, before run() acts on it."""
+        if m["type"] == "robot":
+            self.placements.append(m)
+
+    async def send_pose(self, ws, trial, x, y, yaw):
+        sent = self.sent.setdefault(trial, [])
+        await ws.write_message(json.dumps({
+            "type": "pose", "trial": trial, "seq": self.seq, "t": time.time(),
+            "x": x, "y": y, "yaw": yaw}))
+        sent.append(self.seq)
+        self.seq += 1
+
+    async def walk_edge(self, ws, trial, a, b):
+        """From point a to point b at self.speed, a pose every 0.1 s, the last one at b; poses
+        on the straight line, so the server's distance (the sum of pose-to-pose segments) adds
+        up to |b - a|. False when stop_after ended it."""
+        (ax, ay), (bx, by) = a, b
+        yaw = math.atan2(by - ay, bx - ax)
+        n = max(1, int(math.ceil(math.hypot(bx - ax, by - ay) / (self.speed * 0.1))))
+        for i in range(1, n + 1):
+            if self.stop_after is not None and self.count() >= self.stop_after:
+                ws.close()
+                return False
+            f = i / n
+            await self.send_pose(ws, trial, ax + f * (bx - ax), ay + f * (by - ay), yaw)
+            await asyncio.sleep(0.1)
+        return True
+
     def count(self):
         return sum(len(s) for s in self.sent.values())
 
@@ -170,40 +204,119 @@ class Bot:
         except tornado.websocket.WebSocketClosedError:
             pass
 
+    def route_ends(self, m):
+        """(graph key, start node, goal node) of a walk message: the nodes nearest to the pose
+        and to the goal marker."""
+        key = "practice" if m["practice"] else "study"
+        graph = self.graphs[key]
+
+        def nearest(x, y):
+            return min(range(graph.num_vertices()),
+                       key=lambda v: math.hypot(graph.positions[v][0] - x, graph.positions[v][1] - y))
+        return key, nearest(m["pose"]["x"], m["pose"]["y"]), nearest(m["goal"]["x"], m["goal"]["y"])
+
     async def walk_route(self, ws, m):
-        graph = self.graphs["practice" if m["practice"] else "study"]
-        x, y = m["pose"]["x"], m["pose"]["y"]
-        start = min(range(graph.num_vertices()),
-                    key=lambda v: math.hypot(graph.positions[v][0] - x, graph.positions[v][1] - y))
-        goal = min(range(graph.num_vertices()),
-                   key=lambda v: math.hypot(graph.positions[v][0] - m["goal"]["x"],
-                                            graph.positions[v][1] - m["goal"]["y"]))
-        path = shortest_path(graph, start, goal)
-        points = [graph.positions[v] for v in path]
-        seq, trial = m["next_seq"], m["trial"]
-        sent = self.sent.setdefault(trial, [])
-        step = self.speed * 0.1
-        for (ax, ay), (bx, by) in zip(points, points[1:]):
-            yaw = math.atan2(by - ay, bx - ax)
-            n = max(1, int(math.ceil(math.hypot(bx - ax, by - ay) / step)))
-            for i in range(1, n + 1):
-                if self.stop_after is not None and self.count() >= self.stop_after:
-                    ws.close()
-                    return
-                f = i / n
-                await ws.write_message(json.dumps({
-                    "type": "pose", "trial": trial, "seq": seq, "t": time.time(),
-                    "x": ax + f * (bx - ax), "y": ay + f * (by - ay), "yaw": yaw}))
-                sent.append(seq)
-                seq += 1
-                await asyncio.sleep(0.1)
-        while True:  # stand at the goal until the server moves on
-            await ws.write_message(json.dumps({
-                "type": "pose", "trial": trial, "seq": seq, "t": time.time(),
-                "x": points[-1][0], "y": points[-1][1], "yaw": 0.0}))
-            sent.append(seq)
-            seq += 1
+        key, start, goal = self.route_ends(m)
+        graph = self.graphs[key]
+        points = [graph.positions[v] for v in shortest_path(graph, start, goal)]
+        self.seq, trial = m["next_seq"], m["trial"]
+        for a, b in zip(points, points[1:]):
+            if not await self.walk_edge(ws, trial, a, b):
+                return
+        await self.stand(ws, trial, points[-1], 0.0)
+
+    async def stand(self, ws, trial, point, yaw):
+        """Stands at point (a pose every 0.1 s) until the server moves on."""
+        while True:
+            await self.send_pose(ws, trial, point[0], point[1], yaw)
             await asyncio.sleep(0.1)
+
+
+class ModelBot(Bot):
+    """A scripted participant walking by the hand-coded human model (multi_robot_guidance.
+    human_model, `models` {"practice", "study"}: HumanModel) from what the page shows, as
+    simulated_human walks from what the controller publishes: at each node it waits until the
+    server has said the controller acted on its arrival there (the `node` message, at most
+    answer_timeout s, start_timeout s at the start, where the controller may still be starting;
+    else (trial, node) is listed in `unanswered`; standing poses meanwhile), perceives the robots
+    the page was sent (hm.perceive: the arrow of a robot at this node, the most recently placed
+    robot at another node visible from here; an arrow's node is the adjacent node in the arrow's
+    direction), draws the next node from the model (random.Random("<seed>:<pid>:<trial>")) and
+    walks the edge at `speed` m/s, poses at 10 Hz, to the goal node. So its walk is a walk on
+    the graph, and the distance the server records is the graph length of its node sequence.
+    The practice walk takes the shortest path (it is not analysed). `decisions` lists
+    (trial, node, dir, vis_robot, point_to, goal, next) as it decided."""
+
+    def __init__(self, url, pid, graphs, models, seed=0, speed=20.0, answer_timeout=10.0,
+                 start_timeout=60.0, **kwargs):
+        super().__init__(url, pid, graphs, speed=speed, **kwargs)
+        self.models, self.seed = models, seed
+        self.answer_timeout, self.start_timeout = answer_timeout, start_timeout
+        self.robots = {}      # robot id -> [node, arrow's node (-1 none), placement order]
+        self.order = 0
+        self.answered = []    # nodes of the `node` messages of the walk, in order
+        self.arrived = asyncio.Event()
+        self.decisions = []
+        self.unanswered = []
+        self.key = "study"
+
+    def receive(self, m):
+        super().receive(m)
+        if m["type"] == "step" and m["kind"] == "walk":
+            self.robots, self.answered = {}, []
+            self.key = "practice" if m["practice"] else "study"
+        elif m["type"] == "robot":
+            if m["event"] == "released":
+                self.robots.pop(m["id"], None)
+                return
+            graph = self.graphs[self.key]
+            arrow = -1
+            if m["arrow"] is not None:
+                arrow = min(graph.adjacent(m["node"]), key=lambda w: hm.abs_angle_diff(
+                    graph.node_angle(m["node"], w), m["arrow"]))
+            if m["event"] == "placed" or m["id"] not in self.robots:
+                self.order += 1
+                self.robots[m["id"]] = [m["node"], arrow, self.order]
+            else:
+                self.robots[m["id"]][1] = arrow
+        elif m["type"] == "node":
+            self.answered.append(m["node"])
+            self.arrived.set()
+
+    async def wait_answer(self, ws, trial, node, since, point, yaw, timeout):
+        """Until a `node` message for node has come after the first `since` of the walk."""
+        deadline = time.time() + timeout
+        while node not in self.answered[since:]:
+            if time.time() > deadline:
+                self.unanswered.append((trial, node))
+                return
+            self.arrived.clear()
+            try:
+                await asyncio.wait_for(self.arrived.wait(), 0.1)
+            except asyncio.TimeoutError:
+                await self.send_pose(ws, trial, point[0], point[1], yaw)
+
+    async def walk_route(self, ws, m):
+        if m["practice"]:
+            return await super().walk_route(ws, m)
+        key, node, goal = self.route_ends(m)
+        graph, model = self.graphs[key], self.models[key]
+        self.seq, trial = m["next_seq"], m["trial"]
+        rng = hm.make_rng("%s:%s:%d" % (self.seed, self.pid, trial))
+        cur_dir, yaw, since = hm.discretize_angle(m["pose"]["yaw"]), m["pose"]["yaw"], 0
+        while node != goal:
+            await self.wait_answer(ws, trial, node, since, graph.positions[node], yaw,
+                                   self.answer_timeout if self.decisions and
+                                   self.decisions[-1][0] == trial else self.start_timeout)
+            vis_robot, point_to = hm.perceive(model, node, list(self.robots.values()))
+            nxt = hm.sample(model.motion(node, cur_dir, vis_robot, point_to, goal), rng)
+            self.decisions.append((trial, node, cur_dir, vis_robot, point_to, goal, nxt))
+            since = len(self.answered)
+            if not await self.walk_edge(ws, trial, graph.positions[node], graph.positions[nxt]):
+                return
+            yaw = graph.node_angle(node, nxt)
+            cur_dir, node = hm.discretize_angle(yaw), nxt
+        await self.stand(ws, trial, graph.positions[goal], yaw)
 
 
 def shortest_path(graph, start, goal):
@@ -221,6 +334,16 @@ def load_graphs(study_file):
         doc = yaml.safe_load(f)
     return {"practice": hm.load_graph_yaml(doc["practice"]["graph"]),
             "study": hm.load_graph_yaml(doc["graph"])}
+
+
+def load_models(study_file):
+    """{"practice", "study"}: the hand-coded human model (the study file's model preset) on each
+    map, for ModelBot."""
+    with open(study_file) as f:
+        doc = yaml.safe_load(f)
+    params = hm.ModelParams.preset(doc.get("model", "exp2"))
+    return {"practice": hm.HumanModel.from_files(doc["practice"]["graph"], doc["practice"]["map"], params),
+            "study": hm.HumanModel.from_files(doc["graph"], doc["map"], params)}
 
 
 def skip_reason_without_ros():

@@ -191,6 +191,22 @@ class Sampling(unittest.TestCase):
         self.assertAlmostEqual(counts[7] / n, 0.2, delta=0.015)
 
 
+class Perception(unittest.TestCase):
+    def test_arrow_here_and_latest_visible_robot(self):
+        m = model()
+        warnings = []
+        # (robot node, arrow's node, placement order): 3 cannot see 5 or 2 (the wall)
+        self.assertEqual(hm.perceive(m, 0, [], warnings.append), (hm.NO_VERTEX, hm.POINT_NONE))
+        self.assertEqual(hm.perceive(m, 0, [(0, 1, 1), (5, -1, 2), (3, -1, 3)]), (3, 1))
+        self.assertEqual(hm.perceive(m, 0, [(3, -1, 3), (5, -1, 4)]), (5, hm.POINT_NONE))
+        self.assertEqual(hm.perceive(m, 3, [(5, -1, 4), (2, -1, 5), (1, -1, 1)]), (1, hm.POINT_NONE))
+        # a robot here without an arrow is none; one pointing to a node not adjacent is warned about
+        self.assertEqual(hm.perceive(m, 0, [(0, -1, 1)], warnings.append), (hm.NO_VERTEX, hm.POINT_NONE))
+        self.assertEqual(warnings, [])
+        self.assertEqual(hm.perceive(m, 0, [(0, 5, 1)], warnings.append), (hm.NO_VERTEX, hm.POINT_NONE))
+        self.assertEqual(warnings, ["the robot at 0 points to 5, not adjacent; ignored"])
+
+
 class Files(unittest.TestCase):
     def test_graph_and_pgm_map_round_trip(self):
         with tempfile.TemporaryDirectory() as d:

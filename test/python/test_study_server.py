@@ -24,6 +24,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import study_harness as h  # noqa: E402
 
+from multi_robot_guidance import human_model as hm  # noqa: E402
 from multi_robot_guidance.study_db import StudyDB, export_csv  # noqa: E402
 from multi_robot_guidance.study_file import Study, StudyError  # noqa: E402
 from multi_robot_guidance.study_server import wall_rectangles  # noqa: E402
@@ -150,10 +151,19 @@ class ServerCase(unittest.TestCase):
                                       "WHERE pid = ?", bot.pid)
         self.assertEqual(code, bot.code)
         self.assertEqual((step, policy), (6, "heuristic"))
-        trials = query("SELECT trial, outcome, distance, shortest FROM trials WHERE pid = ? "
-                       "ORDER BY trial", bot.pid)
+        trials = query("SELECT trial, outcome, distance, shortest, start_node, goal FROM trials "
+                       "WHERE pid = ? ORDER BY trial", bot.pid)
         self.assertEqual([(t[0], t[1]) for t in trials], [(0, "goal"), (1, "goal"), (2, "goal")])
-        for trial, _, distance, shortest in trials:
+        for trial, _, distance, shortest, start, goal in trials:
+            # a decision per node left: the controller's state there and the node reached
+            graph = self.graphs["practice" if trial == 0 else "study"]
+            path = h.shortest_path(graph, start, goal)
+            decided = query("SELECT node, next, dir, goal, robots_left FROM decisions WHERE pid = ? "
+                            "AND trial = ? ORDER BY t", bot.pid, trial)
+            self.assertEqual([tuple(d[:2]) for d in decided], list(zip(path, path[1:])))
+            self.assertEqual({d[3] for d in decided}, {goal})
+            self.assertEqual([d[2] for d in decided[1:]],
+                             [hm.discretize_angle(graph.node_angle(a, b)) for a, b in zip(path, path[1:-1])])
             # it walked the shortest path (the rest from where the walk ended counted)
             self.assertAlmostEqual(distance, shortest, delta=0.05)
             seqs = [r[0] for r in query("SELECT seq FROM samples WHERE pid = ? AND trial = ? "
@@ -237,7 +247,13 @@ class Server(ServerCase):
         withdraw = [h.PYTHON, os.path.join(h.REPO, "scripts", "withdraw_participant.py"), "--db", db]
         done = subprocess.run(withdraw + ["bob"], stdout=subprocess.PIPE, text=True)
         self.assertEqual(done.returncode, 0)
-        for table in ("participants", "trials", "samples", "events", "answers"):
+        with open(os.path.join(out, "decisions.csv")) as f:
+            table = list(csv.reader(f))
+        self.assertEqual(table[0], ["pid", "trial", "episode", "t", "node", "dir", "vis_robot",
+                                    "point_to", "robots_left", "goal", "next"])
+        self.assertEqual(len(table) - 1, rows(db, "SELECT COUNT(*) FROM decisions")[0][0])
+        self.assertGreater(rows(db, "SELECT COUNT(*) FROM decisions WHERE pid = 'bob'")[0][0], 0)
+        for table in ("participants", "trials", "samples", "events", "decisions", "answers"):
             self.assertEqual(rows(db, "SELECT COUNT(*) FROM %s WHERE pid = 'bob'" % table)[0][0], 0)
         self.assertGreater(rows(db, "SELECT COUNT(*) FROM samples WHERE pid = 'alice'")[0][0], 0)
         done = subprocess.run(withdraw + ["bob"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

@@ -83,6 +83,9 @@ function onMessage(m) {
   } else if (m.type === "timeout") {
     S.walking = false;
     hud("Time is up for this route.");
+  } else if (m.type === "node") {
+    // the controller has acted on the avatar's arrival at a node: for scripted participants
+    // (test/python/study_harness.py ModelBot); the page shows the robots it sent before
   } else if (m.type === "error") {
     if (S.step && S.step.kind === "walk") {
       hud(m.message);
