@@ -244,15 +244,15 @@ class Server(ServerCase):
             table = list(csv.reader(f))
         self.assertEqual(table[0], ["pid", "trial", "question", "value", "shown", "answered"])
         self.assertEqual(len(table) - 1, rows(db, "SELECT COUNT(*) FROM answers")[0][0])
-        withdraw = [h.PYTHON, os.path.join(h.REPO, "scripts", "withdraw_participant.py"), "--db", db]
-        done = subprocess.run(withdraw + ["bob"], stdout=subprocess.PIPE, text=True)
-        self.assertEqual(done.returncode, 0)
         with open(os.path.join(out, "decisions.csv")) as f:
             table = list(csv.reader(f))
         self.assertEqual(table[0], ["pid", "trial", "episode", "t", "node", "dir", "vis_robot",
                                     "point_to", "robots_left", "goal", "next"])
         self.assertEqual(len(table) - 1, rows(db, "SELECT COUNT(*) FROM decisions")[0][0])
         self.assertGreater(rows(db, "SELECT COUNT(*) FROM decisions WHERE pid = 'bob'")[0][0], 0)
+        withdraw = [h.PYTHON, os.path.join(h.REPO, "scripts", "withdraw_participant.py"), "--db", db]
+        done = subprocess.run(withdraw + ["bob"], stdout=subprocess.PIPE, text=True)
+        self.assertEqual(done.returncode, 0)
         for table in ("participants", "trials", "samples", "events", "decisions", "answers"):
             self.assertEqual(rows(db, "SELECT COUNT(*) FROM %s WHERE pid = 'bob'" % table)[0][0], 0)
         self.assertGreater(rows(db, "SELECT COUNT(*) FROM samples WHERE pid = 'alice'")[0][0], 0)
