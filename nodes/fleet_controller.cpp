@@ -99,8 +99,13 @@ class FleetControllerNode {
     }
     // Goals sent before a client has connected to its server are lost (they would only show as
     // late): wait for the servers first (the spinner runs already, see main()).
+    // In wall time: simulated time may run hundreds of times faster, or not yet at all.
+    const ros::WallTime server_deadline = ros::WallTime::now() + ros::WallDuration(server_timeout_);
     for (FleetRobot& r : robots_) {
-      if (!r.client->waitForServer(ros::Duration(server_timeout_))) {
+      while (!r.client->isServerConnected() && ros::WallTime::now() < server_deadline && ros::ok()) {
+        ros::WallDuration(0.01).sleep();
+      }
+      if (!r.client->isServerConnected()) {
         ROS_WARN("fleet_controller: %s/move_base not connected within ~server_timeout (%.1f s); goals to it "
                  "may be lost (and then replanned as late)", mrg_ros::robotName(r.id).c_str(), server_timeout_);
       }
@@ -247,12 +252,16 @@ class FleetControllerNode {
       return;
     }
     location_seq_ = msg->seq_in_episode;
-    if (msg->node != person_node_) {
+    if (!decided_any_ && msg->node == person_node_) {
+      // The first location at the start: the heading its pose carries (none: no heading).
+      prev_node_ = mrg_ros::cameFrom(world_.graph, msg->node, msg->pose);
+    } else if (msg->node != person_node_) {
       prev_node_ = person_node_;
       person_node_ = msg->node;
       last_action_ = mrg::FleetAction{};
       released_from_.clear();
     }
+    if (!decided_any_) adoptRobotAtStart();
     // The screens of the last step are cleared; released robots that showed them leave now.
     for (FleetRobot& r : robots_) {
       if (r.screen != Screen::NONE) setScreen(r, Screen::NONE, -1);
@@ -261,6 +270,22 @@ class FleetControllerNode {
     decide("plan");
     decided_any_ = true;
     publishState();
+  }
+
+  // A robot standing at the person's first node (the lowest id) is sent to them (a goal there), as the
+  // batch evaluator's instances start with the person at a robot that is assigned to them.
+  void adoptRobotAtStart() {
+    const mrg::Point2 at = world_.graph.position(person_node_);
+    for (FleetRobot& r : robots_) {
+      mrg::Point2 p{0.0, 0.0};
+      if (!r.in_fleet || r.help_node != mrg::kNoVertex || !robotPoint(r, p)) continue;
+      if (std::hypot(p.x - at.x, p.y - at.y) > node_tolerance_) continue;
+      r.help_node = person_node_;
+      sendGoal(r, person_node_, 0.0);  // it stays there
+      ROS_INFO("fleet_controller: %s stands at the person's start %d: sent to them", mrg_ros::robotName(r.id).c_str(),
+               person_node_);
+      return;
+    }
   }
 
   void decide(const std::string& reason) {

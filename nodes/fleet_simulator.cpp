@@ -8,6 +8,7 @@
 // graph at ~person_speed by the fleet human model: on their own, in the direction of an arrow
 // shown by a robot at their node, or with a robot whose screen says "follow me". Parameters,
 // topics and services: docs/fleet.md ("ROS nodes").
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -37,8 +38,11 @@
 #include "multi_robot_guidance/RobotScreen.h"
 #include "multi_robot_guidance/SetRobotScreen.h"
 #include "multi_robot_guidance/StartEpisode.h"
+#include "multi_robot_guidance/StartFleetInstance.h"
 #include "multi_robot_guidance/StartSimulatedEpisode.h"
 #include "multi_robot_guidance/experiment/experiment.h"
+#include "multi_robot_guidance/fleet/fleet_experiment.h"
+#include "multi_robot_guidance/graph/direction.h"
 
 namespace {
 
@@ -58,7 +62,9 @@ struct SimRobot {
   ros::ServiceServer screen_srv, abort_srv, alive_srv;
 };
 
-enum class PersonPhase { Idle, WaitingForEcho, Walking };
+// Starting: an instance is being set up (~start_instance); WaitingForEcho: at a node, waiting
+// for the controller's answer; Walking: on an edge.
+enum class PersonPhase { Idle, Starting, WaitingForEcho, Walking };
 
 class FleetSimulatorNode {
  public:
@@ -72,6 +78,13 @@ class FleetSimulatorNode {
       rate_ = params.number("rate", 20.0, 1.0, 1000.0);
       publish_clock_ = params.boolean("publish_clock", false);
       time_scale_ = params.number("time_scale", 1.0, 0.01, 1000.0);
+      fixed_step_ = params.boolean("fixed_step", false);
+      hold_ = params.boolean("hold_for_controller", false);
+      hold_timeout_ = params.number("hold_timeout", 1.0, 0.0, 1e6);
+      if ((fixed_step_ || hold_) && !publish_clock_) {
+        throw mrg_ros::paramError(pnh_, fixed_step_ ? "fixed_step" : "hold_for_controller",
+                                  "needs ~publish_clock true (this node must own simulated time)");
+      }
       goal_tolerance_ = params.number("goal_tolerance", 0.5, 0.0, 1e6);
       simulate_person_ = params.boolean("person", true);
       person_seed_ = static_cast<uint64_t>(params.integer("person_seed", 0, 0, 1 << 30));
@@ -81,6 +94,7 @@ class FleetSimulatorNode {
       echo_timeout_ = params.number("echo_timeout", 30.0, 0.1, 1e6);
       params.warnUnknown();
       domain_ = std::make_unique<mrg::FleetDomain>(world_.graph, world_.visibility, world_.params, world_.home_bases);
+      task_seed_ = world_.task_seed;
     } catch (const std::exception& e) {
       ROS_FATAL("fleet_simulator: %s", e.what());
       return false;
@@ -109,6 +123,7 @@ class FleetSimulatorNode {
       ros::NodeHandle start_nh(pnh_);
       start_nh.setCallbackQueue(&start_queue_);
       start_srv_ = start_nh.advertiseService("start_episode", &FleetSimulatorNode::onStartEpisode, this);
+      instance_srv_ = start_nh.advertiseService("start_instance", &FleetSimulatorNode::onStartInstance, this);
       start_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &start_queue_);
       start_spinner_->start();
     }
@@ -277,11 +292,25 @@ class FleetSimulatorNode {
     clock_pub_.publish(c);
   }
 
+  // Simulated time stands still (~hold_for_controller) while an instance is set up and while the
+  // person waits at a node for the controller's answer, as the batch evaluator's actions take
+  // no time.
+  bool holding() const {
+    return hold_ && simulate_person_ && (phase_ == PersonPhase::Starting || phase_ == PersonPhase::WaitingForEcho);
+  }
+
   void onTick(const ros::WallTimerEvent&) {
     std::lock_guard<std::mutex> lock(mutex_);
     const ros::WallTime now_wall = ros::WallTime::now();
-    double dt = (now_wall - last_wall_).toSec() * time_scale_;
+    double dt = fixed_step_ ? time_scale_ / rate_ : (now_wall - last_wall_).toSec() * time_scale_;
     last_wall_ = now_wall;
+    if (holding()) {
+      if (phase_ == PersonPhase::WaitingForEcho) checkEcho();
+      if (holding()) return;
+    }
+    // A fixed step ends where the person reaches the end of their edge (an event of the batch
+    // evaluator's time), so the arrival time is not rounded up to a step.
+    if (fixed_step_ && simulate_person_ && phase_ == PersonPhase::Walking) dt = std::min(dt, personTimeLeft());
     if (publish_clock_) {
       sim_time_ += ros::Duration(dt);
       publishClock();
@@ -293,10 +322,19 @@ class FleetSimulatorNode {
     if (dt <= 0.0) return;
     const ros::Time stamp = publish_clock_ ? sim_time_ : ros::Time::now();
     std::vector<geometry_msgs::TransformStamped> transforms;
+    moveRobots(dt, stamp, transforms);
+    if (simulate_person_) stepPerson(dt, stamp, transforms);
+    tf_.sendTransform(transforms);
+    if (++tick_ % std::max(1, static_cast<int>(rate_ / 5.0)) == 0) publishMarkers(stamp);
+  }
+
+  // Moves every live robot dt seconds (dt 0: publishes where they stand), with its tf, odom,
+  // status and move_base feedback or result.
+  void moveRobots(double dt, const ros::Time& stamp, std::vector<geometry_msgs::TransformStamped>& transforms) {
     for (SimRobot& r : robots_) {
       if (!r.alive) continue;
       const mrg::Point2 before = mrg::robotPosition(world_.graph, r.state);
-      domain_->advanceRobot(r.state, r.id, dt, world_.task_seed);
+      domain_->advanceRobot(r.state, r.id, dt, task_seed_);
       const mrg::Point2 after = mrg::robotPosition(world_.graph, r.state);
       const double moved = std::hypot(after.x - before.x, after.y - before.y);
       if (moved > 1e-9) r.yaw = std::atan2(after.y - before.y, after.x - before.x);
@@ -325,13 +363,10 @@ class FleetSimulatorNode {
       odom.header = t.header;
       odom.child_frame_id = child;
       odom.pose.pose = pose;
-      odom.twist.twist.linear.x = moved / dt;
+      odom.twist.twist.linear.x = dt > 0.0 ? moved / dt : 0.0;
       r.odom_pub.publish(odom);
       publishStatus(r, stamp);
     }
-    if (simulate_person_) stepPerson(dt, stamp, transforms);
-    tf_.sendTransform(transforms);
-    if (++tick_ % std::max(1, static_cast<int>(rate_ / 5.0)) == 0) publishMarkers(stamp);
   }
 
   void publishStatus(const SimRobot& r, const ros::Time& stamp) {
@@ -365,41 +400,126 @@ class FleetSimulatorNode {
       std::lock_guard<std::mutex> lock(mutex_);
       phase_ = PersonPhase::Idle;
     }
-    const std::string service = ros::names::append(controller_ns_, "start_episode");
-    if (!ros::service::waitForService(service, ros::Duration(10.0))) {
+    const uint32_t episode = startControllerEpisode(req.start_node, req.start_dir, req.goal, req.robots, res.message);
+    if (episode == 0) {
       res.success = false;
-      res.message = "the controller's " + service + " is not available";
-      return true;
-    }
-    multi_robot_guidance::StartEpisode srv;
-    srv.request.goal = req.goal;
-    srv.request.robots = req.robots;
-    srv.request.start_node = req.start_node;
-    srv.request.start_dir = req.start_dir;
-    if (!ros::service::call(service, srv) || !srv.response.success) {
-      res.success = false;
-      res.message = "calling " + service + " failed: " + srv.response.message;
       return true;
     }
     std::lock_guard<std::mutex> lock(mutex_);
-    episode_ = srv.response.episode;
-    rng_.seed(mrg::splitmix64(person_seed_ ^ mrg::splitmix64(episode_)));
-    person_ = mrg::PersonState{};
-    person_.node = person_.prev_node = req.start_node;
-    goal_ = req.goal;
-    start_ = req.start_node;
-    start_dir_ = req.start_dir;
-    robots_asked_ = req.robots;
-    seq_ = 0;
-    steps_ = 0;
-    walked_ = 0.0;
-    publishLocation();
+    startPerson(episode, req.start_node, req.start_node, req.goal, req.start_dir, req.robots,
+                mrg::splitmix64(person_seed_ ^ mrg::splitmix64(episode)));
     res.success = true;
     res.episode = episode_;
     res.message = "episode " + std::to_string(episode_) + ": person at " + std::to_string(req.start_node) +
                   ", goal " + std::to_string(req.goal);
     ROS_INFO("fleet_simulator: %s", res.message.c_str());
     return true;
+  }
+
+  // Instance `instance` of randomFleetInstances(graph, home bases, ..., seed), as evaluate_fleet
+  // runs it: every robot back at its home base with its first task of the instance's task seed,
+  // the assigned robot sent to the start, the person at the start having come from the
+  // instance's previous node, drawing their moves from the instance's person seed.
+  bool onStartInstance(multi_robot_guidance::StartFleetInstance::Request& req,
+                       multi_robot_guidance::StartFleetInstance::Response& res) {
+    if (req.instance < 0) {
+      res.success = false;
+      res.message = "instance must be >= 0, got " + std::to_string(req.instance);
+      return true;
+    }
+    mrg::FleetInstance inst;
+    mrg::FleetState start;
+    try {
+      inst = mrg::randomFleetInstances(world_.graph, world_.home_bases, req.instance + 1, req.seed).back();
+      start = domain_->startState(inst.start, inst.prev, inst.goal, inst.assigned, inst.task_seed);
+    } catch (const std::exception& e) {
+      res.success = false;
+      res.message = e.what();
+      return true;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      phase_ = PersonPhase::Starting;
+      task_seed_ = inst.task_seed;
+      for (SimRobot& r : robots_) {
+        if (r.server->isActive()) r.server->setAborted(move_base_msgs::MoveBaseResult(), "fleet reset to an instance");
+        r.goal_active = false;
+        r.state = start.robots[static_cast<size_t>(r.id)];
+        r.yaw = 0.0;
+        r.screen.mode = Screen::NONE;
+        r.screen.toward = -1;
+        publishScreen(r);
+      }
+      // The robots' new places, stamped after every earlier tf (tf drops a repeated stamp).
+      if (publish_clock_) sim_time_ += ros::Duration(0.001);
+      const ros::Time stamp = publish_clock_ ? sim_time_ : ros::Time::now();
+      std::vector<geometry_msgs::TransformStamped> transforms;
+      moveRobots(0.0, stamp, transforms);
+      tf_.sendTransform(transforms);
+      if (publish_clock_) publishClock();
+    }
+    // Lets tf and the status reach the controller before it plans the first location.
+    ros::WallDuration(0.05).sleep();
+    const int dir = mrg::discretizeAngle(mrg_ros::headingYaw(world_.graph, inst.prev, inst.start));
+    const uint32_t episode = startControllerEpisode(inst.start, dir, inst.goal, 0, res.message);
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (episode == 0) {
+      phase_ = PersonPhase::Idle;
+      res.success = false;
+      return true;
+    }
+    startPerson(episode, inst.start, inst.prev, inst.goal, dir, 0, inst.person_seed);
+    res.success = true;
+    res.episode = episode;
+    res.start_node = inst.start;
+    res.prev_node = inst.prev;
+    res.goal = inst.goal;
+    res.assigned = inst.assigned;
+    res.shortest_time = domain_->pathDistance(inst.start, inst.goal) / world_.params.person_speed;
+    res.message = "episode " + std::to_string(episode) + ": instance " + std::to_string(req.instance) + " of seed " +
+                  std::to_string(req.seed) + ", person at " + std::to_string(inst.start) + " from " +
+                  std::to_string(inst.prev) + ", goal " + std::to_string(inst.goal) + ", " +
+                  mrg_ros::robotName(inst.assigned) + " with them";
+    ROS_INFO("fleet_simulator: %s", res.message.c_str());
+    return true;
+  }
+
+  // Calls the controller's start_episode; its episode, or 0 with `message` saying why not.
+  uint32_t startControllerEpisode(int start, int dir, int goal, int robots, std::string& message) {
+    const std::string service = ros::names::append(controller_ns_, "start_episode");
+    if (!ros::service::waitForService(service, ros::Duration(10.0))) {
+      message = "the controller's " + service + " is not available";
+      return 0;
+    }
+    multi_robot_guidance::StartEpisode srv;
+    srv.request.goal = goal;
+    srv.request.robots = robots;
+    srv.request.start_node = start;
+    srv.request.start_dir = dir;
+    if (!ros::service::call(service, srv) || !srv.response.success) {
+      message = "calling " + service + " failed: " + srv.response.message;
+      return 0;
+    }
+    return srv.response.episode;
+  }
+
+  // With the lock held: the person at `start` (coming from `prev`; == start: no heading) starts
+  // episode `episode` by publishing their first location.
+  void startPerson(uint32_t episode, int start, int prev, int goal, int dir, int robots, uint64_t seed) {
+    episode_ = episode;
+    rng_.seed(seed);
+    person_ = mrg::PersonState{};
+    person_.node = start;
+    person_.prev_node = prev;
+    person_yaw_ = mrg_ros::headingYaw(world_.graph, prev, start);
+    goal_ = goal;
+    start_ = start;
+    start_dir_ = dir;
+    robots_asked_ = robots;
+    seq_ = 0;
+    steps_ = 0;
+    walked_ = 0.0;
+    publishLocation();
   }
 
   void publishLocation() {
@@ -409,6 +529,9 @@ class FleetSimulatorNode {
     loc.seq_in_episode = seq_;
     loc.node = person_.node;
     loc.pose = mrg_ros::planarPose(world_.graph.position(person_.node), person_yaw_);
+    // The first location carries the heading (the controller takes the node behind it as the
+    // one the person came from); a zero quaternion says there is none.
+    if (seq_ == 0 && person_.prev_node == person_.node) loc.pose.orientation = geometry_msgs::Quaternion();
     location_pub_.publish(loc);
     phase_ = PersonPhase::WaitingForEcho;
     sent_wall_ = first_sent_wall_ = ros::WallTime::now();
@@ -458,36 +581,75 @@ class FleetSimulatorNode {
     }
   }
 
-  void stepPerson(double dt, const ros::Time& stamp, std::vector<geometry_msgs::TransformStamped>& transforms) {
-    if (phase_ == PersonPhase::WaitingForEcho) {
-      const ros::WallTime now = ros::WallTime::now();
-      if (have_state_ && last_state_.episode == episode_ && last_state_.location_seq >= seq_) {
-        if (!last_state_.active) {
-          finishEpisode(person_.node == goal_);
-        } else {
-          perceive();
-          const double u = std::uniform_real_distribution<double>(0.0, 1.0)(rng_);
-          next_ = person_.assistance == mrg::Assistance::Led ? person_.toward : domain_->sampleNext(person_, u);
-          progress_ = 0.0;
-          phase_ = PersonPhase::Walking;
-        }
-      } else if ((now - first_sent_wall_).toSec() > echo_timeout_) {
+  // The robots the controller's state sends somewhere have their goals (or stand there), and
+  // those it released have their cancels: what the controller did for the last location has
+  // arrived (goals and cancels travel on topics of their own, after the state may have).
+  bool controllerActionsArrived() const {
+    const size_t n = std::min(last_state_.robots.size(), last_state_.help_nodes.size());
+    for (size_t k = 0; k < n; ++k) {
+      const int id = last_state_.robots[k];
+      if (id < 0 || static_cast<size_t>(id) >= robots_.size()) continue;
+      const SimRobot& r = robots_[static_cast<size_t>(id)];
+      const mrg::VertexId h = last_state_.help_nodes[k];
+      if (!r.alive) continue;
+      if (h >= 0 && r.state.help_node != h && !(r.state.atNode() && r.state.from == h)) return false;
+      if (h < 0 && r.state.help_node != mrg::kNoVertex && !r.goal_active && r.screen.mode == Screen::NONE) return false;
+    }
+    return true;
+  }
+
+  // The person at a node: has the controller answered? Then perceive and choose the next node.
+  void checkEcho() {
+    const ros::WallTime now = ros::WallTime::now();
+    // The state start_episode publishes (location_seq 0, no decision yet) answers no location.
+    if (have_state_ && last_state_.episode == episode_ && last_state_.location_seq >= seq_ &&
+        (seq_ > 0 || last_state_.decisions > 0 || !last_state_.active)) {
+      if (!last_state_.active) {
+        finishEpisode(person_.node == goal_);
+        return;
+      }
+      if (hold_ && !controllerActionsArrived()) {
+        if (echo_wall_.isZero()) echo_wall_ = now;
+        if ((now - echo_wall_).toSec() <= hold_timeout_) return;
+        ROS_WARN("fleet_simulator: the goals and cancels of the controller's answer to location %u have not all "
+                 "arrived within ~hold_timeout; walking on", seq_);
+      }
+      echo_wall_ = ros::WallTime();
+      perceive();
+      // As the batch evaluator (FleetDomain::personMove): one draw per move that is not led.
+      next_ = person_.assistance == mrg::Assistance::Led ? person_.toward
+                                                          : domain_->sampleNext(person_, mrg::uniformUnit(rng_));
+      progress_ = 0.0;
+      phase_ = PersonPhase::Walking;
+    } else if ((now - first_sent_wall_).toSec() > echo_timeout_) {
         ROS_ERROR("fleet_simulator: no answer from the controller to location %u within ~echo_timeout; "
                   "episode abandoned", seq_);
         finishEpisode(false);
-      } else if ((now - sent_wall_).toSec() > resend_period_) {
-        const ros::WallTime first = first_sent_wall_;
-        publishLocation();
-        first_sent_wall_ = first;
-      }
+    } else if ((now - sent_wall_).toSec() > resend_period_) {
+      const ros::WallTime first = first_sent_wall_;
+      publishLocation();
+      first_sent_wall_ = first;
     }
+  }
+
+  double personSpeed() const {
+    return person_.assistance == mrg::Assistance::Led ? std::min(world_.params.person_speed, world_.params.robot_speed)
+                                                      : world_.params.person_speed;
+  }
+
+  // Seconds the walking person needs to the end of their edge (at least 1 us).
+  double personTimeLeft() const {
+    return std::max(1e-6, (mrg::euclidDist(world_.graph, person_.node, next_) - progress_) / personSpeed());
+  }
+
+  void stepPerson(double dt, const ros::Time& stamp, std::vector<geometry_msgs::TransformStamped>& transforms) {
+    if (phase_ == PersonPhase::WaitingForEcho) checkEcho();
     if (!world_.graph.contains(person_.node)) return;  // no episode yet
     mrg::Point2 at = world_.graph.position(person_.node);
     if (phase_ == PersonPhase::Walking) {
       const double len = mrg::euclidDist(world_.graph, person_.node, next_);
       const bool led = person_.assistance == mrg::Assistance::Led;
-      const double speed = led ? std::min(world_.params.person_speed, world_.params.robot_speed)
-                               : world_.params.person_speed;
+      const double speed = personSpeed();
       double limit = len;
       if (led) {
         // Walks with the leader: never ahead of it on this edge, and waits while it has not left.
@@ -500,7 +662,7 @@ class FleetSimulatorNode {
       person_yaw_ = std::atan2(b.y - a.y, b.x - a.x);
       const double f = len > 0.0 ? progress_ / len : 1.0;
       at = mrg::Point2{a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)};
-      if (progress_ >= len) {
+      if (progress_ >= len - 1e-9) {
         walked_ += len;
         ++steps_;
         mrg::FleetDomain::finishPersonMove(person_, next_);
@@ -580,7 +742,9 @@ class FleetSimulatorNode {
   std::unique_ptr<mrg::FleetDomain> domain_;
   std::string frame_id_, person_frame_, controller_ns_;
   double rate_ = 20.0, time_scale_ = 1.0, goal_tolerance_ = 0.5, resend_period_ = 1.0, echo_timeout_ = 30.0;
-  bool publish_clock_ = false, simulate_person_ = true;
+  double hold_timeout_ = 1.0;
+  bool publish_clock_ = false, simulate_person_ = true, fixed_step_ = false, hold_ = false;
+  uint64_t task_seed_ = 0;  // of the robots' tasks: ~task_seed, or the instance's (~start_instance)
   uint64_t person_seed_ = 0;
   std::vector<SimRobot> robots_;
   std::mutex mutex_;
@@ -589,7 +753,7 @@ class FleetSimulatorNode {
   uint64_t tick_ = 0;
   ros::Publisher clock_pub_, markers_pub_, graph_markers_pub_, location_pub_, result_pub_;
   ros::Subscriber state_sub_;
-  ros::ServiceServer start_srv_;
+  ros::ServiceServer start_srv_, instance_srv_;
   ros::CallbackQueue start_queue_;
   std::unique_ptr<ros::AsyncSpinner> start_spinner_;
   ros::WallTimer timer_;
@@ -603,7 +767,7 @@ class FleetSimulatorNode {
   mrg::Point2 person_point_{0.0, 0.0};
   uint32_t episode_ = 0, seq_ = 0;
   std::mt19937_64 rng_;
-  ros::WallTime sent_wall_, first_sent_wall_;
+  ros::WallTime sent_wall_, first_sent_wall_, echo_wall_;
   multi_robot_guidance::FleetGuidanceState last_state_;
   bool have_state_ = false;
 };

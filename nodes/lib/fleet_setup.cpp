@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "multi_robot_guidance/graph/direction.h"
 #include "multi_robot_guidance/graph/graph_io.h"
 #include "multi_robot_guidance/map/map_loader.h"
 
@@ -97,6 +98,24 @@ void placeOnGraph(const mrg::FleetDomain& d, const mrg::Point2& p, mrg::VertexId
   r.from = toward_b ? ba : bb;
   r.to = toward_b ? bb : ba;
   r.progress = (toward_b ? bt : 1.0 - bt) * len;
+}
+
+double headingYaw(const mrg::Graph& g, mrg::VertexId prev, mrg::VertexId node) {
+  return prev == node ? 0.0 : mrg::nodeAngle(g, prev, node);
+}
+
+mrg::VertexId cameFrom(const mrg::Graph& g, mrg::VertexId node, const geometry_msgs::Pose& pose) {
+  const auto& q = pose.orientation;
+  const double norm = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+  if (!std::isfinite(norm) || norm < 1e-9) return node;
+  const double yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+  mrg::VertexId best = node;
+  double best_diff = std::numeric_limits<double>::infinity();
+  for (mrg::VertexId a : g.adjacentNodes(node)) {
+    const double diff = mrg::absAngleDiff(mrg::nodeAngle(g, node, a), yaw + mrg::kPi);
+    if (diff < best_diff) best_diff = diff, best = a;
+  }
+  return best;
 }
 
 }  // namespace mrg_ros

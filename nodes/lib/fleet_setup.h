@@ -41,4 +41,11 @@ std::string robotName(int robot);
 void placeOnGraph(const mrg::FleetDomain& d, const mrg::Point2& p, mrg::VertexId destination,
                   double tolerance, mrg::RobotState& r);
 
+// The person's heading as a pose at `node`: the yaw of the edge prev -> node (0 for no heading,
+// prev == node), and back: the neighbour of `node` the person came from, the one lying closest
+// to the direction opposite the pose's yaw (exact for a yaw of headingYaw); `node` itself (no
+// heading) for a pose without orientation (zero or non-finite quaternion).
+double headingYaw(const mrg::Graph& g, mrg::VertexId prev, mrg::VertexId node);
+mrg::VertexId cameFrom(const mrg::Graph& g, mrg::VertexId node, const geometry_msgs::Pose& pose);
+
 }  // namespace mrg_ros
