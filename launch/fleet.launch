@@ -1,10 +1,14 @@
 <launch>
   <!-- A fleet guiding a person, live: map_publisher (the map), fleet_simulator (the robots
        robot_0 .. robot_{robots-1} with their move_base servers, tf, screens, background tasks,
-       and the simulated person), fleet_controller (plans online with `planner`) and, with
-       rviz:=true, rviz/fleet.rviz. Start an episode with
+       and, with person:=simulated, the simulated person), fleet_controller (plans online with
+       `planner`) and, with rviz:=true, rviz/fleet.rviz. Start an episode with
          rosservice call /fleet_simulator/start_episode "{start_node: 0, start_dir: 0, goal: 24, robots: 0}"
-       time_scale > 1 runs simulated time faster (the simulator publishes /clock). -->
+       or the batch evaluator's instance 5 of seed 7 with
+         rosservice call /fleet_simulator/start_instance "{instance: 5, seed: 7}"
+       time_scale > 1 runs simulated time faster (the simulator publishes /clock). With
+       person:=none a person tracker publishes person_location and calls
+       /fleet_controller/start_episode itself (docs/fleet.md, "ROS nodes"). -->
   <arg name="map" default="$(find multi_robot_guidance)/maps/grid.yaml" doc="map_server YAML"/>
   <arg name="graph" default="$(find multi_robot_guidance)/maps/graphs/grid.yaml"
        doc="graph YAML of that map (from build_graph)"/>
@@ -16,6 +20,8 @@
   <arg name="task_seed" default="0" doc="seed of the robots' background tasks"/>
   <arg name="seed" default="0" doc="seed of the planner and of the simulated person"/>
   <arg name="time_scale" default="1.0" doc="simulated seconds per wall second"/>
+  <arg name="person" default="simulated" doc="simulated: fleet_simulator's person (the fleet human model of the C++ core); none: a person tracker publishes person_location"/>
+  <arg name="hold_for_controller" default="false" doc="true: simulated time stands still while the person waits for the controller (as the batch evaluator)"/>
   <arg name="rviz" default="false" doc="start rviz with rviz/fleet.rviz"/>
 
   <param name="/use_sim_time" value="true"/>
@@ -32,6 +38,8 @@
     <param name="person_seed" value="$(arg seed)"/>
     <param name="publish_clock" value="true"/>
     <param name="time_scale" value="$(arg time_scale)"/>
+    <param name="person" value="$(eval arg('person') == 'simulated')"/>
+    <param name="hold_for_controller" value="$(arg hold_for_controller)"/>
   </node>
   <node pkg="multi_robot_guidance" type="fleet_controller" name="fleet_controller" output="screen" required="true">
     <param name="map_file" value="$(arg map)"/>

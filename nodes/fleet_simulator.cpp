@@ -685,54 +685,101 @@ class FleetSimulatorNode {
   }
 
   // ---- markers ---------------------------------------------------------------------------------
+  // Marker sizes grow with the building (a fortieth of the graph's larger extent, at least
+  // 0.5 m), so robots, screens and the person stay visible in rviz's view fitted to the map.
+  double markerUnit() const {
+    double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+    for (size_t v = 0; v < world_.graph.numVertices(); ++v) {
+      const mrg::Point2 p = world_.graph.position(static_cast<mrg::VertexId>(v));
+      x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+    }
+    return std::max(0.5, std::max(x1 - x0, y1 - y0) / 40.0);
+  }
+
+  // Namespaces (rviz/fleet.rviz lists them): fleet_robots (bodies: blue on their tasks, orange
+  // sent to help, grey dead), fleet_labels (name, screen, help or task node), fleet_destinations
+  // (a line to the help node, orange, or to the task node, blue), fleet_screens (ARROW as an
+  // arrow, FOLLOW_ME as a ring), fleet_person, fleet_goal.
   void publishMarkers(const ros::Time& stamp) {
+    if (marker_unit_ <= 0.0) marker_unit_ = markerUnit();
+    const double u = marker_unit_;
+    using Marker = visualization_msgs::Marker;
     visualization_msgs::MarkerArray array;
     array.markers.push_back(mrg_ros::deleteAllMarker(frame_id_, stamp));
     int id = 0;
+    const auto orange = mrg_ros::colour(1.0f, 0.5f, 0.0f), blue = mrg_ros::colour(0.2f, 0.5f, 1.0f);
     for (const SimRobot& r : robots_) {
       const mrg::Point2 p = mrg::robotPosition(world_.graph, r.state);
-      auto body = mrg_ros::makeMarker(frame_id_, "fleet_robots", id++, visualization_msgs::Marker::CYLINDER, stamp);
-      body.pose.position = mrg_ros::point(p.x, p.y, 0.25);
-      body.scale.x = body.scale.y = 0.5;
-      body.scale.z = 0.5;
-      body.color = r.alive ? (r.state.help_node != mrg::kNoVertex ? mrg_ros::colour(1.0f, 0.5f, 0.0f)
-                                                                  : mrg_ros::colour(0.2f, 0.4f, 1.0f))
-                           : mrg_ros::colour(0.3f, 0.3f, 0.3f);
+      const bool helping = r.state.help_node != mrg::kNoVertex;
+      auto body = mrg_ros::makeMarker(frame_id_, "fleet_robots", id++, Marker::CYLINDER, stamp);
+      body.pose.position = mrg_ros::point(p.x, p.y, 0.5 * u);
+      body.scale.x = body.scale.y = u;
+      body.scale.z = u;
+      body.color = r.alive ? (helping ? orange : blue) : mrg_ros::colour(0.4f, 0.4f, 0.4f);
       array.markers.push_back(body);
-      auto text = mrg_ros::makeMarker(frame_id_, "fleet_screens", id++, visualization_msgs::Marker::TEXT_VIEW_FACING, stamp);
-      text.pose.position = mrg_ros::point(p.x, p.y, 0.9);
-      text.scale.z = 0.35;
+      auto text = mrg_ros::makeMarker(frame_id_, "fleet_labels", id++, Marker::TEXT_VIEW_FACING, stamp);
+      text.pose.position = mrg_ros::point(p.x, p.y + 1.1 * u, 1.5 * u);
+      text.scale.z = 0.9 * u;
       text.color = mrg_ros::colour(1.0f, 1.0f, 1.0f);
       std::string label = mrg_ros::robotName(r.id);
+      if (!r.alive) label += " (dead)";
       if (r.screen.mode == Screen::FOLLOW_ME) label += ": follow me";
-      if (r.state.help_node != mrg::kNoVertex) label += " -> " + std::to_string(r.state.help_node);
-      else label += " task " + std::to_string(r.state.task_node);
+      if (r.screen.mode == Screen::ARROW) label += ": arrow";
+      label += helping ? " -> " + std::to_string(r.state.help_node) : " task " + std::to_string(r.state.task_node);
       text.text = label;
       array.markers.push_back(text);
+      const mrg::VertexId dest = mrg::FleetDomain::destination(r.state);
+      if (r.alive && world_.graph.contains(dest)) {
+        auto line = mrg_ros::makeMarker(frame_id_, "fleet_destinations", id++, Marker::LINE_LIST, stamp);
+        const mrg::Point2 d = world_.graph.position(dest);
+        line.points.push_back(mrg_ros::point(p.x, p.y, 0.2 * u));
+        line.points.push_back(mrg_ros::point(d.x, d.y, 0.2 * u));
+        line.scale.x = (helping ? 0.25 : 0.12) * u;
+        line.color = helping ? orange : blue;
+        line.color.a = 0.8f;
+        array.markers.push_back(line);
+      }
       if (r.screen.mode == Screen::ARROW) {
-        auto arrow = mrg_ros::makeMarker(frame_id_, "fleet_screens", id++, visualization_msgs::Marker::ARROW, stamp);
-        arrow.points.push_back(mrg_ros::point(p.x, p.y, 0.6));
-        arrow.points.push_back(mrg_ros::point(p.x + std::cos(r.screen.angle), p.y + std::sin(r.screen.angle), 0.6));
-        arrow.scale.x = 0.1;
-        arrow.scale.y = 0.2;
-        arrow.scale.z = 0.2;
+        auto arrow = mrg_ros::makeMarker(frame_id_, "fleet_screens", id++, Marker::ARROW, stamp);
+        arrow.points.push_back(mrg_ros::point(p.x, p.y, 1.2 * u));
+        arrow.points.push_back(mrg_ros::point(p.x + 2.5 * u * std::cos(r.screen.angle),
+                                              p.y + 2.5 * u * std::sin(r.screen.angle), 1.2 * u));
+        arrow.scale.x = 0.3 * u;
+        arrow.scale.y = 0.7 * u;
+        arrow.scale.z = 0.7 * u;
         arrow.color = mrg_ros::colour(1.0f, 1.0f, 0.0f);
         array.markers.push_back(arrow);
+      } else if (r.screen.mode == Screen::FOLLOW_ME) {
+        auto ring = mrg_ros::makeMarker(frame_id_, "fleet_screens", id++, Marker::LINE_STRIP, stamp);
+        for (int k = 0; k <= 24; ++k) {
+          const double a = 2.0 * M_PI * k / 24.0;
+          ring.points.push_back(mrg_ros::point(p.x + 0.9 * u * std::cos(a), p.y + 0.9 * u * std::sin(a), 1.1 * u));
+        }
+        ring.scale.x = 0.2 * u;
+        ring.color = mrg_ros::colour(1.0f, 1.0f, 0.0f);
+        array.markers.push_back(ring);
       }
     }
     if (simulate_person_ && episode_ > 0) {
-      auto person = mrg_ros::makeMarker(frame_id_, "fleet_person", id++, visualization_msgs::Marker::SPHERE, stamp);
-      person.pose.position = mrg_ros::point(person_point_.x, person_point_.y, 0.4);
-      person.scale.x = person.scale.y = person.scale.z = 0.4;
+      auto person = mrg_ros::makeMarker(frame_id_, "fleet_person", id++, Marker::SPHERE, stamp);
+      // Above the robots (a led person walks where their robot is), so a top-down view shows both.
+      person.pose.position = mrg_ros::point(person_point_.x, person_point_.y, 2.0 * u);
+      person.scale.x = person.scale.y = person.scale.z = 0.9 * u;
       person.color = mrg_ros::colour(0.1f, 0.9f, 0.1f);
       array.markers.push_back(person);
-      auto goal = mrg_ros::makeMarker(frame_id_, "fleet_goal", id++, visualization_msgs::Marker::CUBE, stamp);
+      auto goal = mrg_ros::makeMarker(frame_id_, "fleet_goal", id++, Marker::CUBE, stamp);
       const mrg::Point2 g = world_.graph.position(goal_);
-      goal.pose.position = mrg_ros::point(g.x, g.y, 0.05);
-      goal.scale.x = goal.scale.y = 0.6;
-      goal.scale.z = 0.1;
+      goal.pose.position = mrg_ros::point(g.x, g.y, 0.1 * u);
+      goal.scale.x = goal.scale.y = 1.5 * u;
+      goal.scale.z = 0.2 * u;
       goal.color = mrg_ros::colour(1.0f, 0.0f, 0.0f, 0.8f);
       array.markers.push_back(goal);
+      auto label = mrg_ros::makeMarker(frame_id_, "fleet_goal", id++, Marker::TEXT_VIEW_FACING, stamp);
+      label.pose.position = mrg_ros::point(g.x, g.y - 1.3 * u, 1.5 * u);
+      label.scale.z = 0.9 * u;
+      label.color = mrg_ros::colour(1.0f, 0.3f, 0.3f);
+      label.text = "goal " + std::to_string(goal_);
+      array.markers.push_back(label);
     }
     markers_pub_.publish(array);
   }
@@ -742,7 +789,7 @@ class FleetSimulatorNode {
   std::unique_ptr<mrg::FleetDomain> domain_;
   std::string frame_id_, person_frame_, controller_ns_;
   double rate_ = 20.0, time_scale_ = 1.0, goal_tolerance_ = 0.5, resend_period_ = 1.0, echo_timeout_ = 30.0;
-  double hold_timeout_ = 1.0;
+  double hold_timeout_ = 1.0, marker_unit_ = 0.0;
   bool publish_clock_ = false, simulate_person_ = true, fixed_step_ = false, hold_ = false;
   uint64_t task_seed_ = 0;  // of the robots' tasks: ~task_seed, or the instance's (~start_instance)
   uint64_t person_seed_ = 0;

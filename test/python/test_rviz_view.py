@@ -1,6 +1,7 @@
 """rviz_view fits the package's rviz configs to the map given: the view is centred on the map
 and scaled so the whole map fits the view, whatever its extent; the rest of the config is kept."""
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -55,6 +56,28 @@ class RvizView(unittest.TestCase):
         self.assertEqual(config["Visualization Manager"]["Displays"],
                          template["Visualization Manager"]["Displays"])
         self.assertEqual(config["Window Geometry"], template["Window Geometry"])
+
+    def test_fleet_config_shows_the_map_graph_robots_screens_person_and_goal(self):
+        """rviz/fleet.rviz (fleet.launch rviz:=true) has the map, the graph and the fleet markers,
+        with every namespace fleet_simulator publishes (robots, their task and help destinations,
+        labels, screens, person, goal) enabled, and no namespace it does not publish."""
+        with open(os.path.join(REPO, "rviz", "fleet.rviz")) as f:
+            displays = yaml.safe_load(f)["Visualization Manager"]["Displays"]
+        by_topic = {d.get("Topic", d.get("Marker Topic")): d for d in displays}
+        self.assertEqual(by_topic["/map"]["Class"], "rviz/Map")
+        self.assertEqual(by_topic["/fleet_simulator/graph_markers"]["Class"], "rviz/MarkerArray")
+        self.assertTrue(all(by_topic["/fleet_simulator/graph_markers"]["Namespaces"].values()))
+        fleet = by_topic["/fleet_simulator/markers"]
+        self.assertEqual(fleet["Class"], "rviz/MarkerArray")
+        self.assertTrue(fleet["Enabled"])
+        with open(os.path.join(REPO, "nodes", "fleet_simulator.cpp")) as f:
+            published = set(re.findall(r'makeMarker\(frame_id_, "(fleet_[a-z_]+)"', f.read()))
+        self.assertEqual(published, {"fleet_robots", "fleet_labels", "fleet_destinations", "fleet_screens",
+                                     "fleet_person", "fleet_goal"})
+        self.assertEqual(set(fleet["Namespaces"]), published)
+        self.assertTrue(all(fleet["Namespaces"].values()), fleet["Namespaces"])
+        self.assertTrue(all(d["Enabled"] for d in displays))
+        self.assertEqual(by_topic[None]["Class"], "rviz/TF")  # the robots' and the person's frames
 
     def test_a_map_that_cannot_be_read_is_refused(self):
         with tempfile.TemporaryDirectory() as tmp:
