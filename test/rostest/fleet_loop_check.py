@@ -5,7 +5,8 @@
     EpisodeResult says the goal was reached, or the controller's state says capped (300 s);
     every ASSIGN the controller published sent a robot that arrives no later than the person
     could (robot_time <= person_time), or to the person's own node (catching up with them);
-    after every LEAD(robot, n) the person's next node is n (they walked with the robot).
+    after every LEAD(robot, n) the person's next node is n (they walked with the robot); no goal
+    was aborted, preempted or late (state.replans 0: every robot sent arrived in time).
   - test_b_abort: an episode's first move_base goal is aborted (robot_i/abort_goal); the
     controller replans (its state counts a replan naming the robot) and the episode ends.
   - test_c_killed_robot: a robot stops reporting (robot_i/set_alive false: no tf); the
@@ -132,6 +133,8 @@ class FleetLoop(unittest.TestCase):
             with self.lock:
                 n = len([d for d in self.decisions if d.episode == ep])
             self.assertGreater(n, 0, "no decision published in episode %d" % ep)
+            # No fault here: every goal sent was reached in time (none aborted, preempted or late).
+            self.assertEqual(state.replans, 0, "episode %d replanned: %s" % (ep, state.last_replan))
         if rospy.get_param("~expect_leads", False):
             self.assertGreater(leads, 0, "no LEAD followed by a step in these instances: the test shows nothing")
 
