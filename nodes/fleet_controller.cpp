@@ -172,6 +172,7 @@ class FleetControllerNode {
     last_replan_.clear();
     location_seq_ = 0;
     decided_any_ = false;
+    waited_ = false;
     last_action_ = mrg::FleetAction{};
     released_from_.clear();
     res.success = true;
@@ -291,6 +292,10 @@ class FleetControllerNode {
   void decide(const std::string& reason) {
     if (!active_episode_ || !domain_) return;
     mrg::FleetState s = buildState();
+    // The WAIT decided at the last location led to this state (the batch evaluator's planner
+    // observes every action, WAIT too; UCT re-roots its tree on it).
+    if (waited_ && reason == "plan") planner_->observe(mrg::FleetAction{}, s);
+    waited_ = false;
     if (domain_->isTerminal(s)) {
       at_goal_ = s.person().node == s.goal;
       capped_ = !at_goal_;
@@ -309,7 +314,10 @@ class FleetControllerNode {
       }
       ++decisions_;
       publishDecision(s, a, reason);
-      if (a.type == mrg::FleetActionType::Wait) break;
+      if (a.type == mrg::FleetActionType::Wait) {
+        waited_ = true;
+        break;
+      }
       domain_->applyInstant(s, a);
       carryOut(s, a);
       planner_->observe(a, s);
@@ -539,6 +547,7 @@ class FleetControllerNode {
   uint32_t episode_ = 0, location_seq_ = 0, decisions_ = 0, replans_ = 0;
   std::string last_replan_;
   bool decided_any_ = false, active_episode_ = false, at_goal_ = false, capped_ = false;
+  bool waited_ = false;  // the last decision was WAIT: the planner observes it with the next state
   mrg::VertexId goal_ = mrg::kNoVertex, person_node_ = mrg::kNoVertex, prev_node_ = mrg::kNoVertex;
   ros::Time start_time_;
   mrg::FleetAction last_action_;

@@ -6,7 +6,9 @@
 // robot_i/base_link, status (task and goal), its screen (set_screen, shown on screen and as
 // markers), and the fault services abort_goal and set_alive. The person (~person) walks the
 // graph at ~person_speed by the fleet human model: on their own, in the direction of an arrow
-// shown by a robot at their node, or with a robot whose screen says "follow me". Parameters,
+// shown by a robot at their node, or with a robot whose screen says "follow me";
+// ~start_instance runs the batch evaluator's instance i of a seed, and ~fixed_step with
+// ~hold_for_controller makes simulated time the batch's (actions take none). Parameters,
 // topics and services: docs/fleet.md ("ROS nodes").
 #include <algorithm>
 #include <cmath>
@@ -825,7 +827,8 @@ int main(int argc, char** argv) {
   if (mrg_ros::printHelpIfAsked(argc, argv, "fleet_simulator",
                                 "Simulates fleet robots (robot_i/move_base, odom, tf, status, screen) "
                                 "doing background tasks over the graph, and a person who follows "
-                                "their screens (~start_episode).")) {
+                                "their screens (~start_episode, or evaluate_fleet's instance i of a "
+                                "seed: ~start_instance).")) {
     return 0;
   }
   ros::init(argc, argv, "fleet_simulator");

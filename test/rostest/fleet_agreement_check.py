@@ -8,8 +8,9 @@ and goal), and the mean normalised times (the controller's final state.time over
 time) must agree within 3 combined standard errors. The ROS loop drives continuously in
 simulated time, so the two agree in distribution, not necessarily episode by episode (the
 figures printed say how many episodes came out the same).
-Parameters: ~map_file, ~graph_file, ~robots (3), ~planner ("heuristic"), ~num_episodes (100),
-~seed (7), ~episode_timeout (20 s of wall time).
+Parameters: ~map_file, ~graph_file, ~robots (3), ~planner ("heuristic"), ~rollouts (uct: the
+controller's ~rollouts, required), ~num_episodes (100), ~seed (7), ~episode_timeout (20 s of
+wall time).
 """
 import csv
 import math
@@ -69,7 +70,8 @@ class FleetAgreement(unittest.TestCase):
             subprocess.run([evaluate[0], "--map", rospy.get_param("~map_file"), "--graph",
                             rospy.get_param("~graph_file"), "--planners", planner, "--robot-speeds", "0.5",
                             "--utility-weights", "1", "--num-instances", str(count), "--seed", str(seed),
-                            "--robots", str(robots), "--out-dir", tmp],
+                            "--robots", str(robots), "--out-dir", tmp] +
+                           (["--rollouts", str(rospy.get_param("~rollouts"))] if planner == "uct" else []),
                            check=True, stdout=subprocess.DEVNULL)
             with open(os.path.join(tmp, "instances.csv")) as f:
                 return {int(r["instance"]): r for r in csv.DictReader(f)}
