@@ -6,11 +6,13 @@ assigned robot, task seed and person seed) and through `evaluate_fleet` (the C++
 runFleetEpisode, event-driven) with ~planner; each ROS instance must be the batch's (same start
 and goal), and the mean normalised times (the controller's final state.time over the shortest
 time) must agree within 3 combined standard errors. The ROS loop drives continuously in
-simulated time, so the two agree in distribution, not necessarily episode by episode (the
-figures printed say how many episodes came out the same).
+simulated time, so the two agree in distribution, not necessarily episode by episode; with a
+deterministic planner (heuristic, single_robot) the same state gives the same decision and the
+person the same draws, so at least ~min_same episodes must take the batch's time within 1 %
+(this catches a loop whose timing drifts while its mean stays within the standard errors).
 Parameters: ~map_file, ~graph_file, ~robots (3), ~planner ("heuristic"), ~rollouts (uct: the
-controller's ~rollouts, required), ~num_episodes (100), ~seed (7), ~episode_timeout (20 s of
-wall time).
+controller's ~rollouts, required), ~num_episodes (100), ~seed (7), ~min_same (0),
+~episode_timeout (20 s of wall time).
 """
 import csv
 import math
@@ -111,6 +113,7 @@ class FleetAgreement(unittest.TestCase):
         sys.stdout.flush()
         rospy.loginfo("fleet_agreement: %s", summary)
         self.assertLessEqual(abs(m_ros - m_batch), 3.0 * combined, summary)
+        self.assertGreaterEqual(same, int(rospy.get_param("~min_same", 0)), summary)
 
 
 if __name__ == "__main__":
