@@ -1,5 +1,6 @@
-// The tree search (UCT) on the 2014 guidance model: reproducible decisions, and a mean distance
-// within 5 % of value iteration's on a small map (the check of the tree search).
+// The tree search (UCT) on the 2014 guidance model: reproducible decisions and episodes, the tree
+// kept across decisions, and a mean distance within 5 % of value iteration's on a small map (the
+// issue's check of the tree search).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -38,13 +39,17 @@ TEST(UctPolicy, DecisionsDependOnlyOnTheStateAndTheSeed) {
   const UctPolicy b(model, 8, fixedRollouts(300, 5));
   const UctPolicy other_seed(model, 8, fixedRollouts(300, 6));
   int differs = 0;
+  const auto firstDecision = [](const UctPolicy& policy, const State& s) {
+    policy.startEpisode();  // a decision that begins an episode: no tree kept from before
+    return policy.act(s);
+  };
   for (size_t i = 0; i < model.numStates(); i += 29) {
     const State s = model.state(i);
     if (s.cur_node == 8) continue;
-    const Action first = a.act(s);
-    EXPECT_EQ(first, a.act(s)) << toString(s);
-    EXPECT_EQ(first, b.act(s)) << toString(s);
-    differs += first != other_seed.act(s) ? 1 : 0;
+    const Action first = firstDecision(a, s);
+    EXPECT_EQ(first, firstDecision(a, s)) << toString(s);
+    EXPECT_EQ(first, firstDecision(b, s)) << toString(s);
+    differs += first != firstDecision(other_seed, s) ? 1 : 0;
     const auto actions = model.actions(s, 8);
     EXPECT_NE(std::find(actions.begin(), actions.end(), first), actions.end()) << toString(s);
   }
@@ -80,9 +85,9 @@ TEST(UctPolicy, ExactEvaluationOfAPolicyMatchesValueIteration) {
 
 TEST(UctPolicy, ExpectedDistanceNearValueIteration) {
   // Every start node and direction with 1 and 2 robots: the exact expected distance under the
-  // tree search (fixed rollouts and seed) against VI's, summed over the starts. Measured: 1.6 %
-  // above VI with one robot, 5.8 % with two: the 5 % holds for one robot only, the bound for two
-  // is 8 %.
+  // tree search (fixed rollouts and seed; a fresh tree per decision, as expectedDistanceUnderPolicy
+  // asks it) against VI's, summed over the starts. Measured: 1.6 % above VI with one robot,
+  // 3.1 % with two (5.8 % with rollouts to the goal or the bound, --no-uct-no-robot-leaf).
   const GuidanceModel model(gridGraph(), freeGrid(), ModelParams{}, 2);
   const VertexId goal = 8;
   const ValueIterationPolicy vi(model, std::make_shared<ValueIterationSolution>(solveValueIteration(model, goal)));
@@ -101,7 +106,70 @@ TEST(UctPolicy, ExpectedDistanceNearValueIteration) {
     const double gap = uct_sum / vi_sum - 1.0;
     std::printf("%d robots: UCT %.3f m, VI %.3f m, heuristic %.3f m in all; UCT - VI %.2f %%\n", robots, uct_sum,
                 vi_sum, heuristic_sum, 100.0 * gap);
-    EXPECT_LT(gap, robots == 1 ? 0.05 : 0.08) << robots << " robots";
+    EXPECT_LT(gap, 0.05) << robots << " robots";
     EXPECT_GT(gap, -0.01) << robots << " robots: better than optimal";
   }
+}
+
+TEST(UctPolicy, TheNextDecisionContinuesTheSubtreeOfTheStateReached) {
+  // With keep_tree the decision in the state the episode reached starts from that state's node
+  // of the last decision's tree: its simulations plus this decision's. Without, a fresh tree.
+  const GuidanceModel model(gridGraph(), freeGrid(), ModelParams{}, 2);
+  const VertexId goal = 8;
+  const int rollouts = 500;
+  const UctPolicy kept(model, goal, fixedRollouts(rollouts, 2));
+  GuidanceUctParams fresh_params = fixedRollouts(rollouts, 2);
+  fresh_params.keep_tree = false;
+  const UctPolicy fresh(model, goal, fresh_params);
+  std::mt19937_64 rng(7);
+  State s = model.startState(0, 0, 2);
+  kept.startEpisode();
+  int continued = 0;
+  for (int decision = 0; decision < 12 && s.cur_node != goal; ++decision) {
+    const uint32_t held = kept.keptVisits(s);
+    const size_t choices = uctSearchActions(model, s, goal).size();
+    const Action a = kept.act(s);
+    EXPECT_EQ(kept.rootVisits(), held + (choices > 1 ? rollouts : 0)) << toString(s);
+    if (choices > 1) {
+      fresh.act(s);
+      EXPECT_EQ(fresh.rootVisits(), static_cast<uint32_t>(rollouts)) << toString(s);
+    }
+    continued += held > 0 ? 1 : 0;
+    if (a.type == ActionType::Wait) {
+      double walked = 0.0;
+      walkOneStep(model, s, goal, rng, &walked);
+    } else {
+      s = model.applyDeterministic(s, a);
+    }
+  }
+  EXPECT_GE(continued, 3);
+  kept.startEpisode();
+  EXPECT_EQ(kept.keptVisits(s), 0u);
+}
+
+TEST(UctPolicy, AnEpisodeDependsOnlyOnItsStartAndSeeds) {
+  // The kept tree must not carry over between episodes: an episode run on a policy that has
+  // just decided in the state before is the same as on a new policy object.
+  const GuidanceModel model(gridGraph(), freeGrid(), ModelParams{}, 2);
+  const VertexId goal = 8;
+  const UctPolicy used(model, goal, fixedRollouts(200, 4));
+  const State before = model.startState(0, 4, 2);
+  const Action first = used.act(before);
+  State start = before;
+  std::mt19937_64 walk(3);
+  double walked = 0.0;
+  if (first.type == ActionType::Wait) {
+    walkOneStep(model, start, goal, walk, &walked);
+  } else {
+    start = model.applyDeterministic(before, first);
+  }
+  ASSERT_GT(used.keptVisits(start), 0u);
+  std::vector<EpisodeEvent> trace_used, trace_new;
+  std::mt19937_64 rng_used(11), rng_new(11);
+  const EpisodeOutcome a = simulateEpisode(model, used, start, rng_used, {}, &trace_used);
+  const UctPolicy fresh(model, goal, fixedRollouts(200, 4));
+  const EpisodeOutcome b = simulateEpisode(model, fresh, start, rng_new, {}, &trace_new);
+  EXPECT_EQ(a.distance, b.distance);
+  ASSERT_EQ(trace_used.size(), trace_new.size());
+  for (size_t i = 0; i < trace_used.size(); ++i) EXPECT_EQ(trace_used[i].action, trace_new[i].action) << i;
 }

@@ -301,6 +301,7 @@ EpisodeOutcome simulateEpisode(const GuidanceModel& model, const Policy& policy,
   EpisodeOutcome outcome;
   State s = start;
   int actions_since_move = 0;
+  policy.startEpisode();
   while (s.cur_node != goal) {
     const Action a = policy.act(s);
     if (a.type != ActionType::Wait) {
@@ -354,6 +355,7 @@ double expectedDistanceUnderPolicy(const GuidanceModel& model, const Policy& pol
   for (size_t i = 0; i < states.size(); ++i) {
     const State s = states[i];
     if (s.cur_node == goal) continue;
+    policy.startEpisode();  // a policy with memory is asked as if each state began an episode
     const Action a = policy.act(s);
     if (a.type != ActionType::Wait) {
       const size_t j = indexOf(model.applyDeterministic(s, a));
@@ -444,7 +446,10 @@ InstanceRuns runInstance(const GuidanceModel& model, const ProblemInstance& inst
       runs.heuristic.push_back(simulateEpisode(model, *heuristic, start, rng, options.episode));
     }
     if (uct) {
-      std::mt19937_64 rng(episodeSeed(options.seed, inst.id, k, uct->name()));
+      // Common random numbers: the person's moves come from the generator of VI's episode, so
+      // where both policies act alike they walk alike and the paired gap shows the policies'
+      // difference, not the draws' (the search's own generators are separate).
+      std::mt19937_64 rng(episodeSeed(options.seed, inst.id, k, "vi"));
       runs.uct.push_back(simulateEpisode(model, *uct, start, rng, options.episode));
     }
   }

@@ -1,7 +1,9 @@
 #include "multi_robot_guidance/experiment/uct_policy.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "multi_robot_guidance/experiment/experiment.h"
 #include "multi_robot_guidance/util/uct.h"
@@ -15,16 +17,17 @@ std::vector<ParamField> GuidanceUctParams::fields() {
                             &reward_bound, 1e-9, 1e12),
       ParamField::realField("uct_exploration", "", "tree search: UCB exploration constant (returns scaled to [-1, 0])",
                             &exploration, 0.0, 1e6),
-      ParamField::integerField("uct_max_nodes", "tree search: nodes per decision's tree beyond which none is added",
+      ParamField::integerField("uct_max_nodes", "tree search: nodes per tree beyond which none is added",
                                &max_nodes, 1, 1e9),
+      ParamField::flagField("uct_keep_tree", "tree search: keep and re-root the tree across an episode's decisions",
+                            &keep_tree),
+      ParamField::flagField("uct_no_robot_leaf",
+                            "tree search: a rollout ends once no robot is left, with the exact distance still to walk",
+                            &no_robot_leaf),
   };
 }
 
-namespace {
-
-// A_s without placeRobot while a placed robot still guides the person (visible ahead, or
-// pointing at the current node): the restriction of the authors' planner (docs/fleet.md).
-std::vector<Action> searchActions(const GuidanceModel& model, const State& s, VertexId goal) {
+std::vector<Action> uctSearchActions(const GuidanceModel& model, const State& s, VertexId goal) {
   std::vector<Action> actions = model.actions(s, goal);
   if (s.vis_robot != kNoVertex || s.point_to >= 0) {
     actions.erase(std::remove_if(actions.begin(), actions.end(),
@@ -34,9 +37,12 @@ std::vector<Action> searchActions(const GuidanceModel& model, const State& s, Ve
   return actions;
 }
 
+namespace {
+
 // The 2014 model as the generic tree search sees it: the model's actions, WAIT drawing the
 // person's move from the human model (reward: minus the metres walked), tree lookups by the
-// exact state index, heuristic rollouts.
+// exact state index, heuristic rollouts (with no_robot: until no robot is left, then
+// noRobotDistances).
 struct GuidanceSearchDomain {
   struct State {
     mrg::State state;
@@ -45,10 +51,11 @@ struct GuidanceSearchDomain {
   using Action = mrg::Action;
   const GuidanceModel* model = nullptr;
   const Policy* rollout_policy = nullptr;
+  const std::vector<double>* no_robot = nullptr;  // noRobotDistances by combo, or null: rollouts
   VertexId goal = kNoVertex;
   double bound = 0.0;
 
-  std::vector<Action> actions(const State& s) const { return searchActions(*model, s.state, goal); }
+  std::vector<Action> actions(const State& s) const { return uctSearchActions(*model, s.state, goal); }
   bool concrete(const State& s, const Action& edge, Action* out) const {
     (void)s;
     *out = edge;
@@ -72,6 +79,14 @@ struct GuidanceSearchDomain {
   uint64_t key(const State& s) const { return model->stateIndex(s.state); }
   double rollout(const State& s, std::mt19937_64& rng) const {
     if (stop(s)) return 0.0;
+    if (no_robot) {  // the heuristic until no robot is left, then the exact remaining distance
+      State r = s;
+      while (!stop(r)) {
+        if (r.state.robots_left == 0) return s.walked - r.walked - (*no_robot)[model->stateIndex(r.state)];
+        apply(r, rollout_policy->act(r.state), rng);
+      }
+      return s.walked - r.walked;
+    }
     EpisodeOptions options;
     options.distance_cap = bound - s.walked;
     return -simulateEpisode(*model, *rollout_policy, s.state, rng, options).distance;
@@ -80,10 +95,62 @@ struct GuidanceSearchDomain {
 
 }  // namespace
 
+std::vector<double> noRobotDistances(const GuidanceModel& model, VertexId goal, double floor, double epsilon) {
+  const Graph& graph = model.graph();
+  if (!graph.contains(goal)) throw std::out_of_range("noRobotDistances: goal " + std::to_string(goal) + " outside the graph");
+  const auto dist = model.waitDistributionFor(goal);
+  const auto& wait_begin = model.waitBegin();
+  const auto& wait_next = model.waitNext();
+  const auto& det_begin = model.detBegin();
+  const auto& det_next = model.detNext();
+  const size_t n = model.numCombos();
+  std::vector<double> metres(wait_next.size());  // per wait entry: the edge walked
+  for (size_t c = 0; c < n; ++c) {
+    for (uint32_t e = wait_begin[c]; e < wait_begin[c + 1]; ++e) {
+      metres[e] = euclidDist(graph, model.comboNode(c), model.comboNode(wait_next[e]));
+    }
+  }
+  std::vector<double> value(n, 0.0);
+  for (double change = kInfinity; change > epsilon;) {
+    change = 0.0;
+    for (size_t c = 0; c < n; ++c) {
+      if (model.comboNode(c) == goal) continue;
+      double v = 0.0;
+      if (model.comboUnassigned(c)) {  // the best arrow (directHuman stays in the level)
+        v = kInfinity;
+        for (uint32_t e = det_begin[c]; e < det_begin[c + 1]; ++e) v = std::min(v, value[det_next[e]]);
+      } else {
+        for (uint32_t e = wait_begin[c]; e < wait_begin[c + 1]; ++e) {
+          v += dist->probability[e] * (metres[e] + value[wait_next[e]]);
+        }
+      }
+      v = std::min(v, floor);
+      change = std::max(change, std::abs(v - value[c]));
+      value[c] = v;
+    }
+  }
+  return value;
+}
+
+// The kept tree (keep_tree) and the decision that the next act continues from.
+struct UctPolicy::Memory {
+  UctTree<GuidanceSearchDomain> tree;
+  bool has_last = false;  // the tree's root is the state of the last act, which chose last_action
+  Action last_action;
+};
+
 UctPolicy::UctPolicy(const GuidanceModel& model, VertexId goal, const GuidanceUctParams& params)
-    : model_(model), goal_(goal), params_(params), rollout_policy_(model, goal) {
+    : model_(model), goal_(goal), params_(params), rollout_policy_(model, goal), memory_(std::make_unique<Memory>()) {
   if (params_.rollouts < 1) throw std::invalid_argument("UctPolicy: rollouts must be at least 1");
   if (!(params_.reward_bound > 0.0)) throw std::invalid_argument("UctPolicy: reward_bound must be positive");
+  if (params_.no_robot_leaf) no_robot_ = noRobotDistances(model_, goal_, params_.reward_bound);
+}
+
+UctPolicy::~UctPolicy() = default;
+
+void UctPolicy::startEpisode() const {
+  memory_->tree.clear();
+  memory_->has_last = false;
 }
 
 // Runs the decision's search in s into `tree`.
@@ -99,7 +166,8 @@ void searchFrom(const GuidanceModel& model, const Domain& domain, const Guidance
 
 std::vector<UctRootAction> UctPolicy::search(const State& s) const {
   if (!model_.isValid(s)) throw std::out_of_range("UctPolicy::search: invalid state " + toString(s));
-  const GuidanceSearchDomain domain{&model_, &rollout_policy_, goal_, params_.reward_bound};
+  const GuidanceSearchDomain domain{&model_, &rollout_policy_, params_.no_robot_leaf ? &no_robot_ : nullptr, goal_,
+                                    params_.reward_bound};
   UctTree<GuidanceSearchDomain> tree;
   searchFrom(model_, domain, params_, s, tree);
   std::vector<UctRootAction> out;
@@ -109,17 +177,36 @@ std::vector<UctRootAction> UctPolicy::search(const State& s) const {
   return out;
 }
 
+uint32_t UctPolicy::keptVisits(const State& s) const {
+  if (!memory_->has_last) return 0;
+  const GuidanceSearchDomain domain{&model_, &rollout_policy_, nullptr, goal_, params_.reward_bound};
+  return memory_->tree.childVisits(domain, memory_->last_action, model_.stateIndex(s));
+}
+
+uint32_t UctPolicy::rootVisits() const { return memory_->tree.empty() ? 0 : memory_->tree.rootVisits(); }
+
 Action UctPolicy::act(const State& s) const {
   if (!model_.isValid(s)) throw std::out_of_range("UctPolicy::act: invalid state " + toString(s));
-  const std::vector<Action> actions = searchActions(model_, s, goal_);
+  const std::vector<Action> actions = uctSearchActions(model_, s, goal_);
   if (actions.empty()) return Action{};  // the goal
-  if (actions.size() == 1) return actions.front();
-  const GuidanceSearchDomain domain{&model_, &rollout_policy_, goal_, params_.reward_bound};
-  UctTree<GuidanceSearchDomain> tree;
-  searchFrom(model_, domain, params_, s, tree);
-  const GuidanceSearchDomain::State root{s, 0.0};
-  Action action;
-  if (!mostVisitedRootAction(domain, {&tree}, root, &action)) return actions.front();
+  const GuidanceSearchDomain domain{&model_, &rollout_policy_, params_.no_robot_leaf ? &no_robot_ : nullptr, goal_,
+                                    params_.reward_bound};
+  Memory& memory = *memory_;
+  UctTree<GuidanceSearchDomain>& tree = memory.tree;
+  // Continue from s's subtree when s is an outcome of the last decision, else a fresh tree.
+  if (params_.keep_tree && memory.has_last) {
+    tree.advance(domain, memory.last_action, model_.stateIndex(s));
+  } else {
+    tree.clear();
+  }
+  Action action = actions.front();
+  if (actions.size() > 1) {
+    searchFrom(model_, domain, params_, s, tree);
+    const GuidanceSearchDomain::State root{s, 0.0};
+    mostVisitedRootAction(domain, {&tree}, root, &action);
+  }
+  memory.has_last = params_.keep_tree;
+  memory.last_action = action;
   return action;
 }
 

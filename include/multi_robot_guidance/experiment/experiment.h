@@ -102,8 +102,8 @@ VertexId sampleMotion(const std::vector<MotionOutcome>& outcomes, std::mt19937_6
 VertexId walkOneStep(const GuidanceModel& model, State& s, VertexId goal, std::mt19937_64& rng, double* walked);
 
 // Runs the policy from `start` until the policy's goal or the cap: the policy acts until it
-// waits, then the person moves to a node drawn from model.humanMotion. `trace` (optional)
-// receives every action.
+// waits, then the person moves to a node drawn from model.humanMotion (policy.startEpisode()
+// first). `trace` (optional) receives every action.
 EpisodeOutcome simulateEpisode(const GuidanceModel& model, const Policy& policy, const State& start,
                                std::mt19937_64& rng, const EpisodeOptions& options = {},
                                std::vector<EpisodeEvent>* trace = nullptr);
@@ -112,7 +112,10 @@ EpisodeOutcome simulateEpisode(const GuidanceModel& model, const Policy& policy,
 // asked once per state): the states reachable from start under it are gathered (at most
 // max_states, else std::length_error), then their values are swept (Gauss-Seidel) until no value
 // changes by more than epsilon metres, each kept at most `floor` metres (VI's value floor).
-// For the value-iteration policy this is its own minus V within epsilon.
+// For the value-iteration policy this is its own minus V within epsilon. A policy with memory
+// (Policy::startEpisode) is asked as if each state began an episode: for the tree search that
+// is its search with a fresh tree per decision (the kept tree's decisions depend on the episode's
+// history; evaluate's episodes measure those).
 double expectedDistanceUnderPolicy(const GuidanceModel& model, const Policy& policy, const State& start,
                                    double epsilon = 0.01, double floor = 500.0, size_t max_states = 2000000);
 
@@ -185,7 +188,8 @@ struct Experiment1Result {
 
 // Runs every instance once per policy for each robot count, in parallel over goals (one VI
 // solve per goal with the model's maxRobots, shared by every instance and robot count with that
-// goal). The episode of (instance, k, policy) uses episodeSeed(seed, instance.id, k, policy).
+// goal). The episode of (instance, k, policy) uses episodeSeed(seed, instance.id, k, policy), the
+// tree search's that of VI (common random numbers: the paired gap then has a small variance).
 // The callback is called (serialised, from worker threads) after each instance.
 // Throws std::invalid_argument for bad options or an instance outside the model's graph.
 Experiment1Result runExperiment1(const GuidanceModel& model, const std::vector<ProblemInstance>& instances,

@@ -2,10 +2,19 @@
 // The tree search (UCT, util/uct.h, the same search as the fleet planner's) on the 2014 guidance
 // model, as the authors' check of their online planner: from each state it is asked about it runs
 // a fixed number of simulations of the hand-coded human model (the tree over the model's exact
-// states, the heuristic policy as the rollout policy, returns the metres walked up to the value
-// floor; no placeRobot while a placed robot still guides, as in the authors' restricted set)
-// and takes the most simulated action. A decision depends only on the state and the seed
-// (the search's generator is seeded from both), so the policy is reproducible and thread-safe.
+// states, returns the metres walked up to the value floor; no placeRobot while a placed robot
+// still guides, as in the authors' restricted set) and takes the most simulated action.
+//
+// A simulation's leaf is valued by a rollout of the heuristic policy; with `no_robot_leaf` the
+// rollout ends once no robot is left, valued there by the exact expected distance still to walk
+// (computed once per goal: the person's walk under the robots already in view, a Markov chain
+// over the model's states without robots left, which are the same for any policy: only wait is
+// left there). The tree is kept and re-rooted across the decisions of an episode
+// (`keep_tree`): the next decision starts from the subtree of the state the episode reached.
+// Each decision's generator is seeded from the seed and the state, and Policy::startEpisode
+// empties the tree, so an episode depends only on its start, its seed and the policy's seed.
+// A policy object keeps one tree: one thread at a time.
+#include <memory>
 #include <cstdint>
 #include <vector>
 
@@ -19,7 +28,10 @@ struct GuidanceUctParams {
   int rollouts = 2000;          // simulations per decision
   double reward_bound = 500.0;  // m: a simulation ends once this much is walked (VI's value floor)
   double exploration = 0.3;     // UCB constant on returns scaled to [-1, 0]
-  int max_nodes = 200000;       // per decision's tree
+  int max_nodes = 200000;       // per tree
+  bool keep_tree = true;        // re-root the tree across an episode's decisions
+  bool no_robot_leaf = true;    // rollouts end once no robot is left, with the exact distance
+                                // still to walk (else they walk on to the goal or the bound)
   uint64_t seed = 0;            // mixed with the state index into each decision's generator
   std::vector<ParamField> fields();
 };
@@ -32,25 +44,51 @@ struct UctRootAction {
   double mean_return = 0.0;
 };
 
+// A_s without placeRobot while a placed robot still guides the person (visible ahead, or
+// pointing at the current node): the actions the search chooses among (the restriction of the
+// authors' planner).
+std::vector<Action> uctSearchActions(const GuidanceModel& model, const State& s, VertexId goal);
+
+// The expected metres still to walk from every state of robotsLeft level 0 (index: the model's
+// combo) when no robot is placed any more, each at most `floor` (swept until no value changes
+// by more than epsilon); at a robot with no arrow yet (UNASSIGNED), the best arrow. Throws
+// std::out_of_range for a goal outside the graph.
+std::vector<double> noRobotDistances(const GuidanceModel& model, VertexId goal, double floor,
+                                     double epsilon = 0.01);
+
 class UctPolicy : public Policy {
  public:
-  // Keeps a reference to the model. Throws std::out_of_range for a goal outside the graph and
-  // std::invalid_argument for rollouts < 1 or reward_bound <= 0.
+  // Keeps a reference to the model (with no_robot_leaf, computes noRobotDistances once). Throws
+  // std::out_of_range for a goal outside the graph and std::invalid_argument for rollouts < 1
+  // or reward_bound <= 0.
   UctPolicy(const GuidanceModel& model, VertexId goal, const GuidanceUctParams& params);
-  // The most simulated root action of search(s) (ties: the better mean, then A_s order); the
-  // only action without a search where A_s has one.
+  ~UctPolicy() override;
+  // The most simulated root action after `rollouts` simulations from s (ties: the better mean,
+  // then A_s order); the only action without a search where A_s has one. With keep_tree the
+  // search continues the subtree of s kept from the previous decision, when s is an outcome of
+  // it (otherwise, and without keep_tree, a fresh tree).
   Action act(const State& s) const override;
-  // The root statistics of the decision's search in s (not the goal), in A_s order.
+  void startEpisode() const override;
+  // The root statistics of a search in s (not the goal) with a fresh tree, in A_s order; the
+  // kept tree is left as it is.
   std::vector<UctRootAction> search(const State& s) const;
+  // The simulations the kept tree holds for s: those of the node that the next act(s) starts
+  // from (0 when it would start a fresh tree).
+  uint32_t keptVisits(const State& s) const;
+  // The simulations at the kept tree's root (the state of the last act; 0 before any).
+  uint32_t rootVisits() const;
   std::string name() const override { return "uct"; }
   VertexId goal() const override { return goal_; }
   const GuidanceUctParams& params() const { return params_; }
 
  private:
+  struct Memory;
   const GuidanceModel& model_;
   VertexId goal_;
   GuidanceUctParams params_;
   HeuristicPolicy rollout_policy_;
+  std::vector<double> no_robot_;  // noRobotDistances, with no_robot_leaf
+  std::unique_ptr<Memory> memory_;  // the kept tree and the last decision
 };
 
 }  // namespace mrg

@@ -65,8 +65,15 @@ class UctTree {
     nodes_.clear();
     root_ = kNoNode;
   }
-  // The root's edges (valid while the tree is not empty).
+  // The root's edges and its simulations (valid while the tree is not empty).
   const std::vector<Edge>& rootEdges() const { return nodes_[root_].edges; }
+  uint32_t rootVisits() const { return nodes_[root_].visits; }
+  // The simulations through the root's child that edge `a` led to with key `key` (the visits
+  // advance(d, a, key) keeps at the new root); 0 when that outcome has no node.
+  uint32_t childVisits(const Domain& d, const Action& a, uint64_t key) const {
+    const uint32_t child = childOf(d, a, key);
+    return child == kNoNode ? 0 : nodes_[child].visits;
+  }
 
   // Makes the root's edges those of the true state `s` (a new root when the tree is empty;
   // else the statistics kept where the edge is the same).
@@ -157,13 +164,7 @@ class UctTree {
   // (renumbered, the root first), or empties the tree when the outcome was never simulated.
   void advance(const Domain& d, const Action& a, uint64_t key) {
     if (root_ == kNoNode) return;
-    uint32_t child = kNoNode;
-    for (const Edge& e : nodes_[root_].edges) {
-      if (!d.sameEdge(e.action, a)) continue;
-      for (const auto& o : e.outcomes) {
-        if (o.first == key) child = o.second;
-      }
-    }
+    const uint32_t child = childOf(d, a, key);
     if (child == kNoNode) {
       clear();
     } else {
@@ -172,6 +173,18 @@ class UctTree {
   }
 
  private:
+  uint32_t childOf(const Domain& d, const Action& a, uint64_t key) const {
+    if (root_ == kNoNode) return kNoNode;
+    uint32_t child = kNoNode;
+    for (const Edge& e : nodes_[root_].edges) {
+      if (!d.sameEdge(e.action, a)) continue;
+      for (const auto& o : e.outcomes) {
+        if (o.first == key) child = o.second;
+      }
+    }
+    return child;
+  }
+
   uint32_t newNode(const Domain& d, const State& s) {
     Node node;
     for (const Action& a : d.actions(s)) node.edges.push_back(Edge{a, 0, 0.0, {}});
