@@ -83,6 +83,29 @@ TEST(UctPolicy, ExactEvaluationOfAPolicyMatchesValueIteration) {
   }
 }
 
+TEST(UctPolicy, NoRobotDistancesAreTheValuesWithoutRobots) {
+  // With no robot left a policy has nothing to choose but the arrow at a robot just placed: the
+  // exact no-robot distances the search's leaves use are VI's values of that level.
+  const GuidanceModel model(gridGraph(), freeGrid(), ModelParams{}, 1);
+  const VertexId goal = 8;
+  const ValueIterationPolicy vi(model, std::make_shared<ValueIterationSolution>(solveValueIteration(model, goal)));
+  const std::vector<double> no_robot = noRobotDistances(model, goal, 500.0);
+  ASSERT_EQ(no_robot.size(), model.numCombos());
+  int far = 0;
+  for (size_t c = 0; c < model.numCombos(); ++c) {
+    const State s = model.state(c);  // level 0: the state index is the combo
+    ASSERT_EQ(s.robots_left, 0);
+    if (s.cur_node == goal) {
+      EXPECT_EQ(no_robot[c], 0.0);
+      continue;
+    }
+    EXPECT_NEAR(no_robot[c], *vi.expectedRemainingDistance(s), 0.1) << toString(s);
+    far += no_robot[c] > 10.0 ? 1 : 0;
+  }
+  EXPECT_GT(far, 100);
+  EXPECT_THROW(noRobotDistances(model, 99, 500.0), std::out_of_range);
+}
+
 TEST(UctPolicy, ExpectedDistanceNearValueIteration) {
   // Every start node and direction with 1 and 2 robots: the exact expected distance under the
   // tree search (fixed rollouts and seed; a fresh tree per decision, as expectedDistanceUnderPolicy
@@ -149,27 +172,37 @@ TEST(UctPolicy, TheNextDecisionContinuesTheSubtreeOfTheStateReached) {
 
 TEST(UctPolicy, AnEpisodeDependsOnlyOnItsStartAndSeeds) {
   // The kept tree must not carry over between episodes: an episode run on a policy that has
-  // just decided in the state before is the same as on a new policy object.
+  // just decided in the state before is the same as on a new policy object (few simulations per
+  // decision, so that a carried-over subtree would change decisions), for several starts.
   const GuidanceModel model(gridGraph(), freeGrid(), ModelParams{}, 2);
   const VertexId goal = 8;
-  const UctPolicy used(model, goal, fixedRollouts(200, 4));
-  const State before = model.startState(0, 4, 2);
-  const Action first = used.act(before);
-  State start = before;
-  std::mt19937_64 walk(3);
-  double walked = 0.0;
-  if (first.type == ActionType::Wait) {
-    walkOneStep(model, start, goal, walk, &walked);
-  } else {
-    start = model.applyDeterministic(before, first);
+  const int rollouts = 20;
+  int differs_without_reset = 0;
+  for (VertexId node = 0; node < goal; ++node) {
+    const UctPolicy used(model, goal, fixedRollouts(rollouts, 4));
+    const State before = model.startState(node, 4, 2);
+    const Action first = used.act(before);
+    State start = before;
+    std::mt19937_64 walk(3);
+    double walked = 0.0;
+    if (first.type == ActionType::Wait) {
+      walkOneStep(model, start, goal, walk, &walked);
+    } else {
+      start = model.applyDeterministic(before, first);
+    }
+    if (start.cur_node == goal) continue;
+    const uint32_t held = used.keptVisits(start);
+    std::vector<EpisodeEvent> trace_used, trace_new;
+    std::mt19937_64 rng_used(11), rng_new(11);
+    const EpisodeOutcome a = simulateEpisode(model, used, start, rng_used, {}, &trace_used);
+    const UctPolicy fresh(model, goal, fixedRollouts(rollouts, 4));
+    const EpisodeOutcome b = simulateEpisode(model, fresh, start, rng_new, {}, &trace_new);
+    EXPECT_EQ(a.distance, b.distance) << "start node " << node;
+    EXPECT_EQ(used.rootVisits(), fresh.rootVisits()) << "start node " << node;
+    ASSERT_EQ(trace_used.size(), trace_new.size()) << "start node " << node;
+    for (size_t i = 0; i < trace_used.size(); ++i) EXPECT_EQ(trace_used[i].action, trace_new[i].action) << i;
+    // Without the reset the first decision would have started from `held` simulations more.
+    differs_without_reset += held > 0 ? 1 : 0;
   }
-  ASSERT_GT(used.keptVisits(start), 0u);
-  std::vector<EpisodeEvent> trace_used, trace_new;
-  std::mt19937_64 rng_used(11), rng_new(11);
-  const EpisodeOutcome a = simulateEpisode(model, used, start, rng_used, {}, &trace_used);
-  const UctPolicy fresh(model, goal, fixedRollouts(200, 4));
-  const EpisodeOutcome b = simulateEpisode(model, fresh, start, rng_new, {}, &trace_new);
-  EXPECT_EQ(a.distance, b.distance);
-  ASSERT_EQ(trace_used.size(), trace_new.size());
-  for (size_t i = 0; i < trace_used.size(); ++i) EXPECT_EQ(trace_used[i].action, trace_new[i].action) << i;
+  EXPECT_GT(differs_without_reset, 3);
 }

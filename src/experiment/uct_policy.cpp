@@ -21,9 +21,13 @@ std::vector<ParamField> GuidanceUctParams::fields() {
                                &max_nodes, 1, 1e9),
       ParamField::flagField("uct_keep_tree", "tree search: keep and re-root the tree across an episode's decisions",
                             &keep_tree),
-      ParamField::flagField("uct_no_robot_leaf",
-                            "tree search: a rollout ends once no robot is left, with the exact distance still to walk",
-                            &no_robot_leaf),
+      ParamField::flagField("uct_max_backup",
+                            "tree search: back values up as MaxUCT (outcome-weighted, best edge) instead of means",
+                            &max_backup),
+      ParamField::integerField("uct_leaf",
+                               "tree search: leaf value: 0 heuristic rollout, 1 the same until no robot is left then "
+                               "the exact no-robot distance, 2 exact: one robot placed now at the best node or none",
+                               &leaf, 0, 2),
   };
 }
 
@@ -41,8 +45,7 @@ namespace {
 
 // The 2014 model as the generic tree search sees it: the model's actions, WAIT drawing the
 // person's move from the human model (reward: minus the metres walked), tree lookups by the
-// exact state index, heuristic rollouts (with no_robot: until no robot is left, then
-// noRobotDistances).
+// exact state index, leaves valued as GuidanceUctParams::leaf says (no_robot: noRobotDistances).
 struct GuidanceSearchDomain {
   struct State {
     mrg::State state;
@@ -51,7 +54,8 @@ struct GuidanceSearchDomain {
   using Action = mrg::Action;
   const GuidanceModel* model = nullptr;
   const Policy* rollout_policy = nullptr;
-  const std::vector<double>* no_robot = nullptr;  // noRobotDistances by combo, or null: rollouts
+  const std::vector<double>* no_robot = nullptr;  // noRobotDistances by combo (leaf 1, 2)
+  int leaf = 0;
   VertexId goal = kNoVertex;
   double bound = 0.0;
 
@@ -66,7 +70,11 @@ struct GuidanceSearchDomain {
     (void)s;
     (void)rng;
   }
-  bool stop(const State& s) const { return s.state.cur_node == goal || s.walked >= bound; }
+  // With the exact leaf (2) a simulation is bounded by the tree's depth, and its return is not
+  // clamped: clamping each sample at the bound (as the rollouts need) makes an action that often
+  // leads the person far astray look better than its expected distance (capped per state, as VI's
+  // values are) says.
+  bool stop(const State& s) const { return s.state.cur_node == goal || (leaf != 2 && s.walked >= bound); }
   double apply(State& s, const Action& a, std::mt19937_64& rng) const {
     if (a.type != ActionType::Wait) {
       s.state = model->applyDeterministic(s.state, a);
@@ -76,10 +84,24 @@ struct GuidanceSearchDomain {
     walkOneStep(*model, s.state, goal, rng, &s.walked);
     return before - s.walked;
   }
+  // The exact metres still to walk from s when at most one robot more is placed, now, at the
+  // best node (or none): noRobotDistances after each placement the search allows in s.
+  double placeOneOrNone(const mrg::State& s) const {
+    const auto noRobot = [&](const mrg::State& t) {
+      return (*no_robot)[model->stateIndex(t) - model->levelOffset(t.robots_left)];
+    };
+    double best = noRobot(s);
+    if (s.robots_left == 0) return best;
+    for (const Action& a : uctSearchActions(*model, s, goal)) {
+      if (a.type == ActionType::PlaceRobot) best = std::min(best, noRobot(model->applyDeterministic(s, a)));
+    }
+    return best;
+  }
   uint64_t key(const State& s) const { return model->stateIndex(s.state); }
   double rollout(const State& s, std::mt19937_64& rng) const {
     if (stop(s)) return 0.0;
-    if (no_robot) {  // the heuristic until no robot is left, then the exact remaining distance
+    if (leaf == 2) return -placeOneOrNone(s.state);
+    if (leaf == 1) {  // the heuristic until no robot is left, then the exact remaining distance
       State r = s;
       while (!stop(r)) {
         if (r.state.robots_left == 0) return s.walked - r.walked - (*no_robot)[model->stateIndex(r.state)];
@@ -143,7 +165,7 @@ UctPolicy::UctPolicy(const GuidanceModel& model, VertexId goal, const GuidanceUc
     : model_(model), goal_(goal), params_(params), rollout_policy_(model, goal), memory_(std::make_unique<Memory>()) {
   if (params_.rollouts < 1) throw std::invalid_argument("UctPolicy: rollouts must be at least 1");
   if (!(params_.reward_bound > 0.0)) throw std::invalid_argument("UctPolicy: reward_bound must be positive");
-  if (params_.no_robot_leaf) no_robot_ = noRobotDistances(model_, goal_, params_.reward_bound);
+  if (params_.leaf > 0) no_robot_ = noRobotDistances(model_, goal_, params_.reward_bound);
 }
 
 UctPolicy::~UctPolicy() = default;
@@ -157,7 +179,8 @@ void UctPolicy::startEpisode() const {
 template <typename Domain>
 void searchFrom(const GuidanceModel& model, const Domain& domain, const GuidanceUctParams& params, const State& s,
                 UctTree<Domain>& tree) {
-  const UctSearchParams search{params.reward_bound, params.exploration, params.max_nodes};
+  const UctSearchParams search{params.reward_bound, params.exploration, params.max_nodes, params.leaf != 2,
+                               params.max_backup};
   tree.rng.seed(splitmix64(params.seed ^ splitmix64(model.stateIndex(s) + 1)));
   const typename Domain::State root{s, 0.0};
   tree.refreshRoot(domain, root);
@@ -166,20 +189,20 @@ void searchFrom(const GuidanceModel& model, const Domain& domain, const Guidance
 
 std::vector<UctRootAction> UctPolicy::search(const State& s) const {
   if (!model_.isValid(s)) throw std::out_of_range("UctPolicy::search: invalid state " + toString(s));
-  const GuidanceSearchDomain domain{&model_, &rollout_policy_, params_.no_robot_leaf ? &no_robot_ : nullptr, goal_,
-                                    params_.reward_bound};
+  const GuidanceSearchDomain domain{&model_, &rollout_policy_, &no_robot_, params_.leaf, goal_, params_.reward_bound};
   UctTree<GuidanceSearchDomain> tree;
   searchFrom(model_, domain, params_, s, tree);
   std::vector<UctRootAction> out;
   for (const auto& edge : tree.rootEdges()) {
-    out.push_back(UctRootAction{edge.action, edge.visits, edge.visits ? edge.total / edge.visits : 0.0});
+    out.push_back(UctRootAction{edge.action, edge.visits,
+                                 edge.visits == 0 ? 0.0 : params_.max_backup ? edge.value : edge.total / edge.visits});
   }
   return out;
 }
 
 uint32_t UctPolicy::keptVisits(const State& s) const {
   if (!memory_->has_last) return 0;
-  const GuidanceSearchDomain domain{&model_, &rollout_policy_, nullptr, goal_, params_.reward_bound};
+  const GuidanceSearchDomain domain{&model_, &rollout_policy_, &no_robot_, params_.leaf, goal_, params_.reward_bound};
   return memory_->tree.childVisits(domain, memory_->last_action, model_.stateIndex(s));
 }
 
@@ -189,8 +212,7 @@ Action UctPolicy::act(const State& s) const {
   if (!model_.isValid(s)) throw std::out_of_range("UctPolicy::act: invalid state " + toString(s));
   const std::vector<Action> actions = uctSearchActions(model_, s, goal_);
   if (actions.empty()) return Action{};  // the goal
-  const GuidanceSearchDomain domain{&model_, &rollout_policy_, params_.no_robot_leaf ? &no_robot_ : nullptr, goal_,
-                                    params_.reward_bound};
+  const GuidanceSearchDomain domain{&model_, &rollout_policy_, &no_robot_, params_.leaf, goal_, params_.reward_bound};
   Memory& memory = *memory_;
   UctTree<GuidanceSearchDomain>& tree = memory.tree;
   // Continue from s's subtree when s is an outcome of the last decision, else a fresh tree.

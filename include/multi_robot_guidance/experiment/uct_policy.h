@@ -5,11 +5,14 @@
 // states, returns the metres walked up to the value floor; no placeRobot while a placed robot
 // still guides, as in the authors' restricted set) and takes the most simulated action.
 //
-// A simulation's leaf is valued by a rollout of the heuristic policy; with `no_robot_leaf` the
-// rollout ends once no robot is left, valued there by the exact expected distance still to walk
-// (computed once per goal: the person's walk under the robots already in view, a Markov chain
-// over the model's states without robots left, which are the same for any policy: only wait is
-// left there). The tree is kept and re-rooted across the decisions of an episode
+// A simulation's leaf is valued (`leaf`) by 0: a rollout of the heuristic policy to the goal or
+// the bound; 1: the same rollout until no robot is left, then the exact expected distance still
+// to walk; 2 (the default): no rollout, the exact expected distance when at most one robot more
+// is placed, now, at the best node the search may place it (or none). The exact distances come
+// from noRobotDistances, computed once per goal: the person's walk under the robots already in
+// view, a Markov chain over the model's states without robots left (there a policy has only
+// wait and, at a robot just placed, the arrow: these are VI's values of level 0; every level
+// with robots left is the search's). The tree is kept and re-rooted across the decisions of an episode
 // (`keep_tree`): the next decision starts from the subtree of the state the episode reached.
 // Each decision's generator is seeded from the seed and the state, and Policy::startEpisode
 // empties the tree, so an episode depends only on its start, its seed and the policy's seed.
@@ -30,8 +33,9 @@ struct GuidanceUctParams {
   double exploration = 0.3;     // UCB constant on returns scaled to [-1, 0]
   int max_nodes = 200000;       // per tree
   bool keep_tree = true;        // re-root the tree across an episode's decisions
-  bool no_robot_leaf = true;    // rollouts end once no robot is left, with the exact distance
-                                // still to walk (else they walk on to the goal or the bound)
+  bool max_backup = false;      // values backed up as MaxUCT (util/uct.h), else as means
+  int leaf = 2;                 // leaf value: 0 heuristic rollout, 1 the same until no robot
+                                // is left then exact, 2 exact: one robot now at the best node or none
   uint64_t seed = 0;            // mixed with the state index into each decision's generator
   std::vector<ParamField> fields();
 };
@@ -58,7 +62,7 @@ std::vector<double> noRobotDistances(const GuidanceModel& model, VertexId goal, 
 
 class UctPolicy : public Policy {
  public:
-  // Keeps a reference to the model (with no_robot_leaf, computes noRobotDistances once). Throws
+  // Keeps a reference to the model (with leaf > 0, computes noRobotDistances once). Throws
   // std::out_of_range for a goal outside the graph and std::invalid_argument for rollouts < 1
   // or reward_bound <= 0.
   UctPolicy(const GuidanceModel& model, VertexId goal, const GuidanceUctParams& params);
@@ -87,7 +91,7 @@ class UctPolicy : public Policy {
   VertexId goal_;
   GuidanceUctParams params_;
   HeuristicPolicy rollout_policy_;
-  std::vector<double> no_robot_;  // noRobotDistances, with no_robot_leaf
+  std::vector<double> no_robot_;  // noRobotDistances, with leaf > 0
   std::unique_ptr<Memory> memory_;  // the kept tree and the last decision
 };
 

@@ -7,7 +7,8 @@
 // its summed return and its outcomes (the child node of each abstract next state, looked up by
 // the domain's key). A simulation descends by UCB1 over the edges that apply in the concrete
 // state (an untried one first), adds one node, then rolls out with the domain's default policy;
-// the return (clamped to [-reward_bound, 0]) is backed up along the path.
+// the return (clamped to [-reward_bound, 0] unless clamp_returns is off) is backed up along the
+// path.
 //
 // The domain (a class with the types State and Action and these const members):
 //   std::vector<Action> actions(const State& s)        the edges of a new node for s
@@ -37,6 +38,15 @@ struct UctSearchParams {
   double reward_bound = 500.0;  // returns clamped to [-bound, 0] and scaled by it in UCB
   double exploration = 0.1;     // UCB constant on returns scaled to [-1, 0]
   int max_nodes = 200000;       // beyond it simulations add no nodes (bounds the memory)
+  // Each simulation's return clamped to [-bound, 0] before it is backed up. Off: returns are
+  // backed up as they are (the domain bounds them; UCB still scales by the bound).
+  bool clamp_returns = true;
+  // Max backup (as MaxUCT): an edge's value is the mean over its outcomes, weighted by how often
+  // each came, of its reward plus its child's value, a node's value the best of its tried edges'
+  // (a new node's: its rollout); UCB and the choice use these values. Off: each edge's value is
+  // the mean of the returns simulated through it (UCT), which undervalues an edge that leads to
+  // many choices, all tried while its mean is formed.
+  bool max_backup = false;
 };
 
 template <typename Domain>
@@ -46,14 +56,23 @@ class UctTree {
   using Action = typename Domain::Action;
   static constexpr uint32_t kNoNode = 0xffffffffu;
 
+  struct Outcome {
+    uint64_t key = 0;          // the abstract next state
+    uint32_t child = kNoNode;  // its node (kNoNode: none, the tree was full)
+    uint32_t count = 0;        // simulations that came here (max backup)
+    double reward_total = 0.0;
+    double leaf_total = 0.0;   // their rollout returns, where there is no child
+  };
   struct Edge {
     Action action;
     uint32_t visits = 0;
     double total = 0.0;
-    std::vector<std::pair<uint64_t, uint32_t>> outcomes;  // abstract state key -> child node
+    double value = 0.0;  // max backup: the outcomes' mean reward plus child value
+    std::vector<Outcome> outcomes;
   };
   struct Node {
     uint32_t visits = 0;
+    double value = 0.0;  // max backup: the best tried edge's value, else the first rollout
     std::vector<Edge> edges;
   };
 
@@ -90,7 +109,7 @@ class UctTree {
         edges.push_back(std::move(*it));
         edges.back().action = a;
       } else {
-        edges.push_back(Edge{a, 0, 0.0, {}});
+        edges.push_back(Edge{a, 0, 0.0, 0.0, {}});
       }
     }
     nodes_[root_].edges = std::move(edges);
@@ -102,6 +121,8 @@ class UctTree {
     d.beginSimulation(s, rng);
     std::vector<std::pair<uint32_t, uint32_t>> path;  // (node, edge)
     std::vector<double> rewards;
+    std::vector<size_t> taken;  // per step: the outcome's index in the edge's outcomes
+    bool added = false;         // the last step's outcome is new (its node, if any, just made)
     uint32_t node = root_;
     double leaf = 0.0;
     while (!d.stop(s)) {
@@ -120,7 +141,8 @@ class UctTree {
           action = a;
           break;
         }
-        const double score = edge.total / edge.visits / params.reward_bound +
+        const double mean = params.max_backup ? edge.value : edge.total / edge.visits;
+        const double score = mean / params.reward_bound +
                              params.exploration * std::sqrt(log_visits / edge.visits);
         if (score > best) {
           best = score;
@@ -137,16 +159,21 @@ class UctTree {
       rewards.push_back(reward);
       const uint64_t key = d.key(s);
       auto& outcomes = nodes_[node].edges[static_cast<size_t>(chosen)].outcomes;
-      auto it = std::find_if(outcomes.begin(), outcomes.end(), [key](const auto& o) { return o.first == key; });
-      if (it != outcomes.end()) {
-        node = it->second;
+      auto it = std::find_if(outcomes.begin(), outcomes.end(), [key](const Outcome& o) { return o.key == key; });
+      taken.push_back(static_cast<size_t>(it - outcomes.begin()));
+      if (it != outcomes.end() && it->child != kNoNode) {
+        node = it->child;
         continue;
       }
-      if (nodes_.size() < static_cast<size_t>(params.max_nodes)) {
-        const uint32_t child = newNode(d, s);  // may move nodes_: `outcomes` is not used after this
-        nodes_[path.back().first].edges[path.back().second].outcomes.emplace_back(key, child);
+      uint32_t child = kNoNode;
+      if (it == outcomes.end() && nodes_.size() < static_cast<size_t>(params.max_nodes)) {
+        child = newNode(d, s);  // may move nodes_: `outcomes` is not used after this
       }
+      auto& kept = nodes_[path.back().first].edges[path.back().second].outcomes;
+      if (it == outcomes.end()) kept.push_back(Outcome{key, child, 0, 0.0, 0.0});
+      added = child != kNoNode;
       leaf = d.rollout(s, rng);
+      if (added) nodes_[child].value = leaf;
       break;
     }
     double ret = leaf;
@@ -156,7 +183,9 @@ class UctTree {
       Edge& edge = n.edges[path[i].second];
       ++n.visits;
       ++edge.visits;
-      edge.total += std::max(ret, -params.reward_bound);
+      edge.total += params.clamp_returns ? std::max(ret, -params.reward_bound) : ret;
+      if (params.max_backup && i < taken.size()) backUpMax(n, edge, taken[i], rewards[i], i + 1 == path.size() ? leaf : 0.0,
+                                                         i + 1 == path.size() && !added, params.reward_bound);
     }
   }
 
@@ -178,16 +207,40 @@ class UctTree {
     uint32_t child = kNoNode;
     for (const Edge& e : nodes_[root_].edges) {
       if (!d.sameEdge(e.action, a)) continue;
-      for (const auto& o : e.outcomes) {
-        if (o.first == key) child = o.second;
+      for (const Outcome& o : e.outcomes) {
+        if (o.key == key) child = o.child;
       }
     }
     return child;
   }
 
+  // Max backup of one step: the outcome `taken` of `edge` (from node n) came with `reward`
+  // (and, when it has no child and `at_leaf`, the rollout return `leaf`); then the edge's and the
+  // node's values (a node's at least -bound).
+  void backUpMax(Node& n, Edge& edge, size_t taken, double reward, double leaf, bool at_leaf, double bound) {
+    Outcome& o = edge.outcomes[taken];
+    ++o.count;
+    o.reward_total += reward;
+    if (o.child == kNoNode && at_leaf) o.leaf_total += leaf;
+    double value = 0.0;
+    uint32_t count = 0;
+    for (const Outcome& x : edge.outcomes) {
+      if (x.count == 0) continue;
+      const double next = x.child != kNoNode ? nodes_[x.child].value : x.leaf_total / x.count;
+      value += x.reward_total + x.count * next;
+      count += x.count;
+    }
+    edge.value = value / count;
+    double best = -std::numeric_limits<double>::infinity();
+    for (const Edge& e : n.edges) {
+      if (e.visits > 0) best = std::max(best, e.value);
+    }
+    n.value = std::max(best, -bound);  // at least minus the bound, as VI's value floor
+  }
+
   uint32_t newNode(const Domain& d, const State& s) {
     Node node;
-    for (const Action& a : d.actions(s)) node.edges.push_back(Edge{a, 0, 0.0, {}});
+    for (const Action& a : d.actions(s)) node.edges.push_back(Edge{a, 0, 0.0, 0.0, {}});
     nodes_.push_back(std::move(node));
     return static_cast<uint32_t>(nodes_.size() - 1);
   }
@@ -199,10 +252,10 @@ class UctTree {
     remap[new_root] = 0;
     for (size_t i = 0; i < order.size(); ++i) {
       for (const Edge& e : nodes_[order[i]].edges) {
-        for (const auto& o : e.outcomes) {
-          if (remap[o.second] == kNoNode) {
-            remap[o.second] = static_cast<uint32_t>(order.size());
-            order.push_back(o.second);
+        for (const Outcome& o : e.outcomes) {
+          if (o.child != kNoNode && remap[o.child] == kNoNode) {
+            remap[o.child] = static_cast<uint32_t>(order.size());
+            order.push_back(o.child);
           }
         }
       }
@@ -211,7 +264,9 @@ class UctTree {
     for (uint32_t old : order) {
       kept.push_back(std::move(nodes_[old]));
       for (Edge& e : kept.back().edges) {
-        for (auto& o : e.outcomes) o.second = remap[o.second];
+        for (Outcome& o : e.outcomes) {
+          if (o.child != kNoNode) o.child = remap[o.child];
+        }
       }
     }
     nodes_ = std::move(kept);
