@@ -13,7 +13,9 @@ namespace mrg {
 std::vector<ParamField> GuidanceUctParams::fields() {
   return {
       ParamField::integerField("uct_rollouts", "tree search: simulations per decision", &rollouts, 1, 1e9),
-      ParamField::realField("uct_reward_bound", "m", "tree search: a simulation ends once this much is walked",
+      ParamField::realField("uct_reward_bound", "m",
+                            "tree search: UCB scale; leaf 0, 1: a simulation ends once this much is walked, "
+                            "returns clamped; leaf 2: the cap of the exact leaf values",
                             &reward_bound, 1e-9, 1e12),
       ParamField::realField("uct_exploration", "", "tree search: UCB exploration constant (returns scaled to [-1, 0])",
                             &exploration, 0.0, 1e6),
@@ -119,7 +121,9 @@ struct GuidanceSearchDomain {
 
 std::vector<double> noRobotDistances(const GuidanceModel& model, VertexId goal, double floor, double epsilon) {
   const Graph& graph = model.graph();
-  if (!graph.contains(goal)) throw std::out_of_range("noRobotDistances: goal " + std::to_string(goal) + " outside the graph");
+  if (!graph.contains(goal)) {
+    throw std::out_of_range("noRobotDistances: goal " + std::to_string(goal) + " outside the graph");
+  }
   const auto dist = model.waitDistributionFor(goal);
   const auto& wait_begin = model.waitBegin();
   const auto& wait_next = model.waitNext();

@@ -29,7 +29,8 @@ namespace mrg {
 
 struct GuidanceUctParams {
   int rollouts = 2000;          // simulations per decision
-  double reward_bound = 500.0;  // m: a simulation ends once this much is walked (VI's value floor)
+  double reward_bound = 500.0;  // m: UCB scale; leaf 0, 1: a simulation ends once this much is
+                                // walked; leaf 2: the exact leaf values' cap (VI's value floor)
   double exploration = 0.3;     // UCB constant on returns scaled to [-1, 0]
   int max_nodes = 200000;       // per tree
   bool keep_tree = true;        // re-root the tree across an episode's decisions

@@ -184,8 +184,10 @@ class UctTree {
       ++n.visits;
       ++edge.visits;
       edge.total += params.clamp_returns ? std::max(ret, -params.reward_bound) : ret;
-      if (params.max_backup && i < taken.size()) backUpMax(n, edge, taken[i], rewards[i], i + 1 == path.size() ? leaf : 0.0,
-                                                         i + 1 == path.size() && !added, params.reward_bound);
+      if (params.max_backup && i < taken.size()) {
+        const bool last = i + 1 == path.size();
+        backUpMax(n, edge, taken[i], rewards[i], last ? leaf : 0.0, last && !added, params.reward_bound);
+      }
     }
   }
 
