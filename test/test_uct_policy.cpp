@@ -55,6 +55,9 @@ TEST(UctPolicy, DecisionsDependOnlyOnTheStateAndTheSeed) {
   }
   EXPECT_GT(differs, 0);  // the seed is used
   EXPECT_THROW(UctPolicy(model, 8, fixedRollouts(0, 5)), std::invalid_argument);
+  GuidanceUctParams bad_leaf = fixedRollouts(10, 5);
+  bad_leaf.leaf = 3;
+  EXPECT_THROW(UctPolicy(model, 8, bad_leaf), std::invalid_argument);
 }
 
 TEST(UctPolicy, NoPlacementWhileAPlacedRobotGuides) {

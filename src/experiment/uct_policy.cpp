@@ -169,6 +169,7 @@ UctPolicy::UctPolicy(const GuidanceModel& model, VertexId goal, const GuidanceUc
     : model_(model), goal_(goal), params_(params), rollout_policy_(model, goal), memory_(std::make_unique<Memory>()) {
   if (params_.rollouts < 1) throw std::invalid_argument("UctPolicy: rollouts must be at least 1");
   if (!(params_.reward_bound > 0.0)) throw std::invalid_argument("UctPolicy: reward_bound must be positive");
+  if (params_.leaf < 0 || params_.leaf > 2) throw std::invalid_argument("UctPolicy: leaf must be 0, 1 or 2");
   if (params_.leaf > 0) no_robot_ = noRobotDistances(model_, goal_, params_.reward_bound);
 }
 

@@ -64,8 +64,8 @@ std::vector<double> noRobotDistances(const GuidanceModel& model, VertexId goal, 
 class UctPolicy : public Policy {
  public:
   // Keeps a reference to the model (with leaf > 0, computes noRobotDistances once). Throws
-  // std::out_of_range for a goal outside the graph and std::invalid_argument for rollouts < 1
-  // or reward_bound <= 0.
+  // std::out_of_range for a goal outside the graph and std::invalid_argument for rollouts < 1,
+  // reward_bound <= 0 or a leaf other than 0, 1, 2.
   UctPolicy(const GuidanceModel& model, VertexId goal, const GuidanceUctParams& params);
   ~UctPolicy() override;
   // The most simulated root action after `rollouts` simulations from s (ties: the better mean,
