@@ -1,7 +1,9 @@
 #include "multi_robot_guidance/experiment/uct_policy.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "multi_robot_guidance/experiment/experiment.h"
 #include "multi_robot_guidance/util/uct.h"
@@ -11,20 +13,27 @@ namespace mrg {
 std::vector<ParamField> GuidanceUctParams::fields() {
   return {
       ParamField::integerField("uct_rollouts", "tree search: simulations per decision", &rollouts, 1, 1e9),
-      ParamField::realField("uct_reward_bound", "m", "tree search: a simulation ends once this much is walked",
+      ParamField::realField("uct_reward_bound", "m",
+                            "tree search: UCB scale; leaf 0, 1: a simulation ends once this much is walked, "
+                            "returns clamped; leaf 2: the cap of the exact leaf values",
                             &reward_bound, 1e-9, 1e12),
       ParamField::realField("uct_exploration", "", "tree search: UCB exploration constant (returns scaled to [-1, 0])",
                             &exploration, 0.0, 1e6),
-      ParamField::integerField("uct_max_nodes", "tree search: nodes per decision's tree beyond which none is added",
+      ParamField::integerField("uct_max_nodes", "tree search: nodes per tree beyond which none is added",
                                &max_nodes, 1, 1e9),
+      ParamField::flagField("uct_keep_tree", "tree search: keep and re-root the tree across an episode's decisions",
+                            &keep_tree),
+      ParamField::flagField("uct_max_backup",
+                            "tree search: back values up as MaxUCT (outcome-weighted, best edge) instead of means",
+                            &max_backup),
+      ParamField::integerField("uct_leaf",
+                               "tree search: leaf value: 0 heuristic rollout, 1 the same until no robot is left then "
+                               "the exact no-robot distance, 2 exact: one robot placed now at the best node or none",
+                               &leaf, 0, 2),
   };
 }
 
-namespace {
-
-// A_s without placeRobot while a placed robot still guides the person (visible ahead, or
-// pointing at the current node): the restriction of the authors' planner (docs/fleet.md).
-std::vector<Action> searchActions(const GuidanceModel& model, const State& s, VertexId goal) {
+std::vector<Action> uctSearchActions(const GuidanceModel& model, const State& s, VertexId goal) {
   std::vector<Action> actions = model.actions(s, goal);
   if (s.vis_robot != kNoVertex || s.point_to >= 0) {
     actions.erase(std::remove_if(actions.begin(), actions.end(),
@@ -34,9 +43,11 @@ std::vector<Action> searchActions(const GuidanceModel& model, const State& s, Ve
   return actions;
 }
 
+namespace {
+
 // The 2014 model as the generic tree search sees it: the model's actions, WAIT drawing the
 // person's move from the human model (reward: minus the metres walked), tree lookups by the
-// exact state index, heuristic rollouts.
+// exact state index, leaves valued as GuidanceUctParams::leaf says (no_robot: noRobotDistances).
 struct GuidanceSearchDomain {
   struct State {
     mrg::State state;
@@ -45,10 +56,12 @@ struct GuidanceSearchDomain {
   using Action = mrg::Action;
   const GuidanceModel* model = nullptr;
   const Policy* rollout_policy = nullptr;
+  const std::vector<double>* no_robot = nullptr;  // noRobotDistances by combo (leaf 1, 2)
+  int leaf = 0;
   VertexId goal = kNoVertex;
   double bound = 0.0;
 
-  std::vector<Action> actions(const State& s) const { return searchActions(*model, s.state, goal); }
+  std::vector<Action> actions(const State& s) const { return uctSearchActions(*model, s.state, goal); }
   bool concrete(const State& s, const Action& edge, Action* out) const {
     (void)s;
     *out = edge;
@@ -59,7 +72,11 @@ struct GuidanceSearchDomain {
     (void)s;
     (void)rng;
   }
-  bool stop(const State& s) const { return s.state.cur_node == goal || s.walked >= bound; }
+  // With the exact leaf (2) a simulation is bounded by the tree's depth, and its return is not
+  // clamped: clamping each sample at the bound (as the rollouts need) makes an action that often
+  // leads the person far astray look better than its expected distance (capped per state, as VI's
+  // values are) says.
+  bool stop(const State& s) const { return s.state.cur_node == goal || (leaf != 2 && s.walked >= bound); }
   double apply(State& s, const Action& a, std::mt19937_64& rng) const {
     if (a.type != ActionType::Wait) {
       s.state = model->applyDeterministic(s.state, a);
@@ -69,9 +86,31 @@ struct GuidanceSearchDomain {
     walkOneStep(*model, s.state, goal, rng, &s.walked);
     return before - s.walked;
   }
+  // The exact metres still to walk from s when at most one robot more is placed, now, at the
+  // best node (or none): noRobotDistances after each placement the search allows in s.
+  double placeOneOrNone(const mrg::State& s) const {
+    const auto noRobot = [&](const mrg::State& t) {
+      return (*no_robot)[model->stateIndex(t) - model->levelOffset(t.robots_left)];
+    };
+    double best = noRobot(s);
+    if (s.robots_left == 0) return best;
+    for (const Action& a : uctSearchActions(*model, s, goal)) {
+      if (a.type == ActionType::PlaceRobot) best = std::min(best, noRobot(model->applyDeterministic(s, a)));
+    }
+    return best;
+  }
   uint64_t key(const State& s) const { return model->stateIndex(s.state); }
   double rollout(const State& s, std::mt19937_64& rng) const {
     if (stop(s)) return 0.0;
+    if (leaf == 2) return -placeOneOrNone(s.state);
+    if (leaf == 1) {  // the heuristic until no robot is left, then the exact remaining distance
+      State r = s;
+      while (!stop(r)) {
+        if (r.state.robots_left == 0) return s.walked - r.walked - (*no_robot)[model->stateIndex(r.state)];
+        apply(r, rollout_policy->act(r.state), rng);
+      }
+      return s.walked - r.walked;
+    }
     EpisodeOptions options;
     options.distance_cap = bound - s.walked;
     return -simulateEpisode(*model, *rollout_policy, s.state, rng, options).distance;
@@ -80,17 +119,73 @@ struct GuidanceSearchDomain {
 
 }  // namespace
 
+std::vector<double> noRobotDistances(const GuidanceModel& model, VertexId goal, double floor, double epsilon) {
+  const Graph& graph = model.graph();
+  if (!graph.contains(goal)) {
+    throw std::out_of_range("noRobotDistances: goal " + std::to_string(goal) + " outside the graph");
+  }
+  const auto dist = model.waitDistributionFor(goal);
+  const auto& wait_begin = model.waitBegin();
+  const auto& wait_next = model.waitNext();
+  const auto& det_begin = model.detBegin();
+  const auto& det_next = model.detNext();
+  const size_t n = model.numCombos();
+  std::vector<double> metres(wait_next.size());  // per wait entry: the edge walked
+  for (size_t c = 0; c < n; ++c) {
+    for (uint32_t e = wait_begin[c]; e < wait_begin[c + 1]; ++e) {
+      metres[e] = euclidDist(graph, model.comboNode(c), model.comboNode(wait_next[e]));
+    }
+  }
+  std::vector<double> value(n, 0.0);
+  for (double change = kInfinity; change > epsilon;) {
+    change = 0.0;
+    for (size_t c = 0; c < n; ++c) {
+      if (model.comboNode(c) == goal) continue;
+      double v = 0.0;
+      if (model.comboUnassigned(c)) {  // the best arrow (directHuman stays in the level)
+        v = kInfinity;
+        for (uint32_t e = det_begin[c]; e < det_begin[c + 1]; ++e) v = std::min(v, value[det_next[e]]);
+      } else {
+        for (uint32_t e = wait_begin[c]; e < wait_begin[c + 1]; ++e) {
+          v += dist->probability[e] * (metres[e] + value[wait_next[e]]);
+        }
+      }
+      v = std::min(v, floor);
+      change = std::max(change, std::abs(v - value[c]));
+      value[c] = v;
+    }
+  }
+  return value;
+}
+
+// The kept tree (keep_tree) and the decision that the next act continues from.
+struct UctPolicy::Memory {
+  UctTree<GuidanceSearchDomain> tree;
+  bool has_last = false;  // the tree's root is the state of the last act, which chose last_action
+  Action last_action;
+};
+
 UctPolicy::UctPolicy(const GuidanceModel& model, VertexId goal, const GuidanceUctParams& params)
-    : model_(model), goal_(goal), params_(params), rollout_policy_(model, goal) {
+    : model_(model), goal_(goal), params_(params), rollout_policy_(model, goal), memory_(std::make_unique<Memory>()) {
   if (params_.rollouts < 1) throw std::invalid_argument("UctPolicy: rollouts must be at least 1");
   if (!(params_.reward_bound > 0.0)) throw std::invalid_argument("UctPolicy: reward_bound must be positive");
+  if (params_.leaf < 0 || params_.leaf > 2) throw std::invalid_argument("UctPolicy: leaf must be 0, 1 or 2");
+  if (params_.leaf > 0) no_robot_ = noRobotDistances(model_, goal_, params_.reward_bound);
+}
+
+UctPolicy::~UctPolicy() = default;
+
+void UctPolicy::startEpisode() const {
+  memory_->tree.clear();
+  memory_->has_last = false;
 }
 
 // Runs the decision's search in s into `tree`.
 template <typename Domain>
 void searchFrom(const GuidanceModel& model, const Domain& domain, const GuidanceUctParams& params, const State& s,
                 UctTree<Domain>& tree) {
-  const UctSearchParams search{params.reward_bound, params.exploration, params.max_nodes};
+  const UctSearchParams search{params.reward_bound, params.exploration, params.max_nodes, params.leaf != 2,
+                               params.max_backup};
   tree.rng.seed(splitmix64(params.seed ^ splitmix64(model.stateIndex(s) + 1)));
   const typename Domain::State root{s, 0.0};
   tree.refreshRoot(domain, root);
@@ -99,27 +194,46 @@ void searchFrom(const GuidanceModel& model, const Domain& domain, const Guidance
 
 std::vector<UctRootAction> UctPolicy::search(const State& s) const {
   if (!model_.isValid(s)) throw std::out_of_range("UctPolicy::search: invalid state " + toString(s));
-  const GuidanceSearchDomain domain{&model_, &rollout_policy_, goal_, params_.reward_bound};
+  const GuidanceSearchDomain domain{&model_, &rollout_policy_, &no_robot_, params_.leaf, goal_, params_.reward_bound};
   UctTree<GuidanceSearchDomain> tree;
   searchFrom(model_, domain, params_, s, tree);
   std::vector<UctRootAction> out;
   for (const auto& edge : tree.rootEdges()) {
-    out.push_back(UctRootAction{edge.action, edge.visits, edge.visits ? edge.total / edge.visits : 0.0});
+    out.push_back(UctRootAction{edge.action, edge.visits,
+                                 edge.visits == 0 ? 0.0 : params_.max_backup ? edge.value : edge.total / edge.visits});
   }
   return out;
 }
 
+uint32_t UctPolicy::keptVisits(const State& s) const {
+  if (!memory_->has_last) return 0;
+  const GuidanceSearchDomain domain{&model_, &rollout_policy_, &no_robot_, params_.leaf, goal_, params_.reward_bound};
+  return memory_->tree.childVisits(domain, memory_->last_action, model_.stateIndex(s));
+}
+
+uint32_t UctPolicy::rootVisits() const { return memory_->tree.empty() ? 0 : memory_->tree.rootVisits(); }
+
 Action UctPolicy::act(const State& s) const {
   if (!model_.isValid(s)) throw std::out_of_range("UctPolicy::act: invalid state " + toString(s));
-  const std::vector<Action> actions = searchActions(model_, s, goal_);
+  const std::vector<Action> actions = uctSearchActions(model_, s, goal_);
   if (actions.empty()) return Action{};  // the goal
-  if (actions.size() == 1) return actions.front();
-  const GuidanceSearchDomain domain{&model_, &rollout_policy_, goal_, params_.reward_bound};
-  UctTree<GuidanceSearchDomain> tree;
-  searchFrom(model_, domain, params_, s, tree);
-  const GuidanceSearchDomain::State root{s, 0.0};
-  Action action;
-  if (!mostVisitedRootAction(domain, {&tree}, root, &action)) return actions.front();
+  const GuidanceSearchDomain domain{&model_, &rollout_policy_, &no_robot_, params_.leaf, goal_, params_.reward_bound};
+  Memory& memory = *memory_;
+  UctTree<GuidanceSearchDomain>& tree = memory.tree;
+  // Continue from s's subtree when s is an outcome of the last decision, else a fresh tree.
+  if (params_.keep_tree && memory.has_last) {
+    tree.advance(domain, memory.last_action, model_.stateIndex(s));
+  } else {
+    tree.clear();
+  }
+  Action action = actions.front();
+  if (actions.size() > 1) {
+    searchFrom(model_, domain, params_, s, tree);
+    const GuidanceSearchDomain::State root{s, 0.0};
+    mostVisitedRootAction(domain, {&tree}, root, &action);
+  }
+  memory.has_last = params_.keep_tree;
+  memory.last_action = action;
   return action;
 }
 
