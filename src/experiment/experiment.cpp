@@ -19,6 +19,7 @@
 
 #include "multi_robot_guidance/guidance/heuristic_policy.h"
 #include "multi_robot_guidance/util/atomic_file.h"
+#include "multi_robot_guidance/util/csv.h"
 #include "multi_robot_guidance/util/parallel.h"
 
 namespace mrg {
@@ -26,39 +27,6 @@ namespace mrg {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string trim(const std::string& s) {
-  const size_t b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return "";
-  const size_t e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
-
-std::vector<std::string> splitCsvLine(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) fields.push_back(trim(field));
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
-}
-
-// How an integer field reads: a number, not an integer at all, or an integer too large for
-// 64 bits (std::stoll's out_of_range).
-enum class IntParse { Ok, NotInteger, OutOfRange };
-
-IntParse parseInt(const std::string& text, long long* value) {
-  if (text.empty()) return IntParse::NotInteger;
-  size_t used = 0;
-  try {
-    *value = std::stoll(text, &used);
-  } catch (const std::out_of_range&) {
-    return IntParse::OutOfRange;
-  } catch (const std::exception&) {
-    return IntParse::NotInteger;
-  }
-  return used == text.size() ? IntParse::Ok : IntParse::NotInteger;
-}
 
 std::string formatNumber(double v, const char* format = "%.6g") {
   if (std::isnan(v)) return "nan";
@@ -130,47 +98,12 @@ std::vector<ProblemInstance> randomInstances(const Graph& graph, int count, uint
 
 namespace {
 
-// The text of a CSV as the reader takes it: a UTF-8 byte-order mark dropped; UTF-16 (or
-// UTF-32: NUL bytes) and CR-only line endings refused, with a message saying so (read as they
-// are, they would give only "the header has no column 'id'").
+// The text of a CSV as the reader takes it: a UTF-8 byte-order mark dropped; what csvTextProblem
+// refuses (UTF-16, NUL bytes, CR-only line endings) refused, saying so.
 std::string csvTextOf(const std::string& text, const std::string& source_name) {
-  if (text.compare(0, 2, "\xFF\xFE") == 0 || text.compare(0, 2, "\xFE\xFF") == 0) {
-    throw InstanceFormatError(source_name + ": the file is UTF-16 (it starts with a UTF-16 byte-order mark); "
-                              "save it as UTF-8 or ASCII");
-  }
-  if (text.find('\0') != std::string::npos) {
-    throw InstanceFormatError(source_name + ": the file has NUL bytes (UTF-16 or UTF-32 text, or not text at all); "
-                              "save it as UTF-8 or ASCII");
-  }
-  for (size_t cr = text.find('\r'); cr != std::string::npos; cr = text.find('\r', cr + 1)) {
-    if (cr + 1 == text.size() || text[cr + 1] != '\n') {
-      throw InstanceFormatError(source_name + ": the file has CR-only line endings (a carriage return not followed "
-                                "by a line feed); save it with LF or CRLF line endings");
-    }
-  }
-  return text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? text.substr(3) : text;
-}
-
-// Where each of `required` is in the header; a missing one, or a name given twice (any name,
-// not only the required ones), is refused rather than resolved to the first.
-template <typename Fail>
-std::vector<size_t> instanceColumns(const std::vector<std::string>& header, const std::vector<std::string>& required,
-                                    const Fail& fail) {
-  for (size_t c = 0; c < header.size(); ++c) {
-    const auto here = header.begin() + static_cast<std::ptrdiff_t>(c);
-    const auto first = std::find(header.begin(), here, header[c]);
-    if (!header[c].empty() && first != here) {
-      throw fail("the header has column '" + header[c] + "' twice (columns " +
-                 std::to_string(first - header.begin() + 1) + " and " + std::to_string(c + 1) + ")");
-    }
-  }
-  std::vector<size_t> column(required.size());
-  for (size_t r = 0; r < required.size(); ++r) {
-    const auto it = std::find(header.begin(), header.end(), required[r]);
-    if (it == header.end()) throw fail("the header has no column '" + required[r] + "'");
-    column[r] = static_cast<size_t>(it - header.begin());
-  }
-  return column;
+  const std::string problem = csvTextProblem(text);
+  if (!problem.empty()) throw InstanceFormatError(source_name + ": " + problem);
+  return withoutUtf8Bom(text);
 }
 
 }  // namespace
@@ -187,7 +120,7 @@ std::vector<ProblemInstance> parseInstancesCsv(const std::string& text, const st
   std::vector<std::string> header;
   while (std::getline(in, line)) {
     ++line_number;
-    if (!trim(line).empty()) {
+    if (!trimBlanks(line).empty()) {
       header = splitCsvLine(line);
       break;
     }
@@ -196,7 +129,9 @@ std::vector<ProblemInstance> parseInstancesCsv(const std::string& text, const st
     throw InstanceFormatError(source_name + ": empty file (expected a header with id,start_node,start_dir,goal_node)");
   }
   const std::vector<std::string> required{"id", "start_node", "start_dir", "goal_node"};
-  const std::vector<size_t> column = instanceColumns(header, required, fail);
+  std::string column_problem;
+  const std::vector<size_t> column = csvColumns(header, required, &column_problem);
+  if (!column_problem.empty()) throw fail(column_problem);
   // Every field is range-checked as read (a 64-bit value is never narrowed to an int unseen):
   // the message names the file, the line and the column (number and name).
   const long long max_node = graph ? static_cast<long long>(graph->numVertices()) - 1
@@ -210,7 +145,7 @@ std::vector<ProblemInstance> parseInstancesCsv(const std::string& text, const st
   std::set<int> ids;
   while (std::getline(in, line)) {
     ++line_number;
-    if (trim(line).empty()) continue;
+    if (trimBlanks(line).empty()) continue;
     const std::vector<std::string> fields = splitCsvLine(line);
     long long values[4];
     for (size_t r = 0; r < required.size(); ++r) {

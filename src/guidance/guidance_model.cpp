@@ -1,4 +1,5 @@
 #include "multi_robot_guidance/guidance/guidance_model.h"
+#include "multi_robot_guidance/guidance/human_motion.h"
 #include "multi_robot_guidance/util/hash.h"
 
 #include <algorithm>
@@ -175,54 +176,10 @@ size_t GuidanceModel::nextCombo(VertexId node, VertexId vis_robot, VertexId next
 }
 
 void GuidanceModel::motionProbabilities(VertexId node, DirectionBin dir, int point_to, VertexId vis_robot,
-                                        VertexId goal, std::vector<double>& probs) const {
-  const auto& adj = graph_.adjacentNodes(node);
-  const size_t n = adj.size();
-  probs.assign(n, 0.0);
-  if (n == 0) return;
-  const double cur_angle = binCenterAngle(dir);
-  const bool assigned = point_to != kPointNone && point_to != kPointUnassigned;
-
-  // Case 1: the tracked robot inside the cone, else (goal_attracts) the visible goal inside it.
-  VertexId target = kNoVertex;
-  if (vis_robot != kNoVertex &&
-      absAngleDiff(nodeAngle(graph_, node, vis_robot), cur_angle) < params_.visibility_cone) {
-    target = vis_robot;
-  } else if (params_.goal_attracts && goal != kNoVertex && goal != node && graph_.contains(goal) &&
-             visibility_.visible(node, goal) &&
-             absAngleDiff(nodeAngle(graph_, node, goal), cur_angle) < params_.visibility_cone) {
-    target = goal;
-  }
-
-  if (target != kNoVertex) {
-    const double exp_dir = nodeAngle(graph_, node, target);
-    size_t best = 0;
-    double best_diff = kInfinity;
-    for (size_t i = 0; i < n; ++i) {
-      const double d = absAngleDiff(exp_dir, nodeAngle(graph_, node, adj[i]));
-      if (d < best_diff) { best_diff = d; best = i; }  // first of equal differences
-    }
-    const double follow = params_.robot_follow_probability;
-    for (size_t i = 0; i < n; ++i) probs[i] = (1.0 - follow) / static_cast<double>(n);
-    probs[best] += follow / 2;
-    // The robot at the current node points elsewhere: the confusing case splits the mass.
-    const size_t pointed = assigned ? static_cast<size_t>(adjSlot(node, point_to)) : best;
-    probs[pointed] += follow / 2;
-    return;
-  }
-
-  // Case 2: a Gaussian around the arrow's direction, or around curDir without an arrow.
-  const double exp_dir = assigned ? nodeAngle(graph_, node, point_to) : cur_angle;
-  double total = 0.0;
-  for (size_t i = 0; i < n; ++i) {
-    const double d = absAngleDiff(nodeAngle(graph_, node, adj[i]), exp_dir);
-    probs[i] = std::exp(-d * d / (2.0 * params_.gaussian_variance));
-    total += probs[i];
-  }
-  const double share = params_.gaussian_share;
-  for (size_t i = 0; i < n; ++i) {
-    probs[i] = share * probs[i] / total + (1.0 - share) / static_cast<double>(n);
-  }
+                                        VertexId goal, MotionGeometry& scratch,
+                                        std::vector<double>& probs) const {
+  motionGeometry(graph_, visibility_, params_.goal_attracts, node, dir, point_to, vis_robot, goal, scratch);
+  mrg::motionProbabilities(scratch, params_, probs);
 }
 
 void GuidanceModel::indexVisibleNodes() {
@@ -269,6 +226,7 @@ void GuidanceModel::build() {
   dist->expected_reward.assign(num_combos_, 0.0f);
 
   std::vector<double> probs;
+  MotionGeometry geometry;
   // Visits the combos in index order: block A (NONE, NONE per node and direction), then block B.
   auto emit = [&](size_t c, VertexId v, DirectionBin d, int p_slot, int q) {
     const auto& adj = graph_.adjacentNodes(v);
@@ -284,7 +242,7 @@ void GuidanceModel::build() {
       for (VertexId a : adj) det_next_.push_back(static_cast<uint32_t>(comboIndex(v, d, vis_robot, a)));
       return;
     }
-    motionProbabilities(v, d, point_to, vis_robot, kNoVertex, probs);
+    motionProbabilities(v, d, point_to, vis_robot, kNoVertex, geometry, probs);
     double expected_reward = 0.0;
     for (size_t i = 0; i < adj.size(); ++i) {
       wait_next_.push_back(static_cast<uint32_t>(nextCombo(v, vis_robot, adj[i])));
@@ -429,13 +387,14 @@ std::shared_ptr<const WaitDistribution> GuidanceModel::waitDistributionFor(Verte
   if (!params_.goal_attracts || !graph_.contains(goal)) return wait_distribution_;
   auto dist = std::make_shared<WaitDistribution>(*wait_distribution_);
   std::vector<double> probs;
+  MotionGeometry geometry;
   for (VertexId v : visibility_.visibleNodes(goal)) {
     if (v == goal) continue;
     const auto& adj = graph_.adjacentNodes(v);
     auto redo = [&](size_t c) {
       if (combo_flags_[c] & kFlagUnassigned) return;
       const State s = comboState(c);
-      motionProbabilities(v, s.cur_dir, s.point_to, s.vis_robot, goal, probs);
+      motionProbabilities(v, s.cur_dir, s.point_to, s.vis_robot, goal, geometry, probs);
       double expected_reward = 0.0;
       for (size_t i = 0; i < adj.size(); ++i) {
         dist->probability[wait_begin_[c] + i] = static_cast<float>(probs[i]);
@@ -616,7 +575,8 @@ std::vector<MotionOutcome> GuidanceModel::humanMotion(const State& s, VertexId g
     throw std::invalid_argument("GuidanceModel::humanMotion: invalid state " + toString(s) + ": " + e.what());
   }
   std::vector<double> probs;
-  motionProbabilities(s.cur_node, s.cur_dir, s.point_to, s.vis_robot, goal, probs);
+  MotionGeometry geometry;
+  motionProbabilities(s.cur_node, s.cur_dir, s.point_to, s.vis_robot, goal, geometry, probs);
   const auto& adj = graph_.adjacentNodes(s.cur_node);
   std::vector<MotionOutcome> out(adj.size());
   for (size_t i = 0; i < adj.size(); ++i) out[i] = MotionOutcome{adj[i], probs[i]};

@@ -1,6 +1,7 @@
 #include "multi_robot_guidance/guidance/guidance_problem.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <sstream>
 #include <utility>
 
@@ -9,6 +10,7 @@
 #include "multi_robot_guidance/guidance/policy_file.h"
 #include "multi_robot_guidance/map/map_loader.h"
 #include "multi_robot_guidance/util/hash.h"
+#include "multi_robot_guidance/util/parameter_file.h"
 
 namespace mrg {
 
@@ -16,6 +18,25 @@ GuidanceProblemParams GuidanceProblemParams::fromPreset(const std::string& prese
   GuidanceProblemParams p;
   p.preset = preset;
   p.model = ModelParams::preset(preset);
+  return p;
+}
+
+GuidanceProblemParams GuidanceProblemParams::fromModelOption(const std::string& value) {
+  if (value == "exp1" || value == "exp2") return fromPreset(value);
+  std::error_code error;
+  if (value.empty() || !std::filesystem::exists(value, error)) {
+    throw ParameterError("model preset '" + value +
+                         "' is unknown (expected exp1, exp2 or a model parameter file)");
+  }
+  const ParameterFile file = readParameterFile(value);
+  GuidanceProblemParams p;
+  try {
+    p = fromPreset(file.value("preset", "exp1"));
+  } catch (const ParameterError& e) {
+    throw ParameterError(value + ": preset: " + e.what());
+  }
+  applyParameterFile(file, p.model.fields(), {"preset"});
+  p.model_file = value;
   return p;
 }
 
@@ -128,7 +149,7 @@ std::string GuidanceProblem::summary() const {
   out << "map " << (map_file_.empty() ? "(in memory)" : map_file_) << ", graph "
       << (graph_file_.empty() ? "(in memory)" : graph_file_) << " (" << graph().numVertices()
       << " vertices), model " << params_.modelName() << " (preset " << params_.preset
-      << "), max_robots " << params_.max_robots << ", " << model_->numStates()
+      << (params_.model_file.empty() ? "" : " + " + params_.model_file) << "), max_robots " << params_.max_robots << ", " << model_->numStates()
       << " states per goal";
   return out.str();
 }

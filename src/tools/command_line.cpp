@@ -340,8 +340,14 @@ void CommandLine::require(const std::string& name, const std::string& context) c
 }
 
 GuidanceProblemParams problemParamsFromPreset(const std::vector<std::string>& args) {
-  const std::string preset = peekOption(args, "--model", "exp1");
-  return readOptionValue("--model", [&] { return GuidanceProblemParams::fromPreset(preset); });
+  const std::string model = peekOption(args, "--model", "exp1");
+  // A preset name or a file's path; a bad file is bad input (the reader's error names it), not a
+  // bad command line.
+  std::error_code error;
+  if (model != "exp1" && model != "exp2" && std::filesystem::exists(model, error)) {
+    return GuidanceProblemParams::fromModelOption(model);
+  }
+  return readOptionValue("--model", [&] { return GuidanceProblemParams::fromModelOption(model); });
 }
 
 std::string applyGraphPresetAndConfig(const std::vector<std::string>& args,

@@ -62,9 +62,11 @@ auto readOptionValue(const std::string& option, Read read) -> decltype(read()) {
   }
 }
 
-// The guidance problem's parameters as the tools read them: the preset named by --model (default
-// exp1; a bad name is a UsageError) comes first, so that the field flags given to
-// CommandLine::params(result.fields()) (--max-robots, --gaussian-variance ...) change it.
+// The guidance problem's parameters as the tools read them: the preset or model parameter file
+// named by --model (default exp1; GuidanceProblemParams::fromModelOption: a value that is
+// neither is a UsageError, a bad file the reader's error naming it) comes first, so that the
+// field flags given to CommandLine::params(result.fields()) (--max-robots, --gaussian-variance
+// ...) change it.
 GuidanceProblemParams problemParamsFromPreset(const std::vector<std::string>& args);
 
 // A file a tool reads or writes, with the option (or argument) that named it, for messages:

@@ -64,6 +64,8 @@ struct Action {
 };
 std::string toString(const Action& a);
 
+struct MotionGeometry;  // human_motion.h
+
 struct MotionOutcome {
   VertexId next = kNoVertex;  // an adjacent node of the current one
   double probability = 0.0;
@@ -174,9 +176,10 @@ class GuidanceModel {
   void buildComponents();
   void buildTopComponents();  // top_components_ from full_components_
   State comboState(size_t combo) const;  // the combo's parts, robotsLeft 0
-  // Human model for (node, dir, pointTo, visRobot) with an optional attracting goal.
+  // The human model (human_motion.h) for (node, dir, pointTo, visRobot) with an optional
+  // attracting goal; `scratch` holds the geometry between calls.
   void motionProbabilities(VertexId node, DirectionBin dir, int point_to, VertexId vis_robot,
-                           VertexId goal, std::vector<double>& probs) const;
+                           VertexId goal, MotionGeometry& scratch, std::vector<double>& probs) const;
   // Alg. 1 on combo parts; returns the next combo.
   size_t nextCombo(VertexId node, VertexId vis_robot, VertexId next) const;
   int visSlot(VertexId from, VertexId u) const {  // 1 + index of u in visible_others_[from], 0 if none

@@ -24,11 +24,19 @@ namespace mrg {
 // parameters (~model, ~FIELD).
 struct GuidanceProblemParams {
   std::string preset = "exp1";  // ModelParams::preset() the model fields start from
+  std::string model_file;       // the model parameter file applied over the preset, "" for none
   ModelParams model;            // the preset's values with any overrides
   int max_robots = 5;           // maxRobots: episodes may use 1 .. max_robots robots
 
   // The preset's model values (throws ParameterError for an unknown preset name).
   static GuidanceProblemParams fromPreset(const std::string& preset);
+  // What a --model / ~model value names: a preset (exp1, exp2), else a model parameter file
+  // (util/parameter_file.h: `preset: NAME`, default exp1, and model fields `name: value`, e.g.
+  // the fitted_model.yaml of fit_human_model) whose fields are applied over its preset. Throws
+  // ParameterError "model preset 'X' is unknown (expected exp1, exp2 or a model parameter file)"
+  // for a value that is neither, and the FileError / ParameterError of the file reader naming the
+  // file (and the field) for a bad file.
+  static GuidanceProblemParams fromModelOption(const std::string& value);
   // model.fields() followed by max_robots (1 .. kMaxRobotsLimit).
   std::vector<ParamField> fields();
   // The model's hash mixed with max_robots.
