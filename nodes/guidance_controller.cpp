@@ -153,7 +153,7 @@ class GuidanceControllerNode {
     const std::string own_graph = params.string("graph_file", "");
     const bool own_preset = params.has("model");
     mrg::GuidanceProblemParams own =
-        mrg::GuidanceProblemParams::fromPreset(params.string("model", "exp1"));
+        mrg::GuidanceProblemParams::fromModelOption(params.string("model", "exp1"));
     params.fields(own.fields());
     if (policy_kind_ == "heuristic") {
       if (own_map.empty()) throw mrg_ros::paramError(pnh_, "map_file", "is not set");
@@ -169,7 +169,10 @@ class GuidanceControllerNode {
       if (params.has(f.name)) given.insert(f.name);
     }
     if (const auto conflict = mrg::firstConflict(own, given, own_preset, solved)) {
-      const std::string from = conflict->from_preset ? " (from ~model " + own.preset + ")" : "";
+      const std::string from =
+          conflict->from_preset
+              ? " (from ~model " + (own.model_file.empty() ? own.preset : own.model_file) + ")"
+              : "";
       throw mrg_ros::paramError(
           pnh_, conflict->from_preset ? "model" : conflict->field,
           conflict->field + " is " + conflict->given_value + " here" + from +

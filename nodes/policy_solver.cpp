@@ -37,7 +37,7 @@ class PolicySolverNode {
       const std::string graph_file = params.requiredString("graph_file");
       options_.out_dir = fs::absolute(params.requiredString("policy_dir")).lexically_normal().string();
       mrg::GuidanceProblemParams problem_params =
-          mrg::GuidanceProblemParams::fromPreset(params.string("model", "exp1"));
+          mrg::GuidanceProblemParams::fromModelOption(params.string("model", "exp1"));
       params.fields(problem_params.fields());
       params.fields(options_.solver.fields());
       options_.threads = params.integer("threads", 0, 0, 1024);

@@ -171,7 +171,9 @@ TEST(HumanModelFit, AConeOutsideTheBestIntervalIsMovedIntoIt) {
   EXPECT_DOUBLE_EQ(at_cone(fit.cone_upper), fit.log_likelihood);
   EXPECT_DOUBLE_EQ(at_cone(std::nextafter(fit.cone_lower, 10.0)), fit.log_likelihood);
   EXPECT_LT(at_cone(fit.cone_lower), fit.log_likelihood);
-  if (fit.cone_upper < kPi) EXPECT_LT(at_cone(std::nextafter(fit.cone_upper, 10.0)), fit.log_likelihood);
+  if (fit.cone_upper < kPi) {
+    EXPECT_LT(at_cone(std::nextafter(fit.cone_upper, 10.0)), fit.log_likelihood);
+  }
   EXPECT_LT(at_cone(given.visibility_cone), fit.log_likelihood);
 }
 

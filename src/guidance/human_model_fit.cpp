@@ -9,6 +9,7 @@
 #include <utility>
 
 #include <boost/math/tools/minima.hpp>
+#include <boost/math/tools/roots.hpp>
 
 #include "multi_robot_guidance/guidance/human_motion.h"
 #include "multi_robot_guidance/util/csv.h"
@@ -91,10 +92,24 @@ double lineLogLikelihood(const std::vector<std::pair<Line, double>>& groups, dou
 // What Brent minimises: -log-likelihood, +infinity where it is not a number.
 double toMinimise(double log_likelihood) { return std::isnan(log_likelihood) ? kInfinity : -log_likelihood; }
 
+// The maximum over [0, 1]: the log-likelihood is concave, so it is at 0 when its derivative
+// there is <= 0, at 1 when the derivative there is >= 0, else at the derivative's one root (Newton
+// with bisection inside the bracket, boost::math::tools::newton_raphson_iterate).
 double maximiseOnUnit(const std::vector<std::pair<Line, double>>& groups) {
-  const auto r = boost::math::tools::brent_find_minima(
-      [&](double x) { return toMinimise(lineLogLikelihood(groups, x)); }, 0.0, 1.0, kBrentBits);
-  return r.first;
+  auto derivatives = [&](double x) {
+    double first = 0.0, second = 0.0;
+    for (const auto& [line, weight] : groups) {
+      const double slope = line.at1 - line.at0, p = line.at(x);
+      first += weight * slope / p;
+      second -= weight * slope * slope / (p * p);
+    }
+    return std::make_pair(first, second);
+  };
+  if (!(derivatives(0.0).first > 0)) return 0.0;
+  if (derivatives(1.0).first >= 0) return 1.0;
+  std::uintmax_t iterations = 200;
+  return boost::math::tools::newton_raphson_iterate(derivatives, 0.5, 0.0, 1.0,
+                                                    std::numeric_limits<double>::digits - 4, iterations);
 }
 
 // Decisions grouped by what their likelihood depends on, for one cone.

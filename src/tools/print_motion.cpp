@@ -4,7 +4,7 @@
 // with it. vis_robot -1 = NONE, point_to -2 = NONE; UNASSIGNED states (never waited in) are left
 // out.
 //
-//   print_motion --map MAP.yaml --graph GRAPH.yaml [--goal G] [--model exp1|exp2] [model flags]
+//   print_motion --map MAP.yaml --graph GRAPH.yaml [--goal G] [--model exp1|exp2|FILE] [model flags]
 //
 // Exit codes: 0 done, 1 the map or graph could not be read, 2 bad command line.
 #include <cstdio>
@@ -19,8 +19,9 @@ using namespace mrg;
 
 namespace {
 void usage(std::ostream& out) {
-  out << "usage: print_motion --map MAP.yaml --graph GRAPH.yaml [--goal G] [--model exp1|exp2]"
-         " [model flags]\n";
+  out << "usage: print_motion --map MAP.yaml --graph GRAPH.yaml [--goal G] [--model exp1|exp2|FILE]"
+         " [model flags]\n"
+         "  --model FILE: a model parameter file (preset: NAME and fields name: value)\n";
   ModelParams params;
   out << "model flags:\n" << describeFields(params.fields());
 }

@@ -9,8 +9,9 @@
 // goal_attracts, the goal inside the cone) or Case 2 (the Gaussian); Case-1 probabilities depend
 // only on the follow probability f and are linear in it, Case-2 probabilities only on (variance,
 // share) and linear in the share. So the log-likelihood separates, and is concave in f and in the
-// share: f by a 1-D Brent search on [0, 1]; the variance by a grid over log variance
-// (kVarianceSearchMin .. kVarianceSearchMax) refined by Brent, the share's concave search inside.
+// share: f and, for a given variance, the share by Newton on the derivative (concave on [0, 1]:
+// at a bound when the derivative there points out); the variance by a grid over log variance
+// (kVarianceSearchMin .. kVarianceSearchMax) refined by Brent, the share's search inside.
 // The likelihood is a step function of the cone, constant between the observed angle differences
 // (robot or goal direction against the bin centre), so the cone is profiled over those intervals.
 // Standard errors from the observed information: the numerical Hessian (central differences) of
