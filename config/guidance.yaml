@@ -11,7 +11,9 @@
 # maxRobots of the model: episodes may use 1..max_robots robots
 max_robots: 5
 # model preset the model parameters start from: exp1 (the paper's Experiment 1) or exp2 (30 m
-# visibility, no placement at the current node, a visible goal attracts)
+# visibility, no placement at the current node, a visible goal attracts), or the absolute path of a
+# model parameter file (preset: and model fields, e.g. fit_human_model's fitted_model.yaml;
+# docs/tools.md)
 model: exp1
 
 # Model (ModelParams; the same names as solve_policies' flags). Left out here so that

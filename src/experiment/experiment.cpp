@@ -111,20 +111,12 @@ std::string csvTextOf(const std::string& text, const std::string& source_name) {
 std::vector<ProblemInstance> parseInstancesCsv(const std::string& text, const std::string& source_name,
                                                const Graph* graph) {
   std::istringstream in(csvTextOf(text, source_name));
-  std::string line;
   int line_number = 0;
   auto fail = [&](const std::string& what) -> InstanceFormatError {
     return InstanceFormatError(source_name + ":" + std::to_string(line_number) + ": " + what);
   };
   // header: the first non-empty line; a name given twice is refused, not resolved to the first
-  std::vector<std::string> header;
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (!trimBlanks(line).empty()) {
-      header = splitCsvLine(line);
-      break;
-    }
-  }
+  const std::vector<std::string> header = readCsvHeader(in, &line_number);
   if (header.empty()) {
     throw InstanceFormatError(source_name + ": empty file (expected a header with id,start_node,start_dir,goal_node)");
   }
@@ -143,10 +135,8 @@ std::vector<ProblemInstance> parseInstancesCsv(const std::string& text, const st
                                         node_wrong};
   std::vector<ProblemInstance> instances;
   std::set<int> ids;
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (trimBlanks(line).empty()) continue;
-    const std::vector<std::string> fields = splitCsvLine(line);
+  std::vector<std::string> fields;
+  while (readCsvRow(in, &line_number, &fields)) {
     long long values[4];
     for (size_t r = 0; r < required.size(); ++r) {
       const std::string where = "column " + std::to_string(column[r] + 1) + " ('" + required[r] + "')";

@@ -487,19 +487,11 @@ DecisionsRead parseDecisionsCsv(const std::string& raw, const std::string& sourc
   const std::string text_problem = csvTextProblem(raw);
   if (!text_problem.empty()) throw DecisionFormatError(source_name + ": " + text_problem);
   std::istringstream in(withoutUtf8Bom(raw));
-  std::string line;
   int line_number = 0;
   auto fail = [&](const std::string& what) {
     return DecisionFormatError(source_name + ":" + std::to_string(line_number) + ": " + what);
   };
-  std::vector<std::string> header;
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (!trimBlanks(line).empty()) {
-      header = splitCsvLine(line);
-      break;
-    }
-  }
+  const std::vector<std::string> header = readCsvHeader(in, &line_number);
   const std::vector<std::string> required{"participant", "node", "dir", "vis_robot", "point_to", "goal", "next"};
   if (header.empty()) {
     throw DecisionFormatError(source_name + ": empty file (expected a header with participant,node,dir,"
@@ -509,11 +501,9 @@ DecisionsRead parseDecisionsCsv(const std::string& raw, const std::string& sourc
   const std::vector<size_t> column = csvColumns(header, required, &column_problem);
   if (!column_problem.empty()) throw fail(column_problem);
   DecisionsRead result;
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (trimBlanks(line).empty()) continue;
+  std::vector<std::string> fields;
+  while (readCsvRow(in, &line_number, &fields)) {
     ++result.rows;
-    const std::vector<std::string> fields = splitCsvLine(line);
     for (size_t r = 0; r < required.size(); ++r) {
       if (column[r] >= fields.size()) {
         throw fail("missing value for '" + required[r] + "' (column " + std::to_string(column[r] + 1) + ")");

@@ -23,6 +23,24 @@ std::vector<std::string> splitCsvLine(const std::string& line) {
   return fields;
 }
 
+std::vector<std::string> readCsvHeader(std::istream& in, int* line_number) {
+  std::vector<std::string> header;
+  readCsvRow(in, line_number, &header);
+  return header;
+}
+
+bool readCsvRow(std::istream& in, int* line_number, std::vector<std::string>* fields) {
+  std::string line;
+  while (std::getline(in, line)) {
+    ++*line_number;
+    if (trimBlanks(line).empty()) continue;
+    *fields = splitCsvLine(line);
+    return true;
+  }
+  fields->clear();
+  return false;
+}
+
 IntParse parseInt(const std::string& text, long long* value) {
   if (text.empty()) return IntParse::NotInteger;
   size_t used = 0;

@@ -17,19 +17,13 @@ import unittest
 
 import yaml
 
+from test_tool_inputs import find_tool
+
 ROOT = os.path.realpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 MAP = os.path.join(ROOT, "maps", "fig1.yaml")
 GRAPH = os.path.join(ROOT, "maps", "graphs", "fig1.yaml")
 MODEL_FIELDS = ["visibility_cone", "robot_follow_probability", "gaussian_variance", "gaussian_share",
                 "visibility_range", "allow_place_at_current", "goal_attracts", "unknown_blocks_sight"]
-
-
-def find_tool(name):
-    for entry in os.environ.get("CMAKE_PREFIX_PATH", "").split(os.pathsep):
-        candidate = os.path.join(entry, "lib", "multi_robot_guidance", name)
-        if entry and os.access(candidate, os.X_OK):
-            return candidate
-    return None
 
 
 TOOLS = {name: find_tool(name) for name in ("fit_human_model", "solve_policies", "evaluate")}

@@ -2,6 +2,7 @@
 // Reading the project's CSV inputs (instances, observed decisions): the text checks, the line
 // split, integer fields and the header's columns, once for every reader. Each reader throws its
 // own error type with "FILE:LINE: what".
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,13 @@ std::string trimBlanks(const std::string& s);
 // The comma-separated fields of a line, each trimmed (no quoting: the project's CSVs have none);
 // a trailing comma gives a last empty field.
 std::vector<std::string> splitCsvLine(const std::string& line);
+
+// The header: the fields of the first non-blank line of `in` (empty at the end of the stream);
+// `line_number` counts the lines read.
+std::vector<std::string> readCsvHeader(std::istream& in, int* line_number);
+// The next non-blank line's fields into `fields`; false at the end of the stream. `line_number`
+// counts the lines read (the row's own at return).
+bool readCsvRow(std::istream& in, int* line_number, std::vector<std::string>* fields);
 
 // How an integer field reads: a number, not an integer at all, or an integer too large for
 // 64 bits (std::stoll's out_of_range).
