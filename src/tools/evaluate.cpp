@@ -348,7 +348,8 @@ std::string settingsText(const ToolOptions& options, const mrg::GuidanceProblemP
   }
   out << "- episode seed: " << options.seed << "; robots " << options.min_robots << ".." << options.last_robots
       << "; one VI solve per goal with maxRobots = " << problem_params.max_robots << "; model preset "
-      << problem_params.preset << "\n";
+      << problem_params.preset
+      << (problem_params.model_file.empty() ? "" : " + `" + problem_params.model_file + "`") << "\n";
   out << "- parameters:\n```\n" << mrg::describeFields(m.fields()) << mrg::describeFields(v.fields())
       << mrg::describeFields(e.fields());
   if (options.run_uct) {

@@ -52,8 +52,10 @@ int run(const std::vector<std::string>& args) {
   if (goal != kNoVertex && !graph.contains(goal)) {
     throw UsageError("--goal " + std::to_string(goal) + " is not a vertex of " + graph_path);
   }
+  const std::string model_name =
+      params.model_file.empty() ? params.preset : params.preset + " + " + params.model_file;
   std::printf("# model %s, goal %d\ncur_node,cur_dir,vis_robot,point_to,next,probability\n",
-              params.preset.c_str(), goal);
+              model_name.c_str(), goal);
   for (VertexId v = 0; v < static_cast<VertexId>(graph.numVertices()); ++v) {
     if (v == goal) continue;
     std::vector<VertexId> vis{kNoVertex};
