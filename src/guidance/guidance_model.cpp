@@ -178,7 +178,8 @@ size_t GuidanceModel::nextCombo(VertexId node, VertexId vis_robot, VertexId next
 void GuidanceModel::motionProbabilities(VertexId node, DirectionBin dir, int point_to, VertexId vis_robot,
                                         VertexId goal, MotionGeometry& scratch,
                                         std::vector<double>& probs) const {
-  motionGeometry(graph_, visibility_, params_.goal_attracts, node, dir, point_to, vis_robot, goal, scratch);
+  motionGeometry(graph_, visibility_, params_.goal_attracts, node, dir, point_to, vis_robot, goal, scratch,
+                 &params_.visibility_cone);
   mrg::motionProbabilities(scratch, params_, probs);
 }
 

@@ -27,12 +27,12 @@ MotionCase motionCase(const MotionGeometry& g, double visibility_cone) {
 
 void motionGeometry(const Graph& graph, const VisibilityTable& visibility, bool goal_attracts,
                     VertexId node, DirectionBin dir, int point_to, VertexId vis_robot,
-                    VertexId goal, MotionGeometry& out) {
+                    VertexId goal, MotionGeometry& out, const double* only_cone) {
   const auto& adj = graph.adjacentNodes(node);
   out.n = adj.size();
   out.robot_diff = out.goal_diff = kInfinity;
   out.robot_best = out.goal_best = out.pointed = MotionGeometry::kNone;
-  out.case2_diffs.assign(out.n, 0.0);
+  out.case2_diffs.clear();
   if (out.n == 0) return;
   const double cur_angle = binCenterAngle(dir);
   const bool assigned = point_to != kPointNone && point_to != kPointUnassigned;
@@ -41,19 +41,24 @@ void motionGeometry(const Graph& graph, const VisibilityTable& visibility, bool 
     if (it != adj.end() && *it == point_to) out.pointed = static_cast<size_t>(it - adj.begin());
   }
   // Case 1: the tracked robot inside the cone, else (goal_attracts) the visible goal inside it.
+  // With only_cone, what that cone does not use is left out (the model's tables need one cone).
+  auto used = [only_cone](double diff) { return only_cone == nullptr || diff < *only_cone; };
   if (vis_robot != kNoVertex) {
     const double angle = nodeAngle(graph, node, vis_robot);
     out.robot_diff = absAngleDiff(angle, cur_angle);
-    out.robot_best = nearestAdjacent(graph, node, angle);
+    if (used(out.robot_diff)) out.robot_best = nearestAdjacent(graph, node, angle);
   }
-  if (goal_attracts && goal != kNoVertex && goal != node && graph.contains(goal) &&
+  const bool robot_attracts = only_cone != nullptr && out.robot_diff < *only_cone;
+  if (!robot_attracts && goal_attracts && goal != kNoVertex && goal != node && graph.contains(goal) &&
       visibility.visible(node, goal)) {
     const double angle = nodeAngle(graph, node, goal);
     out.goal_diff = absAngleDiff(angle, cur_angle);
-    out.goal_best = nearestAdjacent(graph, node, angle);
+    if (used(out.goal_diff)) out.goal_best = nearestAdjacent(graph, node, angle);
   }
+  if (only_cone != nullptr && motionCase(out, *only_cone) != MotionCase::Gaussian) return;
   // Case 2: a Gaussian around the arrow's direction, or around curDir without an arrow.
   const double exp_dir = assigned ? nodeAngle(graph, node, point_to) : cur_angle;
+  out.case2_diffs.resize(out.n);
   for (size_t i = 0; i < out.n; ++i) out.case2_diffs[i] = absAngleDiff(nodeAngle(graph, node, adj[i]), exp_dir);
 }
 
@@ -89,7 +94,8 @@ void humanMotionProbabilities(const Graph& graph, const VisibilityTable& visibil
                               int point_to, VertexId vis_robot, VertexId goal,
                               std::vector<double>& probs) {
   MotionGeometry g;
-  motionGeometry(graph, visibility, params.goal_attracts, node, dir, point_to, vis_robot, goal, g);
+  motionGeometry(graph, visibility, params.goal_attracts, node, dir, point_to, vis_robot, goal, g,
+                 &params.visibility_cone);
   motionProbabilities(g, params, probs);
 }
 

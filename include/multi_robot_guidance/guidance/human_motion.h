@@ -45,9 +45,12 @@ MotionCase motionCase(const MotionGeometry& g, double visibility_cone);
 // The geometry of state (node, dir, point_to, vis_robot) with `goal` (used only when
 // goal_attracts; kNoVertex for none). point_to is kPointNone, kPointUnassigned (treated as no
 // arrow) or an adjacent node; vis_robot kNoVertex or another node. Reuses out.case2_diffs.
+// With `only_cone`, only what motionProbabilities needs with that visibility_cone is computed
+// (the goal's part not when the robot attracts, the nearest node only for what attracts, the
+// Case-2 differences only in Case 2): the geometry is then good for that cone alone.
 void motionGeometry(const Graph& graph, const VisibilityTable& visibility, bool goal_attracts,
                     VertexId node, DirectionBin dir, int point_to, VertexId vis_robot,
-                    VertexId goal, MotionGeometry& out);
+                    VertexId goal, MotionGeometry& out, const double* only_cone = nullptr);
 
 // The distribution over the adjacent nodes (by id) under `params` (its visibility_cone,
 // robot_follow_probability, gaussian_variance and gaussian_share; the geometry already holds
