@@ -6,6 +6,7 @@ into the fuzz build folder every run; nothing of it is committed):
   24 x 24 crop of its image (the whole images are up to 1.2 MB); the small room below too.
 - fuzz_graph_yaml: maps/graphs/*.yaml and the 4-vertex graph below.
 - fuzz_instances_csv: the first rows of the reference instance files when ../shared is there.
+- fuzz_decisions_csv: a few decisions on the 4-vertex graph of fuzz_decisions_csv.cpp.
 - SEEDS/inputs/: a 4 m x 3 m room (room.yaml, room.pgm) and a 4-vertex graph (graph.yaml) on it,
   from which scripts/fuzz.sh makes the policy-file seeds with solve_policies.
 
@@ -24,6 +25,11 @@ ROOM_YAML = ("image: room.pgm\nresolution: 0.1\norigin: [0.0, 0.0, 0.0]\nnegate:
              "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
 GRAPH_YAML = ("- {id: 0, x: 1.0, y: 1.0, edges: [1, 3]}\n- {id: 1, x: 3.0, y: 1.0, edges: [0, 2]}\n"
               "- {id: 2, x: 3.0, y: 2.0, edges: [1, 3]}\n- {id: 3, x: 1.0, y: 2.0, edges: [2, 0]}\n")
+
+# On the graph of fuzz_decisions_csv.cpp (edges 0-1, 1-2, 2-3, 0-2): a robot tracked, an arrow,
+# UNASSIGNED, columns in another order with one more.
+DECISIONS_CSV = ("participant,node,dir,vis_robot,point_to,goal,next\np1,0,0,-1,-2,3,1\np1,1,4,2,-2,3,2\n"
+                 "p2,2,8,-1,3,0,3\np2,0,12,-1,-1,3,2\n")
 
 
 def room_pgm(width=40, height=30):
@@ -61,6 +67,7 @@ def main(seeds):
         write(os.path.join(seeds, "fuzz_instances_csv", os.path.basename(csv)), b"".join(rows))
     os.makedirs(os.path.join(seeds, "fuzz_instances_csv"), exist_ok=True)
     os.makedirs(os.path.join(seeds, "fuzz_policy_file"), exist_ok=True)
+    write(os.path.join(seeds, "fuzz_decisions_csv", "decisions.csv"), DECISIONS_CSV)
     write(os.path.join(seeds, "inputs", "room.yaml"), ROOM_YAML)
     write(os.path.join(seeds, "inputs", "room.pgm"), room_pgm())
     write(os.path.join(seeds, "inputs", "graph.yaml"), GRAPH_YAML)
