@@ -100,9 +100,11 @@ void printUsage(std::ostream& out, mrg::ModelParams model, mrg::ValueIterationPa
          "  --out FILE          output CSV, written atomically (required)\n"
          "  --expected-only     compute the VI expected distances only (no simulated episodes)\n"
          "  --max-robots M      robots 1..M (default 5); one solve per goal with maxRobots = M\n"
-         "  --model NAME        parameter preset: exp1 (default, the paper's Experiment 1) or exp2\n"
+         "  --model NAME|FILE   parameter preset: exp1 (default, the paper's Experiment 1) or exp2\n"
          "                      (30 m visibility, no placement at the current node, the goal\n"
-         "                      attracts); flags below override single fields\n"
+         "                      attracts), or a model parameter file (preset: NAME and fields\n"
+         "                      name: value, e.g. fit_human_model's fitted_model.yaml); flags\n"
+         "                      below override single fields\n"
          "  --threads N         worker threads over goals (default 0: all cores)\n"
          "  --help              this text\n"
          "\n"
@@ -347,7 +349,8 @@ std::string settingsText(const ToolOptions& options, const mrg::GuidanceProblemP
   }
   out << "- episode seed: " << options.seed << "; robots " << options.min_robots << ".." << options.last_robots
       << "; one VI solve per goal with maxRobots = " << problem_params.max_robots << "; model preset "
-      << problem_params.preset << "\n";
+      << problem_params.preset
+      << (problem_params.model_file.empty() ? "" : " + `" + problem_params.model_file + "`") << "\n";
   out << "- parameters:\n```\n" << mrg::describeFields(m.fields()) << mrg::describeFields(v.fields())
       << mrg::describeFields(e.fields());
   if (options.run_uct) {

@@ -4,7 +4,7 @@
 // with it. vis_robot -1 = NONE, point_to -2 = NONE; UNASSIGNED states (never waited in) are left
 // out.
 //
-//   print_motion --map MAP.yaml --graph GRAPH.yaml [--goal G] [--model exp1|exp2] [model flags]
+//   print_motion --map MAP.yaml --graph GRAPH.yaml [--goal G] [--model exp1|exp2|FILE] [model flags]
 //
 // Exit codes: 0 done, 1 the map or graph could not be read, 2 bad command line.
 #include <cstdio>
@@ -19,8 +19,9 @@ using namespace mrg;
 
 namespace {
 void usage(std::ostream& out) {
-  out << "usage: print_motion --map MAP.yaml --graph GRAPH.yaml [--goal G] [--model exp1|exp2]"
-         " [model flags]\n";
+  out << "usage: print_motion --map MAP.yaml --graph GRAPH.yaml [--goal G] [--model exp1|exp2|FILE]"
+         " [model flags]\n"
+         "  --model FILE: a model parameter file (preset: NAME and fields name: value)\n";
   ModelParams params;
   out << "model flags:\n" << describeFields(params.fields());
 }
@@ -51,8 +52,10 @@ int run(const std::vector<std::string>& args) {
   if (goal != kNoVertex && !graph.contains(goal)) {
     throw UsageError("--goal " + std::to_string(goal) + " is not a vertex of " + graph_path);
   }
+  const std::string model_name =
+      params.model_file.empty() ? params.preset : params.preset + " + " + params.model_file;
   std::printf("# model %s, goal %d\ncur_node,cur_dir,vis_robot,point_to,next,probability\n",
-              params.preset.c_str(), goal);
+              model_name.c_str(), goal);
   for (VertexId v = 0; v < static_cast<VertexId>(graph.numVertices()); ++v) {
     if (v == goal) continue;
     std::vector<VertexId> vis{kNoVertex};
