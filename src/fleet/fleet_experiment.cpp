@@ -47,6 +47,14 @@ std::vector<FleetInstance> randomFleetInstances(const Graph& graph, const std::v
   return instances;
 }
 
+std::unique_ptr<FleetPlanner> makeFleetPlanner(const std::string& name, const FleetDomain& domain,
+                                               const UctParams& uct, const FleetInstance& instance) {
+  if (name == "single_robot") return std::make_unique<SingleRobotPlanner>(domain);
+  if (name == "heuristic") return std::make_unique<HeuristicPlanner>(domain);
+  if (name == "uct") return std::make_unique<UctPlanner>(domain, uct, splitmix64(instance.person_seed ^ 0x75637475ULL));
+  throw std::invalid_argument("makeFleetPlanner: unknown planner '" + name + "' (single_robot, heuristic, uct)");
+}
+
 FleetEpisodeResult runFleetEpisode(const FleetDomain& domain, FleetPlanner& planner, const FleetInstance& instance,
                                    int max_instant, std::vector<std::pair<FleetAction, FleetStep>>* trace) {
   FleetState s = domain.startState(instance.start, instance.prev, instance.goal, instance.assigned, instance.task_seed);
@@ -91,18 +99,95 @@ std::string number(double v, const char* format = "%.6g") {
 
 }  // namespace
 
+namespace {
+
+const char* const kInstancesHeader =
+    "instance,planner,robot_speed,utility_weight,start_node,goal_node,time,utility_loss,reward,distance,"
+    "normalised_time,capped";
+
+}  // namespace
+
+FleetRun makeFleetRun(const FleetInstance& instance, const std::string& planner, const FleetParams& params,
+                      const FleetEpisodeResult& result) {
+  FleetRun run;
+  run.instance = instance.id;
+  run.planner = planner;
+  run.robot_speed = params.robot_speed;
+  run.utility_weight = params.utility_weight;
+  run.start_node = instance.start;
+  run.goal_node = instance.goal;
+  run.result = result;
+  run.normalised_time = result.shortest_time > 0 ? result.time / result.shortest_time : 0.0;
+  return run;
+}
+
 std::string fleetInstancesCsv(const std::vector<FleetRun>& runs) {
   std::ostringstream out;
-  out << "instance,planner,robot_speed,utility_weight,start_node,goal_node,time,utility_loss,reward,distance,"
-         "normalised_time,capped\n";
+  out << kInstancesHeader << "\n";
   for (const FleetRun& r : runs) {
     const FleetEpisodeResult& e = r.result;
     out << r.instance << "," << r.planner << "," << number(r.robot_speed) << "," << number(r.utility_weight) << ","
         << r.start_node << "," << r.goal_node << "," << number(e.time, "%.4f") << "," << number(e.utility_loss, "%.4f")
         << "," << number(e.reward, "%.4f") << "," << number(e.distance, "%.4f") << ","
-        << number(e.shortest_time > 0 ? e.time / e.shortest_time : 0.0, "%.5f") << "," << (e.capped ? 1 : 0) << "\n";
+        << number(r.normalised_time, "%.5f") << "," << (e.capped ? 1 : 0) << "\n";
   }
   return out.str();
+}
+
+std::vector<FleetRun> parseFleetInstancesCsv(const std::string& text, const std::string& source) {
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 1;
+  if (!std::getline(in, line) || line != kInstancesHeader) {
+    throw std::runtime_error(source + ": line 1: not an evaluate_fleet instances.csv (expected the header '" +
+                             std::string(kInstancesHeader) + "')");
+  }
+  std::vector<FleetRun> runs;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const auto bad = [&](const std::string& why) {
+      return std::runtime_error(source + ": line " + std::to_string(line_no) + ": " + why + ": '" + line + "'");
+    };
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    std::string cell;
+    while (std::getline(row, cell, ',')) cells.push_back(cell);
+    if (cells.size() != 12) throw bad("expected 12 columns, got " + std::to_string(cells.size()));
+    const auto real = [&](size_t i) {
+      size_t used = 0;
+      double v = 0.0;
+      try {
+        v = std::stod(cells[i], &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != cells[i].size() || !std::isfinite(v)) throw bad("column " + std::to_string(i + 1) + " is not a number");
+      return v;
+    };
+    const auto integer = [&](size_t i) {
+      const double v = real(i);
+      if (v != std::floor(v) || std::fabs(v) > 2e9) throw bad("column " + std::to_string(i + 1) + " is not an integer");
+      return static_cast<int>(v);
+    };
+    FleetRun r;
+    r.instance = integer(0);
+    r.planner = cells[1];
+    if (r.planner.empty()) throw bad("no planner");
+    r.robot_speed = real(2);
+    r.utility_weight = real(3);
+    r.start_node = integer(4);
+    r.goal_node = integer(5);
+    r.result.time = real(6);
+    r.result.utility_loss = real(7);
+    r.result.reward = real(8);
+    r.result.distance = real(9);
+    r.normalised_time = real(10);
+    const int capped = integer(11);
+    if (capped != 0 && capped != 1) throw bad("capped is not 0 or 1");
+    r.result.capped = capped == 1;
+    runs.push_back(r);
+  }
+  return runs;
 }
 
 std::vector<FleetSettingSummary> summarizeFleetRuns(const std::vector<FleetRun>& runs, const std::string& baseline) {
@@ -123,7 +208,7 @@ std::vector<FleetSettingSummary> summarizeFleetRuns(const std::vector<FleetRun>&
     std::map<int, double> reward_by_instance;
     for (const FleetRun* r : group) {
       const FleetEpisodeResult& e = r->result;
-      normalised.push_back(e.shortest_time > 0 ? e.time / e.shortest_time : 0.0);
+      normalised.push_back(r->normalised_time);
       loss.push_back(e.utility_loss);
       reward.push_back(e.reward);
       time.push_back(e.time);

@@ -2,7 +2,10 @@
 // a map + graph are run by each planner (single_robot, heuristic, uct) at each robot speed and
 // utility weight; writes instances.csv (one row per instance, planner, speed and weight),
 // summary.csv and summary.md (means, standard errors, paired t-tests against single_robot) into
-// --out-dir. Progress with an estimate of the time left goes to stderr.
+// --out-dir. Progress with an estimate of the time left goes to stderr. --instance-range A..B runs
+// only instances A..B of the --num-instances (a shard: every instance's seeds depend on the seed
+// and its id alone); --merge DIR,... merges the instances.csv of such shards into the tables of a
+// single run (scripts/dask_evaluate_fleet.py runs the shards on a Dask cluster).
 //
 // Exit codes: 0 done, 1 an input or the output failed (nothing written), 2 bad command line.
 #include <algorithm>
@@ -11,6 +14,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <string>
@@ -23,6 +27,7 @@
 #include "multi_robot_guidance/graph/graph_io.h"
 #include "multi_robot_guidance/map/map_loader.h"
 #include "multi_robot_guidance/util/atomic_file.h"
+#include "multi_robot_guidance/util/files.h"
 #include "multi_robot_guidance/util/parallel.h"
 
 namespace {
@@ -51,7 +56,8 @@ void printUsage(std::ostream& out) {
   out << "Usage: evaluate_fleet --map MAP.yaml --graph GRAPH.yaml --out-dir DIR [--planners LIST]\n"
          "                      [--robot-speeds LIST] [--utility-weights LIST] [--num-instances N]\n"
          "                      [--seed S] [--budget-factor F | --rollouts R] [--threads T] [--jobs J]\n"
-         "                      [--robots N] [--home-bases LIST] [parameters]\n"
+         "                      [--robots N] [--home-bases LIST] [--instance-range A..B]\n"
+         "                      [--merge DIR,DIR,...] [parameters]\n"
          "\n"
          "The fleet domain of Khandelwal, Barrett and Stone (AAMAS 2015): robots with background tasks\n"
          "guide a person. Each of --num-instances random instances (a robot drawn uniformly, the person\n"
@@ -86,6 +92,11 @@ void printUsage(std::ostream& out) {
          "                        but with --budget-factor the jobs share the cores)\n"
          "  --robots N            fleet size, home bases spread over the graph (default 10)\n"
          "  --home-bases LIST     the home base vertex of each robot instead\n"
+         "  --instance-range A..B run only the instances A to B (0-based, inclusive) of the\n"
+         "                        --num-instances: a shard; its rows are those of a whole run\n"
+         "  --merge DIR,...       run nothing: merge the instances.csv of the shards in these folders\n"
+         "                        (run with the same flags and --instance-range) into the files of a\n"
+         "                        single run; every (setting, instance) exactly once, else exit 1\n"
          "  --preset NAME         fleet parameter preset: aamas2015 (the default values below)\n"
          "  --help                this text\n"
          "\n"
@@ -125,6 +136,8 @@ struct ToolOptions {
   int jobs = 1;
   int robots = 10;
   std::vector<mrg::VertexId> home_bases;
+  int first_instance = 0, last_instance = -1;  // --instance-range (-1: to the last one)
+  std::vector<std::string> merge_dirs;          // --merge
   bool help = false;
 };
 
@@ -186,6 +199,23 @@ ToolOptions parseOptions(const std::vector<std::string>& args, mrg::FleetParams&
         std::string item;
         while (std::getline(list, item, ',')) o.home_bases.push_back(parseInteger("--home-bases", item));
         if (o.home_bases.empty()) throw UsageError("--home-bases: empty list");
+      })
+      .option("--instance-range", [&](const std::string& t) {
+        const auto dots = t.find("..");
+        if (dots == std::string::npos) throw UsageError("--instance-range: '" + t + "' is not a range A..B");
+        o.first_instance = parseInteger("--instance-range", t.substr(0, dots));
+        o.last_instance = parseInteger("--instance-range", t.substr(dots + 2));
+        if (o.first_instance < 0 || o.last_instance < o.first_instance) {
+          throw UsageError("--instance-range: '" + t + "' is not a range A..B with 0 <= A <= B");
+        }
+      })
+      .option("--merge", [&](const std::string& t) {
+        std::stringstream list(t);
+        std::string dir;
+        while (std::getline(list, dir, ',')) {
+          if (!dir.empty()) o.merge_dirs.push_back(dir);
+        }
+        if (o.merge_dirs.empty()) throw UsageError("--merge: empty list");
       });
   if (!mrg::wantsHelp(args)) {
     // The preset first, so that the field flags change it.
@@ -200,11 +230,63 @@ ToolOptions parseOptions(const std::vector<std::string>& args, mrg::FleetParams&
   if (cl.given("--budget-factor") && cl.given("--rollouts")) {
     throw UsageError("give either --budget-factor or --rollouts, not both");
   }
+  if (o.last_instance >= o.num_instances) {
+    throw UsageError("--instance-range: instance " + std::to_string(o.last_instance) + " but --num-instances is " +
+                     std::to_string(o.num_instances) + " (instances 0.." + std::to_string(o.num_instances - 1) + ")");
+  }
+  if (!o.merge_dirs.empty() && cl.given("--instance-range")) {
+    throw UsageError("give either --merge or --instance-range, not both");
+  }
   if (cl.given("--robots") && !o.home_bases.empty() && static_cast<int>(o.home_bases.size()) != o.robots) {
     throw UsageError("--robots " + std::to_string(o.robots) + " but --home-bases lists " +
                      std::to_string(o.home_bases.size()) + " vertices");
   }
+  if (o.last_instance < 0) o.last_instance = o.num_instances - 1;
   return o;
+}
+
+// A (planner, robot speed, utility weight) as a name for messages and lookups.
+std::string settingKey(const std::string& planner, double speed, double weight) {
+  return planner + " at robot speed " + mrg::shortestDecimal(speed) + ", utility weight " + mrg::shortestDecimal(weight);
+}
+
+// The rows of the shards' instances.csv in the order of a single run (setting by setting, each
+// instance once), or an error naming the folder when a row is foreign, repeated or missing.
+std::vector<mrg::FleetRun> mergeShards(const std::vector<std::string>& dirs, const std::vector<std::string>& settings,
+                                       int num_instances) {
+  namespace fs = std::filesystem;
+  std::map<std::string, size_t> setting_index;
+  for (size_t i = 0; i < settings.size(); ++i) setting_index[settings[i]] = i;
+  std::vector<mrg::FleetRun> runs(settings.size() * static_cast<size_t>(num_instances));
+  std::vector<std::string> source(runs.size());
+  for (const std::string& dir : dirs) {
+    const std::string path = (fs::path(dir) / "instances.csv").string();
+    for (mrg::FleetRun& r : mrg::parseFleetInstancesCsv(mrg::readWholeFile(path), path)) {
+      const auto it = setting_index.find(settingKey(r.planner, r.robot_speed, r.utility_weight));
+      if (it == setting_index.end()) {
+        throw std::runtime_error(path + ": " + settingKey(r.planner, r.robot_speed, r.utility_weight) +
+                                 " is not a setting of this run (give the shards' flags)");
+      }
+      if (r.instance < 0 || r.instance >= num_instances) {
+        throw std::runtime_error(path + ": instance " + std::to_string(r.instance) + " is not among the " +
+                                 std::to_string(num_instances) + " of --num-instances");
+      }
+      const size_t k = it->second * static_cast<size_t>(num_instances) + static_cast<size_t>(r.instance);
+      if (!source[k].empty()) {
+        throw std::runtime_error(path + ": instance " + std::to_string(r.instance) + " of " + settings[it->second] +
+                                 " is also in " + source[k]);
+      }
+      source[k] = path;
+      runs[k] = std::move(r);
+    }
+  }
+  for (size_t k = 0; k < runs.size(); ++k) {
+    if (source[k].empty()) {
+      throw std::runtime_error("--merge: no shard has instance " + std::to_string(k % static_cast<size_t>(num_instances)) +
+                               " of " + settings[k / static_cast<size_t>(num_instances)]);
+    }
+  }
+  return runs;
 }
 
 std::string listText(const std::vector<double>& values) {
@@ -224,6 +306,7 @@ int run(const std::vector<std::string>& args) {
   }
   std::vector<mrg::ToolFile> inputs = mrg::mapInputFiles("--map", o.map_path);
   inputs.push_back({"--graph", o.graph_path});
+  for (const std::string& dir : o.merge_dirs) inputs.push_back({"--merge", (std::filesystem::path(dir) / "instances.csv").string()});
   std::vector<mrg::ToolFile> outputs = {{"--out-dir", o.out_dir}};
   for (const char* name : {"instances.csv", "summary.csv", "summary.md"}) {
     outputs.push_back({"--out-dir's", (fs::path(o.out_dir) / name).string()});
@@ -251,8 +334,10 @@ int run(const std::vector<std::string>& args) {
     }
   }
   const mrg::VisibilityTable visibility(graph, grid);
-  const std::vector<mrg::FleetInstance> instances = mrg::randomFleetInstances(graph, homes, o.num_instances, o.seed);
-  mrg::makeDirectories(o.out_dir);
+  const std::vector<mrg::FleetInstance> all_instances =
+      mrg::randomFleetInstances(graph, homes, o.num_instances, o.seed);
+  const std::vector<mrg::FleetInstance> instances(all_instances.begin() + o.first_instance,
+                                                  all_instances.begin() + o.last_instance + 1);
 
   // Every (speed, weight) domain first (their constructors check the graph), then the runs.
   std::vector<mrg::FleetDomain> domains;
@@ -267,10 +352,20 @@ int run(const std::vector<std::string>& args) {
       for (const std::string& planner : o.planners) settings.push_back({domains.size() - 1, planner});
     }
   }
-  std::cerr << "evaluate_fleet: " << graph.numVertices() << " vertices, " << homes.size() << " robots, "
-            << instances.size() << " instances x " << settings.size() << " settings\n";
-  const size_t total = settings.size() * instances.size();
-  std::vector<mrg::FleetRun> runs(total);
+  std::vector<std::string> setting_keys;
+  for (const Setting& setting : settings) {
+    const mrg::FleetParams& p = domains[setting.domain].params();
+    setting_keys.push_back(settingKey(setting.planner, p.robot_speed, p.utility_weight));
+  }
+  std::vector<mrg::FleetRun> runs;
+  if (!o.merge_dirs.empty()) runs = mergeShards(o.merge_dirs, setting_keys, o.num_instances);
+  mrg::makeDirectories(o.out_dir);
+  const size_t total = o.merge_dirs.empty() ? settings.size() * instances.size() : 0;
+  if (total > 0) {
+    std::cerr << "evaluate_fleet: " << graph.numVertices() << " vertices, " << homes.size() << " robots, "
+              << instances.size() << " instances x " << settings.size() << " settings\n";
+    runs.resize(total);
+  }
   std::mutex progress_mutex;
   size_t done = 0;
   auto last_report = std::chrono::steady_clock::now();
@@ -278,18 +373,8 @@ int run(const std::vector<std::string>& args) {
     const Setting& setting = settings[k / instances.size()];
     const mrg::FleetInstance& inst = instances[k % instances.size()];
     const mrg::FleetDomain& domain = domains[setting.domain];
-    std::unique_ptr<mrg::FleetPlanner> planner;
-    if (setting.planner == "single_robot") planner = std::make_unique<mrg::SingleRobotPlanner>(domain);
-    else if (setting.planner == "heuristic") planner = std::make_unique<mrg::HeuristicPlanner>(domain);
-    else planner = std::make_unique<mrg::UctPlanner>(domain, uct, mrg::splitmix64(inst.person_seed ^ 0x75637475ULL));
-    mrg::FleetRun& run = runs[k];
-    run.instance = inst.id;
-    run.planner = setting.planner;
-    run.robot_speed = domain.params().robot_speed;
-    run.utility_weight = domain.params().utility_weight;
-    run.start_node = inst.start;
-    run.goal_node = inst.goal;
-    run.result = mrg::runFleetEpisode(domain, *planner, inst);
+    const std::unique_ptr<mrg::FleetPlanner> planner = mrg::makeFleetPlanner(setting.planner, domain, uct, inst);
+    runs[k] = mrg::makeFleetRun(inst, setting.planner, domain.params(), mrg::runFleetEpisode(domain, *planner, inst));
     std::lock_guard<std::mutex> lock(progress_mutex);
     ++done;
     const auto now = std::chrono::steady_clock::now();
@@ -301,15 +386,25 @@ int run(const std::vector<std::string>& args) {
               << " left\n";
   });
 
-  const auto summary = mrg::summarizeFleetRuns(runs);
+  // The summary of the table as written (values as printed), so that merged shards give the
+  // same summary as a single run.
+  const std::string table = mrg::fleetInstancesCsv(runs);
+  const auto summary = mrg::summarizeFleetRuns(mrg::parseFleetInstancesCsv(table, "instances.csv"));
   const fs::path dir(o.out_dir);
-  mrg::writeFileAtomically((dir / "instances.csv").string(), mrg::fleetInstancesCsv(runs));
+  mrg::writeFileAtomically((dir / "instances.csv").string(), table);
   mrg::writeFileAtomically((dir / "summary.csv").string(), mrg::fleetSummaryCsv(summary));
   const std::string title = "Fleet guidance on " + fs::path(o.graph_path).stem().string();
   std::ostringstream md;
   md << mrg::fleetSummaryMarkdown(summary, title) << "\n"
-     << "- map: `" << o.map_path << "`, graph: `" << o.graph_path << "`; " << instances.size()
-     << " random instances (seed " << o.seed << "); home bases";
+     << "- map: `" << o.map_path << "`, graph: `" << o.graph_path << "`; ";
+  if (!o.merge_dirs.empty()) {
+    md << o.num_instances << " random instances merged from " << o.merge_dirs.size() << " shard(s)";
+  } else if (static_cast<int>(instances.size()) == o.num_instances) {
+    md << o.num_instances << " random instances";
+  } else {
+    md << "instances " << o.first_instance << ".." << o.last_instance << " of " << o.num_instances << " random ones";
+  }
+  md << " (seed " << o.seed << "); home bases";
   for (mrg::VertexId h : homes) md << " " << h;
   md << "\n- robot speeds " << listText(o.robot_speeds) << " m/s, utility weights " << listText(o.utility_weights)
      << "; UCT: " << (uct.rollouts > 0 ? std::to_string(uct.rollouts) + " rollouts per decision"
@@ -318,8 +413,8 @@ int run(const std::vector<std::string>& args) {
   mrg::FleetParams shown = fleet;
   mrg::UctParams shown_uct = uct;
   md << mrg::describeFields(flagFields(shown, shown_uct)) << "```\n- time: " << std::fixed << std::setprecision(1)
-     << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s wall, " << o.jobs
-     << " job(s)\n";
+     << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s wall"
+     << (o.merge_dirs.empty() ? ", " + std::to_string(o.jobs) + " job(s)" : std::string(" (the merge)")) << "\n";
   mrg::writeFileAtomically((dir / "summary.md").string(), md.str());
   std::cout << mrg::fleetSummaryMarkdown(summary, title);
   std::cerr << "evaluate_fleet: wrote " << (dir / "instances.csv").string() << ", summary.csv, summary.md\n";

@@ -1,8 +1,10 @@
 #!/usr/bin/python3
 """evaluate_fleet (the fleet domain's batch experiment) on the project's grid map: the output
 files and their columns, one row per (instance, planner, robot speed, utility weight), paired
-instances, the same results for the same seed on any --jobs with --rollouts, refusals of bad
-command lines naming the flag, and scripts/plot_fleet.py drawing its summary.
+instances, the same results for the same seed on any --jobs with --rollouts, shards
+(--instance-range) merged (--merge) into the same bytes as a single run, refusals of bad command
+lines and bad shards naming the flag or file, scripts/plot_fleet.py drawing its summary, and the
+committed open-spaces graph being what build_graph makes of its map.
 
 Runs the built tool (devel lib folder, found through CMAKE_PREFIX_PATH as test_tool_inputs.py
 finds the tools); skipped when it is not built."""
@@ -78,6 +80,61 @@ class EvaluateFleet(unittest.TestCase):
         with open(plot, "rb") as f:
             self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
 
+    def read(self, path):
+        with open(path, "rb") as f:
+            return f.read()
+
+    def test_shards_merge_into_the_single_run(self):
+        common = ["--num-instances", "7", "--rollouts", "30", "--seed", "5", "--robot-speeds", "0.3,1",
+                  "--utility-weights", "0,1"]
+        single = os.path.join(self.dir, "single")
+        result = self.run_tool("--out-dir", single, *common)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        shards = []
+        for first, last in ((4, 6), (0, 1), (2, 3)):  # any order of the shards
+            out = os.path.join(self.dir, "shard%d" % first)
+            result = self.run_tool("--out-dir", out, "--instance-range", "%d..%d" % (first, last), *common)
+            self.assertEqual(result.returncode, 0, result.stderr)
+            rows = self.rows(out)
+            self.assertEqual({int(r["instance"]) for r in rows}, set(range(first, last + 1)))
+            shards.append(out)
+        merged = os.path.join(self.dir, "merged")
+        result = self.run_tool("--out-dir", merged, "--merge", ",".join(shards), *common)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        for name in ("instances.csv", "summary.csv"):
+            self.assertEqual(self.read(os.path.join(merged, name)), self.read(os.path.join(single, name)), name)
+        self.assertEqual(len(self.rows(merged)), 7 * 3 * 2 * 2)
+        # A shard's rows are the single run's rows of its instances.
+        single_rows = [r for r in self.rows(single) if 4 <= int(r["instance"]) <= 6]
+        self.assertEqual(self.rows(shards[0]), single_rows)
+        # Missing, repeated and foreign rows are refused, naming what is wrong; nothing written.
+        bad = os.path.join(self.dir, "bad")
+        for dirs, extra, message in [
+            (shards[:2], [], "no shard has instance 2 of single_robot at robot speed 0.3, utility weight 0"),
+            (shards + shards[:1], [], "instance 4 of single_robot at robot speed 0.3, utility weight 0 is also in"),
+            (shards, ["--planners", "uct"], "single_robot at robot speed 0.3, utility weight 0 is not a setting"),
+        ]:
+            result = self.run_tool("--out-dir", bad, "--merge", ",".join(dirs), *(common + extra))
+            self.assertEqual(result.returncode, 1, result.stderr)
+            self.assertIn(message, result.stderr)
+            self.assertFalse(os.path.exists(os.path.join(bad, "instances.csv")))
+        with open(os.path.join(shards[1], "instances.csv"), "a") as f:
+            f.write("1,uct,0.3,0,3,4,1.0,2.0,oops,1,1,0\n")
+        result = self.run_tool("--out-dir", bad, "--merge", ",".join(shards), *common)
+        self.assertEqual(result.returncode, 1, result.stderr)
+        self.assertIn("instances.csv: line 26: column 9 is not a number", result.stderr)
+
+    def test_committed_open_spaces_graph_is_build_graphs(self):
+        build = find_tool("build_graph")
+        if build is None:
+            self.skipTest("build_graph is not built")
+        out = os.path.join(self.dir, "open_spaces.yaml")
+        subprocess.run([build, "--map", os.path.join(REPO, "maps", "open_spaces.yaml"), "--out", out], check=True,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=TIMEOUT)
+        self.assertEqual(self.read(out), self.read(os.path.join(REPO, "maps", "graphs", "open_spaces.yaml")),
+                         "maps/graphs/open_spaces.yaml is not what build_graph makes of maps/open_spaces.yaml "
+                         "(regenerate it with build_graph --map maps/open_spaces.yaml --out maps/graphs/open_spaces.yaml)")
+
     def test_bad_command_lines_are_refused(self):
         out = os.path.join(self.dir, "out")
         cases = [
@@ -94,6 +151,10 @@ class EvaluateFleet(unittest.TestCase):
             (["--person-speed", "-1"], "person_speed"),
             (["--robot-speed", "1"], "unknown option '--robot-speed'"),
             (["--threads", "0"], "--threads: must be 1..256"),
+            (["--instance-range", "1..5"], "--instance-range: instance 5 but --num-instances is 2"),
+            (["--instance-range", "1-2"], "--instance-range: '1-2' is not a range A..B"),
+            (["--instance-range", "1..0"], "with 0 <= A <= B"),
+            (["--instance-range", "0..1", "--merge", out], "either --merge or --instance-range"),
         ]
         for extra, message in cases:
             result = self.run_tool("--out-dir", out, "--num-instances", "2", *extra)

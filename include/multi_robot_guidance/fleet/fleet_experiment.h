@@ -3,6 +3,7 @@
 // of a planner, the per-instance table and the summary with paired tests.
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,12 @@ struct FleetEpisodeResult {
   bool capped = false;        // ended by the time cap
 };
 
+// The planner `name` (single_robot, heuristic, uct) as evaluate_fleet runs it on `instance`: UCT
+// seeded from the instance's person seed (so a run does not depend on which others run).
+// Throws std::invalid_argument for another name.
+std::unique_ptr<FleetPlanner> makeFleetPlanner(const std::string& name, const FleetDomain& domain,
+                                               const UctParams& uct, const FleetInstance& instance);
+
 // One episode: the planner decides until WAIT, each action applied (and observed), until the
 // goal or the cap. Throws std::logic_error when a planner returns an inapplicable action or more
 // than max_instant actions in a row without WAIT.
@@ -57,14 +64,26 @@ struct FleetRun {
   double utility_weight = 0.0;
   VertexId start_node = kNoVertex, goal_node = kNoVertex;
   FleetEpisodeResult result;
+  double normalised_time = 0.0;  // result.time / result.shortest_time (0 when that is 0)
 };
+
+// A run of `planner` on `instance` with its result (normalised_time filled in).
+FleetRun makeFleetRun(const FleetInstance& instance, const std::string& planner, const FleetParams& params,
+                      const FleetEpisodeResult& result);
 
 // The header and rows of instances.csv: instance,planner,robot_speed,utility_weight,start_node,
 // goal_node,time,utility_loss,reward,distance,normalised_time,capped.
 std::string fleetInstancesCsv(const std::vector<FleetRun>& runs);
+// The rows of an instances.csv text (its header checked) with the values as printed (time,
+// utility_loss, reward, distance, normalised_time, capped; shortest_time, steps and actions 0).
+// fleetInstancesCsv of the result gives the same text. Throws std::runtime_error naming `source`
+// and the line on a malformed table.
+std::vector<FleetRun> parseFleetInstancesCsv(const std::string& text, const std::string& source);
 
 // Per (planner, robot speed, utility weight): means and standard errors, and the paired t-test
 // of each planner against `baseline` (single_robot) on reward over the same instances.
+// evaluate_fleet summarises the runs as parsed back from its instances.csv, so that a merge of
+// shards (which has only their tables) gives the same summary as a single run.
 struct FleetSettingSummary {
   std::string planner;
   double robot_speed = 0.0, utility_weight = 0.0;
