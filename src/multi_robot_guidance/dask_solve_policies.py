@@ -80,17 +80,19 @@ def incomplete_index_problem(text):
     return None
 
 
-def find_solve_policies(explicit):
-    """The solve_policies executable: --solve-policies, else programs.find_program (the catkin
-    prefixes on CMAKE_PREFIX_PATH, PATH, this checkout's build folders)."""
+def find_executable(name, explicit):
+    """The executable `name`: `explicit` (its --NAME flag's value, NAME with dashes), else
+    programs.find_program (the catkin prefixes on CMAKE_PREFIX_PATH, PATH, this checkout's build
+    folders)."""
+    flag = "--" + name.replace("_", "-")
     if explicit:
         if not (os.path.isfile(explicit) and os.access(explicit, os.X_OK)):
-            raise RunnerError(f"--solve-policies: {explicit} is not an executable file")
+            raise RunnerError(f"{flag}: {explicit} is not an executable file")
         return os.path.abspath(explicit)
-    found = find_program("solve_policies")
+    found = find_program(name)
     if found:
         return found
-    raise RunnerError("solve_policies not found (source a devel/setup.bash, or give --solve-policies PATH)")
+    raise RunnerError(f"{name} not found (source a devel/setup.bash, or give {flag} PATH)")
 
 
 def count_vertices(graph_path):
@@ -204,50 +206,108 @@ def run_shard(task):
             shutil.rmtree(scratch, ignore_errors=True)
 
 
-def parse_args(argv):
-    passthrough = []
+def open_cluster(args, module):
+    """(client, cluster) for --scheduler or --local-workers (cluster None for a running one).
+    The tasks of `module` go to the workers by value, not as a reference to the module: a worker
+    needs Python, Dask and the executable, not this package. Raises RunnerError when the cluster
+    has no workers."""
+    import cloudpickle
+    from dask.distributed import Client, LocalCluster
+
+    cloudpickle.register_pickle_by_value(module)
+    cluster = None
+    if args.local_workers is not None:
+        cluster = LocalCluster(n_workers=args.local_workers, threads_per_worker=1, processes=True,
+                               host="127.0.0.1", scheduler_port=0, dashboard_address=None,
+                               silence_logs=40)
+        client = Client(cluster)
+    else:
+        client = Client(args.scheduler, timeout=30)
+    if sum(client.nthreads().values()) == 0:
+        address = client.scheduler.address
+        close_cluster(client, cluster)
+        raise RunnerError(f"the cluster at {address} has no workers")
+    return client, cluster
+
+
+def close_cluster(client, cluster):
+    client.close()
+    if cluster is not None:
+        cluster.close()
+
+
+def reports_as_completed(futures):
+    """The tasks' results as they come; the first task that failed after its retries cancels the
+    others and raises RunnerError with its error."""
+    from dask.distributed import as_completed
+
+    try:
+        for future in as_completed(futures):
+            yield future.result()
+    except Exception as err:
+        for f in futures:
+            f.cancel()
+        raise RunnerError(str(err))
+
+
+def add_cluster_arguments(parser):
+    """--scheduler | --local-workers, --tasks, --retries and --quiet, shared by the runners."""
+    cluster = parser.add_mutually_exclusive_group(required=True)
+    cluster.add_argument("--scheduler", help="tcp://HOST:PORT of a running Dask scheduler")
+    cluster.add_argument("--local-workers", type=int, help="start a LocalCluster on 127.0.0.1")
+    parser.add_argument("--tasks", type=int, default=0, help="number of shards (default: 2 x threads)")
+    parser.add_argument("--retries", type=int, default=1)
+    parser.add_argument("--quiet", action="store_true")
+
+
+def check_cluster_arguments(parser, args):
+    if args.local_workers is not None and args.local_workers < 1:
+        parser.error("--local-workers: must be at least 1")
+    if args.tasks < 0:
+        parser.error("--tasks: must be >= 0")
+    if args.retries < 0:
+        parser.error("--retries: must be >= 0")
+    if args.scheduler is not None and not re.match(r"^[a-z]+://", args.scheduler):
+        parser.error("--scheduler: expected an address like tcp://HOST:PORT")
+
+
+def split_passthrough(argv):
+    """(own arguments, the arguments after '--' for the executable)."""
     if "--" in argv:
         cut = argv.index("--")
-        argv, passthrough = argv[:cut], argv[cut + 1:]
+        return argv[:cut], argv[cut + 1:]
+    return argv, []
+
+
+def parse_args(argv):
+    argv, passthrough = split_passthrough(argv)
     parser = argparse.ArgumentParser(
         prog="dask_solve_policies.py",
         description="Precompute policies with solve_policies shards spread over a Dask cluster.")
     parser.add_argument("--map", required=True)
     parser.add_argument("--graph", required=True)
     parser.add_argument("--out", required=True)
-    cluster = parser.add_mutually_exclusive_group(required=True)
-    cluster.add_argument("--scheduler", help="tcp://HOST:PORT of a running Dask scheduler")
-    cluster.add_argument("--local-workers", type=int, help="start a LocalCluster on 127.0.0.1")
-    parser.add_argument("--tasks", type=int, default=0, help="number of shards (default: 2 x threads)")
+    add_cluster_arguments(parser)
     parser.add_argument("--goals", default="all")
     parser.add_argument("--max-robots", type=int, default=5)
     parser.add_argument("--model", default="exp1")
     parser.add_argument("--threads-per-task", type=int, default=1)
     parser.add_argument("--gather-bytes", action="store_true")
-    parser.add_argument("--retries", type=int, default=1)
     parser.add_argument("--solve-policies", default="")
     parser.add_argument("--keep-parts", action="store_true")
-    parser.add_argument("--quiet", action="store_true")
     args = parser.parse_args(argv)
-    if args.local_workers is not None and args.local_workers < 1:
-        parser.error("--local-workers: must be at least 1")
-    if args.tasks < 0:
-        parser.error("--tasks: must be >= 0")
+    check_cluster_arguments(parser, args)
     if args.threads_per_task < 1:
         parser.error("--threads-per-task: must be at least 1")
     if args.max_robots < 1:
         parser.error("--max-robots: must be at least 1")
-    if args.retries < 0:
-        parser.error("--retries: must be >= 0")
-    if args.scheduler is not None and not re.match(r"^[a-z]+://", args.scheduler):
-        parser.error("--scheduler: expected an address like tcp://HOST:PORT")
     args.passthrough = passthrough
     return args
 
 
 def run(args):
     log = (lambda *a: None) if args.quiet else (lambda *a: print(*a, flush=True))
-    exe = find_solve_policies(args.solve_policies)
+    exe = find_executable("solve_policies", args.solve_policies)
     for path, what in ((args.map, "--map"), (args.graph, "--graph")):
         if not os.path.isfile(path):
             raise RunnerError(f"{what}: {path} does not exist")
@@ -276,25 +336,10 @@ def run(args):
             raise RunnerError(f"{args.map}: its image is called {image_name}; rename it")
         solve_args = ["--map", "map.yaml", "--graph", "graph.yaml"] + solve_args[4:]
 
-    import cloudpickle
-    from dask.distributed import Client, LocalCluster
-
-    # The tasks (run_shard) go to the workers by value, not as a reference to this module: a
-    # worker needs Python, Dask and solve_policies, not this package.
-    cloudpickle.register_pickle_by_value(sys.modules[__name__])
-    cluster = None
     t0 = time.time()
-    if args.local_workers is not None:
-        cluster = LocalCluster(n_workers=args.local_workers, threads_per_worker=1, processes=True,
-                               host="127.0.0.1", scheduler_port=0, dashboard_address=None,
-                               silence_logs=40)
-        client = Client(cluster)
-    else:
-        client = Client(args.scheduler, timeout=30)
+    client, cluster = open_cluster(args, sys.modules[__name__])
     try:
         threads = sum(client.nthreads().values())
-        if threads == 0:
-            raise RunnerError(f"the cluster at {client.scheduler.address} has no workers")
         count = args.tasks or 2 * threads
         count = max(1, min(count, goals))
         log(f"dask_solve_policies: {goals} goals in {count} shards on {len(client.nthreads())} workers "
@@ -310,26 +355,14 @@ def run(args):
         else:
             futures = [client.submit(run_shard, t, key=f"solve-shard-{t['shard']}-of-{count}", pure=False,
                                      retries=args.retries) for t in tasks]
-        from dask.distributed import as_completed
-
-        done = 0
-        try:
-            for future in as_completed(futures):
-                report = future.result()
-                done += 1
-                if report["files"]:
-                    for name, data in report["files"].items():
-                        write_atomically(os.path.join(args.out, name), data)
-                log(f"  shard {report['shard']}/{count} on {report['host']}: {report['seconds']:.1f} s "
-                    f"({done}/{count})")
-        except Exception as err:  # a task failed after its retries
-            for f in futures:
-                f.cancel()
-            raise RunnerError(str(err))
+        for done, report in enumerate(reports_as_completed(futures), 1):
+            if report["files"]:
+                for name, data in report["files"].items():
+                    write_atomically(os.path.join(args.out, name), data)
+            log(f"  shard {report['shard']}/{count} on {report['host']}: {report['seconds']:.1f} s "
+                f"({done}/{count})")
     finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
+        close_cluster(client, cluster)
 
     merge = subprocess.run([exe, "--out", args.out, "--merge-shards"], stdout=subprocess.PIPE,
                            stderr=subprocess.PIPE, text=True)

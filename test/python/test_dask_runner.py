@@ -4,7 +4,11 @@ Dask cluster on 127.0.0.1 (2 workers, with a shared output folder and with --gat
 the same policy files as one solve_policies run, byte for byte outside each file's timing region
 (policy_file.h: bytes [128, 152)), and the same index.yaml apart from the recorded solve seconds.
 
-Small on purpose: the project's fig1 map, its graph from build_graph, five goals, two robots.
+Also scripts/dask_evaluate_fleet.py: evaluate_fleet's instances in ranges on the same cluster,
+merged, give the same instances.csv and summary.csv as one evaluate_fleet run with --rollouts.
+
+Small on purpose: the project's fig1 map, its graph from build_graph, five goals, two robots;
+the fleet runs on the grid map's committed graph, 7 instances, 30 rollouts per decision.
 """
 import os
 import re
@@ -18,6 +22,7 @@ from multi_robot_guidance.programs import find_program
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 RUNNER = os.path.join(REPO, "scripts", "dask_solve_policies.py")
+FLEET_RUNNER = os.path.join(REPO, "scripts", "dask_evaluate_fleet.py")
 TIMING_OFFSET, TIMING_SIZE = 128, 24  # kPolicyTimingOffset, kPolicyTimingSize
 GOALS = "0,3,5,8,11"
 ROBOTS = "2"
@@ -140,6 +145,36 @@ class DaskRunnerTest(unittest.TestCase):
         self.assertEqual(proc.returncode, 1)
         self.assertIn("missing.yaml does not exist", proc.stderr)
         self.assertFalse(os.path.exists(os.path.join(self.dir, "never")))
+
+
+class DaskFleetRunnerTest(unittest.TestCase):
+    def test_sharded_sweep_is_the_single_run(self):
+        tool = find_tool("evaluate_fleet")
+        if tool is None:
+            self.skipTest("evaluate_fleet not built (no devel folder found)")
+        with tempfile.TemporaryDirectory(prefix="test_dask_fleet.") as tmp:
+            grid = ["--map", os.path.join(REPO, "maps", "grid.yaml"), "--graph",
+                    os.path.join(REPO, "maps", "graphs", "grid.yaml")]
+            flags = ["--rollouts", "30", "--seed", "4", "--robot-speeds", "0.3,1", "--planners", "single_robot,uct"]
+            single = os.path.join(tmp, "single")
+            proc = run([tool] + grid + ["--num-instances", "7", "--out-dir", single] + flags)
+            self.assertEqual(proc.returncode, 0, proc.stderr)
+            out = os.path.join(tmp, "dask")
+            proc = run([sys.executable, FLEET_RUNNER] + grid + ["--num-instances", "7", "--out-dir", out,
+                                                                 "--local-workers", "2", "--tasks", "3",
+                                                                 "--evaluate-fleet", tool, "--keep-shards", "--"]
+                       + flags)
+            self.assertEqual(proc.returncode, 0, proc.stderr + proc.stdout)
+            self.assertIn("7 instances in 3 shards", proc.stdout)
+            for name in ("instances.csv", "summary.csv"):
+                with open(os.path.join(single, name), "rb") as a, open(os.path.join(out, name), "rb") as b:
+                    self.assertEqual(a.read(), b.read(), name)
+            self.assertEqual(sorted(os.listdir(os.path.join(out, "shards"))), ["shard-0", "shard-1", "shard-2"])
+            # The runner sets the range and the output of each task itself.
+            proc = run([sys.executable, FLEET_RUNNER] + grid + ["--out-dir", out, "--local-workers", "1", "--",
+                                                                 "--instance-range", "0..3"])
+            self.assertEqual(proc.returncode, 2)
+            self.assertIn("--instance-range after '--': the runner sets it", proc.stderr)
 
 
 if __name__ == "__main__":
