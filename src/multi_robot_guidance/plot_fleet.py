@@ -2,7 +2,10 @@
 utility loss against robot speed, one line per planner and utility weight, with standard-error
 whiskers.
 
-  plot_fleet.py --summary DIR_OR_CSV [--title TEXT] --out FILE.png
+  plot_fleet.py --summary DIR_OR_CSV [--summary DIR_OR_CSV ...] [--title TEXT] --out FILE.png
+
+Several --summary (e.g. runs at different robot speeds, with different instance counts) are
+drawn together; a (planner, robot speed, utility weight) in two of them is refused.
 
 Needs matplotlib (Agg backend, no display). Exit status 0, 1 for an unreadable or foreign
 summary, 2 for a bad command line.
@@ -32,6 +35,20 @@ def read_summary(path):
     return out
 
 
+def read_summaries(paths):
+    """The rows of several summaries; exits naming both files when a setting is in two."""
+    rows, seen = [], {}
+    for path in paths:
+        for row in read_summary(path):
+            key = (row["planner"], row["robot_speed"], row["utility_weight"])
+            if key in seen:
+                raise SystemExit("plot_fleet: %s: %s at robot speed %g, utility weight %g is also in %s"
+                                 % (path, key[0], key[1], key[2], seen[key]))
+            seen[key] = path
+            rows.append(row)
+    return rows
+
+
 def plot(rows, title, out):
     """Two panels (normalised time, utility loss) against robot speed."""
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
@@ -59,9 +76,10 @@ def plot(rows, title, out):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--summary", required=True, help="evaluate_fleet's summary.csv or its folder")
+    parser.add_argument("--summary", required=True, action="append",
+                        help="evaluate_fleet's summary.csv or its folder (repeatable)")
     parser.add_argument("--title", default="Fleet guidance")
     parser.add_argument("--out", required=True, help="PNG to write")
     args = parser.parse_args(argv)
-    plot(read_summary(args.summary), args.title, args.out)
+    plot(read_summaries(args.summary), args.title, args.out)
     return 0

@@ -79,6 +79,12 @@ class EvaluateFleet(unittest.TestCase):
         self.assertEqual(result.returncode, 0, result.stderr)
         with open(plot, "rb") as f:
             self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+        # Several summaries are drawn together; a setting in two of them is refused.
+        result = subprocess.run([sys.executable, os.path.join(REPO, "scripts", "plot_fleet.py"), "--summary", outs[0],
+                                 "--summary", outs[1], "--out", plot], capture_output=True, text=True,
+                                timeout=TIMEOUT, env=env)
+        self.assertNotEqual(result.returncode, 0)
+        self.assertIn("single_robot at robot speed 0.5, utility weight 0 is also in", result.stderr)
 
     def read(self, path):
         with open(path, "rb") as f:
