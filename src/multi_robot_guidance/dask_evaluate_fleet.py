@@ -41,7 +41,7 @@ from multi_robot_guidance.dask_solve_policies import (RunnerError, add_cluster_a
 from multi_robot_guidance.files import write_atomically
 
 # Flags the runner sets itself for every task.
-OWN_FLAGS = ("--map", "--graph", "--out-dir", "--num-instances", "--instance-range", "--merge", "--jobs")
+OWN_FLAGS = ("--map", "--graph", "--out-dir", "--num-instances", "--instance-range", "--merge")
 
 
 def instance_ranges(num_instances, count):
