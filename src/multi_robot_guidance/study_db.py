@@ -52,13 +52,16 @@ def is_postgres_url(target):
 
 
 class StudyDB:
-    """One connection, used under a lock by the writer thread and by the callers' reads."""
+    """One connection, used under a lock by the writer thread and by the callers' reads. The
+    queue of writes has a lock of its own, held only to append or take the queue: put() never
+    waits for a commit (the server calls it on its IOLoop, for every sample)."""
 
     def __init__(self, target, commit_period=0.5):
         self.target = target
         self.postgres = is_postgres_url(target)
         self.commit_period = commit_period
-        self.lock = threading.Lock()
+        self.lock = threading.Lock()         # the connection
+        self.queue_lock = threading.Lock()   # pending
         self.pending = []
         self.closed = False
         try:
@@ -96,7 +99,7 @@ class StudyDB:
 
     def put(self, sql, params=()):
         """Queues a write; committed within commit_period."""
-        with self.lock:
+        with self.queue_lock:
             self.pending.append((sql, tuple(params)))
 
     def insert(self, table, row):
@@ -106,9 +109,10 @@ class StudyDB:
                  [row[c] for c in columns])
 
     def _flush_locked(self):
-        if not self.pending:
+        with self.queue_lock:
+            batch, self.pending = self.pending, []
+        if not batch:
             return
-        batch, self.pending = self.pending, []
         cur = self.conn.cursor()
         try:
             for sql, params in batch:

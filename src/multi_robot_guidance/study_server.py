@@ -27,6 +27,9 @@ Parameters (default) -- command-line flags --study, --db, --host, --port overrid
 """
 import argparse
 import base64
+import bisect
+import collections
+import concurrent.futures
 import ctypes
 import json
 import math
@@ -58,6 +61,8 @@ WALL_HEIGHT = 2.5
 # m from the goal node at which a walk ends (once the controller also has the person there)
 GOAL_RADIUS = 1.5
 EVENT_NAMES = {0: "placed", 1: "pointed", 2: "released"}
+# the receipt times of a walk's last poses kept for the latency of the robot events (30 s at 10 Hz)
+POSE_TIMES = 300
 
 KNOWN_PARAMS = frozenset((
     "study_file", "db", "host", "port", "walking_speed", "commit_period", "controller_wait",
@@ -126,38 +131,58 @@ def _die_with_parent():
 
 
 class Guide:
-    """One guidance_controller process in the namespace `ns`, and its topics."""
+    """One guidance_controller process in the namespace `ns`, and its topics. Constructing it
+    is cheap (the IOLoop does it); the process and the topics come up in start_episode, which
+    runs in a worker thread: forking this process and registering topics with the master take
+    tens to hundreds of milliseconds, which on the IOLoop would delay every participant."""
 
     def __init__(self, server, ns, route, policy, on_state, on_placement):
+        self.server, self.ns, self.route, self.policy = server, ns, route, policy
+        self.program = find_program("guidance_controller")
+        if self.program is None:
+            raise ServerError("guidance_controller not found (build the workspace, source devel/setup.bash)")
+        self.on_state, self.on_placement = on_state, on_placement
+        self.lock = threading.Lock()  # open / stop
+        self.process, self.pose_pub, self.subs, self.stopped = None, None, [], False
+
+    def _open(self):
+        """Starts the process and the topics (once; blocking); False once stopped."""
         import rospy
         from geometry_msgs.msg import PoseStamped
         from multi_robot_guidance.msg import GuidanceState, RobotPlacement
-        self.server, self.ns, self.route, self.policy = server, ns, route, policy
-        program = find_program("guidance_controller")
-        if program is None:
-            raise ServerError("guidance_controller not found (build the workspace, source devel/setup.bash)")
-        study = server.study
-        args = [program, "__name:=guidance_controller", "__ns:=" + ns, "_policy:=" + policy,
-                "_frame_id:=" + server.frame_id]
-        if policy == "vi":
-            args.append("_policy_solver_ns:=" + study.policy_solver_ns)
-        else:
-            args += ["_map_file:=" + route.map_file, "_graph_file:=" + route.graph_file,
-                     "_model:=" + study.model, "_max_robots:=%d" % study.max_robots]
-        self.process = subprocess.Popen(args, stdout=subprocess.DEVNULL, preexec_fn=_die_with_parent)
-        self.pose_pub = rospy.Publisher(ns + "/person_pose", PoseStamped, queue_size=10)
-        self.subs = [
-            rospy.Subscriber(ns + "/guidance_controller/guidance_state", GuidanceState, on_state,
-                             queue_size=100, tcp_nodelay=True),
-            rospy.Subscriber(ns + "/robot_placements", RobotPlacement, on_placement,
-                             queue_size=1000, tcp_nodelay=True)]
-        self.PoseStamped = PoseStamped
+        with self.lock:
+            if self.stopped:
+                return False
+            if self.process is not None:
+                return True
+            study = self.server.study
+            args = [self.program, "__name:=guidance_controller", "__ns:=" + self.ns,
+                    "_policy:=" + self.policy, "_frame_id:=" + self.server.frame_id]
+            if self.policy == "vi":
+                args.append("_policy_solver_ns:=" + study.policy_solver_ns)
+            else:
+                args += ["_map_file:=" + self.route.map_file, "_graph_file:=" + self.route.graph_file,
+                         "_model:=" + study.model, "_max_robots:=%d" % study.max_robots]
+            # PR_SET_PDEATHSIG fires when the *thread* that started the child ends: this runs on
+            # a thread of the server's executor, which lives as long as the server
+            self.process = subprocess.Popen(args, stdout=subprocess.DEVNULL, preexec_fn=_die_with_parent)
+            self.subs = [
+                rospy.Subscriber(self.ns + "/guidance_controller/guidance_state", GuidanceState,
+                                 self.on_state, queue_size=100, tcp_nodelay=True),
+                rospy.Subscriber(self.ns + "/robot_placements", RobotPlacement, self.on_placement,
+                                 queue_size=1000, tcp_nodelay=True)]
+            self.PoseStamped = PoseStamped
+            self.pose_pub = rospy.Publisher(self.ns + "/person_pose", PoseStamped, queue_size=10)
+            return True
 
     def start_episode(self, goal, robots, start_node, start_dir):
-        """Blocking (run it in a thread): waits for the controller, starts an episode, returns
-        its number."""
+        """Blocking (run it in a thread): starts the controller if it is not running, waits for
+        it, starts an episode; returns its number and the time of the answer (the episode's
+        first placements were published before it)."""
         import rospy
         from multi_robot_guidance.srv import StartEpisode, StartEpisodeRequest
+        if not self._open():
+            raise ServerError("the guidance_controller of %s was stopped" % self.ns)
         name = self.ns + "/guidance_controller/start_episode"
         deadline = time.time() + self.server.controller_wait
         while True:
@@ -180,10 +205,13 @@ class Guide:
             goal=goal, robots=robots, start_node=start_node, start_dir=start_dir))
         if not response.success:
             raise ServerError("%s refused the episode: %s" % (name, response.message))
-        return response.episode
+        return response.episode, time.time()
 
     def publish_pose(self, x, y, yaw):
+        """Publishes the pose once the topics are up (before that no controller listens)."""
         import rospy
+        if self.pose_pub is None:
+            return
         msg = self.PoseStamped()
         msg.header.stamp = rospy.Time.now()
         msg.header.frame_id = self.server.frame_id
@@ -194,10 +222,13 @@ class Guide:
         self.server.broadcast_tf(self.ns.rsplit("/", 1)[-1], msg)
 
     def stop(self):
+        with self.lock:
+            self.stopped = True
         for sub in self.subs:
             sub.unregister()
-        self.pose_pub.unregister()
-        if self.process.poll() is None:
+        if self.pose_pub is not None:
+            self.pose_pub.unregister()
+        if self.process is not None and self.process.poll() is None:
             self.process.terminate()
             try:
                 self.process.wait(timeout=5)
@@ -301,9 +332,16 @@ class Participant:
                 "pending": [], "robots": {}, "x": start[0], "y": start[1],
                 "yaw": hm.bin_center_angle(route.start_dir), "seq": 0, "distance": 0.0,
                 "started": time.time(), "node": None, "placed": 0, "last_pose_t": None,
-                "done": False, "at_goal": False}
+                "done": False, "at_goal": False, "episode_t": None,
+                "pose_times": collections.deque(maxlen=POSE_TIMES)}
         start_node, robots = route.start_node, route.robots
-        resumed = self.server.resume_point(self.pid, trial) if self.record else None
+        resumed = None
+        if self.record:  # a database read: not on the IOLoop
+            resumed = await self.server.loop.run_in_executor(
+                self.server.executor, self.server.resume_point, self.pid, trial)
+            if self.walk is not None and self.walk["trial"] == trial:
+                self.send(self.walk_message())  # the page came back while we read
+                return
         if resumed is not None:
             walk.update(resumed)
             start_node = -1  # the controller takes the node from the next pose
@@ -328,8 +366,9 @@ class Participant:
         guide = self.ensure_guide(key, route, policy)
         self.send(self.walk_message())
         try:
-            episode = await self.server.loop.run_in_executor(
-                None, guide.start_episode, route.goal, robots, start_node, route.start_dir)
+            episode, walk["episode_t"] = await self.server.loop.run_in_executor(
+                self.server.executor, guide.start_episode, route.goal, robots, start_node,
+                route.start_dir)
         except Exception as e:  # the controller did not come up, or refused
             self.server.log("participant %s: %s" % (self.pid, e), error=True)
             self.send({"type": "error", "message": "The guidance system is not available; "
@@ -374,6 +413,7 @@ class Participant:
         now = time.time()
         w["distance"] += math.hypot(x - w["x"], y - w["y"])
         w["x"], w["y"], w["yaw"], w["seq"], w["last_pose_t"] = x, y, yaw, max(w["seq"], seq + 1), now
+        w["pose_times"].append(now)
         self.put("INSERT INTO samples (pid, trial, seq, t, client_t, x, y, yaw) VALUES "
                  "(?, ?, ?, ?, ?, ?, ?, ?) ON CONFLICT DO NOTHING",
                  (self.pid, w["trial"], seq, now, client_t, x, y, yaw))
@@ -436,10 +476,21 @@ class Participant:
         else:
             w["robots"][msg.robot_id] = robot
             w["placed"] += kind == "placed"
-        latency = (time.time() - w["last_pose_t"]) * 1000.0 if w["last_pose_t"] else None
-        self.event(kind, episode=msg.episode, robot_id=msg.robot_id, node=msg.node,
-                   point_to=msg.point_to, x=x, y=y, latency_ms=latency)
         self.send(dict(robot, type="robot", event=kind))
+        self.event(kind, episode=msg.episode, robot_id=msg.robot_id, node=msg.node,
+                   point_to=msg.point_to, x=x, y=y, latency_ms=self.answer_latency(w, msg.header.stamp))
+
+    @staticmethod
+    def answer_latency(w, stamp):
+        """Location in -> placement out: ms from the server's receipt of the pose that a
+        controller message stamped `stamp` answered (the last pose received before that time on
+        the same clock) to now, once the message has been written to the websocket. None for
+        the episode's first placements (they answer start_episode, not a pose)."""
+        t = stamp.to_sec()
+        if w["episode_t"] is None or t < w["episode_t"]:
+            return None
+        i = bisect.bisect_right(w["pose_times"], t)
+        return (time.time() - w["pose_times"][i - 1]) * 1000.0 if i > 0 else None
 
     def check_time(self, walk):
         if self.walk is walk and not walk["done"]:
@@ -570,6 +621,11 @@ class StudyServer:
             (r"/three/(.*)", tornado.web.StaticFileHandler, {"path": three_dir}),
         ], websocket_ping_interval=10)
         self.loop = tornado.ioloop.IOLoop.current()
+        # the blocking work off the IOLoop: database reads, a controller's start and its
+        # start_episode (which waits seconds for the controller); one each per participant at a
+        # time, and the threads are made only as needed
+        self.executor = concurrent.futures.ThreadPoolExecutor(max_workers=64,
+                                                              thread_name_prefix="study_server")
         sockets = tornado.netutil.bind_sockets(port, host)
         self.http = tornado.httpserver.HTTPServer(self.app)
         self.http.add_sockets(sockets)
@@ -645,6 +701,7 @@ class StudyServer:
             if p.guide is not None:
                 p.guide[0].stop()
                 p.guide = None
+        self.executor.shutdown(wait=False, cancel_futures=True)
         self.db.close()
 
 
