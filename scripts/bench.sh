@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# make bench: runs every benchmark program built from test/benchmarks/ and collects their
-# tables into docs/benchmarks.md with the machine they ran on. Only the generated section
+# make bench: runs every benchmark program built from test/benchmarks/ and the study server's
+# load test (test/benchmarks/bench_study_load.py: 20 participants for 120 s; STUDY_LOAD_ARGS
+# other flags) and collects their tables into docs/benchmarks.md with the machine they ran on. Only the generated section
 # between the lines BEGIN_MARK and END_MARK (below) is replaced; the hand-written rest of the
 # page is kept (the section is appended when the markers are missing).
 set -euo pipefail
@@ -47,6 +48,15 @@ if [ "$found" -eq 0 ]; then
   echo "bench: no benchmark programs in $bin_dir (run make build first)" >&2
   exit 1
 fi
+# The load test fails (exit 1) on a lost sample, not on a missed speed target; its table (with
+# the failing row) is written all the same, and make bench then exits 1.
+echo "== bench_study_load" >&2
+{ echo "## bench_study_load"; echo; } >> "$tmp"
+load_status=0
+# shellcheck disable=SC2086
+/usr/bin/python3 test/benchmarks/bench_study_load.py --participants 20 --seconds 120 --header \
+  ${STUDY_LOAD_ARGS:-} | tee -a "$tmp" || load_status=$?
+echo >> "$tmp"
 # The page with the generated section replaced: the lines before BEGIN_MARK, the marker, the new
 # section, END_MARK and the lines after it.
 if [ -f "$out" ] && grep -qxF "$BEGIN_MARK" "$out" && grep -qxF "$END_MARK" "$out"; then
@@ -61,3 +71,7 @@ chmod 644 "$page"
 mv "$page" "$out"
 trap 'rm -f "$tmp"' EXIT
 echo "bench: table written to $out"
+if [ "$load_status" -ne 0 ]; then
+  echo "bench: FAILED: bench_study_load exited $load_status (see its message above)" >&2
+  exit 1
+fi
