@@ -185,12 +185,17 @@ class Guide:
             raise ServerError("the guidance_controller of %s was stopped" % self.ns)
         name = self.ns + "/guidance_controller/start_episode"
         deadline = time.time() + self.server.controller_wait
+        service_up = False
         while True:
             if self.process.poll() is not None:
                 raise ServerError("the guidance_controller of %s exited with status %d"
                                   % (self.ns, self.process.returncode))
             try:
-                rospy.wait_for_service(name, timeout=1.0)
+                # (asked once: each wait_for_service is a call to the master and a connection
+                # to the service, which 20 participants starting at once made hundreds a second)
+                if not service_up:
+                    rospy.wait_for_service(name, timeout=1.0)
+                    service_up = True
                 # The episode's first placement comes at once and robot_placements is not
                 # latched: start only when the topics to and from the controller are connected.
                 if all(t.get_num_connections() > 0 for t in self.subs + [self.pose_pub]):

@@ -30,6 +30,8 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 import study_harness as h  # noqa: E402
 
 TARGET_P99_MS = 100.0
+# s: the start-up (the participants' first controllers coming up at once), also reported apart
+START_UP = 20.0
 # --walker: the scripted participant classes of study_harness (the model walker is used once
 # the harness has it)
 WALKERS = {"shortest": "Bot", "model": "ModelBot"}
@@ -120,9 +122,11 @@ def main():
         sent = sum(len(set(s)) for b in bots for s in b.sent.values())
         stored = conn.execute("SELECT COUNT(*) FROM samples").fetchone()[0]
         lost, walks_lost = lost_samples(conn, bots)
-        latencies = np.array([r[0] for r in conn.execute(
-            "SELECT latency_ms FROM events WHERE kind IN ('placed', 'pointed', 'released') "
-            "AND latency_ms IS NOT NULL")])
+        events = np.array(conn.execute(
+            "SELECT t, latency_ms FROM events WHERE kind IN ('placed', 'pointed', 'released') "
+            "AND latency_ms IS NOT NULL").fetchall(), dtype=float).reshape(-1, 2)
+        latencies = events[:, 1]
+        steady = events[events[:, 0] > t0 + START_UP, 1]
         nodes = conn.execute("SELECT COUNT(*) FROM events WHERE kind = 'node'").fetchone()[0]
         walks = conn.execute("SELECT COUNT(*) FROM trials WHERE outcome = 'goal'").fetchone()[0]
         conn.close()
@@ -137,18 +141,21 @@ def main():
               "(the server receives the pose the controller answered) -> placement out (the "
               "robot message written to the websocket), over the robot events that answer a pose "
               "(not the episode's first placements, which answer its start); target: p99 under "
-              "%.0f ms (issue 10). Load: the 1-minute load average before / after."
-              % (args.participants, args.walker, args.speed, TARGET_P99_MS))
+              "%.0f ms (issue 10). After start-up: the events after the first %.0f s (all "
+              "controllers starting at once). Load: the 1-minute load average before / after."
+              % (args.participants, args.walker, args.speed, TARGET_P99_MS, START_UP))
         print()
         print("| participants | walker | seconds | samples sent | stored | lost | robot events "
-              "| nodes | walks to the goal | latency median | p99 | target p99 < %.0f ms | load |"
-              % TARGET_P99_MS)
-        print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+              "| nodes | walks to the goal | latency median | p99 | target p99 < %.0f ms "
+              "| p99 after start-up | load |" % TARGET_P99_MS)
+        print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     p50 = np.median(latencies) if latencies.size else float("nan")
     p99 = np.percentile(latencies, 99) if latencies.size else float("nan")
-    print("| %d | %s | %.0f | %d | %d | %d | %d | %d | %d | %.1f ms | %.1f ms | %s | %.1f / %.1f |" % (
+    p99_steady = np.percentile(steady, 99) if steady.size else float("nan")
+    print("| %d | %s | %.0f | %d | %d | %d | %d | %d | %d | %.1f ms | %.1f ms | %s | %.1f ms | %.1f / %.1f |" % (
         args.participants, args.walker, elapsed, sent, stored, lost, latencies.size, nodes, walks,
-        p50, p99, "met" if p99 < TARGET_P99_MS else "**not met**", load_before, load_after))
+        p50, p99, "met" if p99 < TARGET_P99_MS else "**not met**", p99_steady, load_before,
+        load_after))
     sys.stdout.flush()
     failures = []
     if lost or walks_lost:
