@@ -348,6 +348,46 @@ class ModelParams:
             setattr(params, key, value)
         return params
 
+    @classmethod
+    def from_option(cls, value):
+        """The model a --model / ~model value names: a preset name (exp1, exp2), or the path of a
+        model parameter file (`preset: NAME` and `field: value` lines, as fit_human_model writes
+        fitted_model.yaml), its fields applied over its preset, as the C++ tools read it."""
+        if value in ("exp1", "exp2") or not os.path.isfile(value):
+            return cls.preset(value)
+        try:
+            with open(value) as f:
+                doc = yaml.safe_load(f)
+        except (OSError, yaml.YAMLError) as e:
+            raise ModelError("%s: not a readable model parameter file: %s" % (value, e))
+        if doc is None:
+            doc = {}
+        if not isinstance(doc, dict):
+            raise ModelError("%s: a model parameter file is a mapping of names to values" % value)
+        try:
+            params = cls.preset(str(doc.get("preset", "exp1")))
+        except ModelError as e:
+            raise ModelError("%s: preset: %s" % (value, e))
+        booleans = ("allow_place_at_current", "goal_attracts", "unknown_blocks_sight")
+        for key, field in doc.items():
+            if key == "preset":
+                continue
+            if key not in cls.FIELDS:
+                raise ModelError("%s: unknown model parameter '%s'" % (value, key))
+            if key in booleans:
+                if not isinstance(field, bool):
+                    raise ModelError("%s: %s: '%s' is not true or false" % (value, key, field))
+                setattr(params, key, field)
+                continue
+            try:
+                number = float(field)  # "inf" (as the tools write it) included
+            except (TypeError, ValueError):
+                raise ModelError("%s: %s: '%s' is not a number" % (value, key, field))
+            if math.isnan(number):
+                raise ModelError("%s: %s: NaN is not a value" % (value, key))
+            setattr(params, key, number)
+        return params
+
 
 class State:
     """<curNode, curDir, visRobotLoc, pointToDir, robotsLeft>."""

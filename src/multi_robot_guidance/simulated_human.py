@@ -33,7 +33,8 @@ Parameters (default):
   ~seed (0)                  the k-th episode of this node draws from random.Random("seed:k")
   ~speed (0.0)               m/s of simulated walking; 0 = as fast as possible
   ~distance_cap (300.0)      m; the crossing step is counted
-  ~model ("exp1")            preset of the model parameters: exp1 or exp2
+  ~model ("exp1")            the model: a preset (exp1 or exp2) or a model parameter file
+                             (preset: NAME and fields, e.g. fit_human_model's fitted_model.yaml)
   ~visibility_cone (pi/3), ~robot_follow_probability (0.99), ~gaussian_variance (0.1),
   ~gaussian_share (0.9), ~goal_attracts (false), ~unknown_blocks_sight (true): the model,
       overriding the preset where given
@@ -102,7 +103,7 @@ class SimulatedHuman:
         if self.speed < 0 or self.distance_cap <= 0 or self.tf_rate <= 0:
             raise hm.ModelError("~speed must be >= 0, ~distance_cap and ~tf_rate > 0")
 
-        params = hm.ModelParams.preset(rospy.get_param("~model", "exp1"))
+        params = hm.ModelParams.from_option(rospy.get_param("~model", "exp1"))
         for name in ("visibility_cone", "robot_follow_probability", "gaussian_variance",
                      "gaussian_share"):
             setattr(params, name, float(rospy.get_param("~" + name, getattr(params, name))))

@@ -277,6 +277,66 @@ class AgreesWithCpp(unittest.TestCase):
                 self.assertGreater(compared, 100)
 
 
+class ModelFile(unittest.TestCase):
+    """A model parameter file (`--model FILE` of the C++ tools, `~model` of simulated_human)."""
+
+    def write(self, d, text):
+        path = os.path.join(d, "model.yaml")
+        with open(path, "w") as f:
+            f.write(text)
+        return path
+
+    def test_fields_over_the_preset(self):
+        with tempfile.TemporaryDirectory() as d:
+            path = self.write(d, "preset: exp2\nrobot_follow_probability: 0.8\n"
+                                 "gaussian_variance: 0.3\nvisibility_range: inf\ngoal_attracts: false\n")
+            p = hm.ModelParams.from_option(path)
+            self.assertEqual(p.robot_follow_probability, 0.8)
+            self.assertEqual(p.gaussian_variance, 0.3)
+            self.assertEqual(p.visibility_range, math.inf)
+            self.assertFalse(p.goal_attracts)
+            self.assertFalse(p.allow_place_at_current)  # from exp2
+            self.assertEqual(hm.ModelParams.from_option("exp2").visibility_range, 30.0)
+
+    def test_bad_files_name_the_file_and_field(self):
+        with tempfile.TemporaryDirectory() as d:
+            for text, words in (("preset: exp9\n", "preset"),
+                                ("preset: exp1\nrobot_follow: 0.5\n", "robot_follow"),
+                                ("gaussian_share: high\n", "gaussian_share"),
+                                ("goal_attracts: 3\n", "goal_attracts"),
+                                ("- 1\n", "mapping")):
+                path = self.write(d, text)
+                with self.assertRaises(hm.ModelError) as raised:
+                    hm.ModelParams.from_option(path)
+                self.assertIn(path, str(raised.exception))
+                self.assertIn(words, str(raised.exception))
+        with self.assertRaises(hm.ModelError):
+            hm.ModelParams.from_option("no_such_preset_or_file")
+
+    def test_the_cpp_tools_read_it_alike(self):
+        tool = find_print_motion()
+        if tool is None:
+            self.skipTest("the C++ print_motion tool is not built")
+        repo = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
+        map_path = os.path.join(repo, "maps", "fig1.yaml")
+        graph_path = os.path.join(repo, "maps", "graphs", "fig1.yaml")
+        with tempfile.TemporaryDirectory() as d:
+            path = self.write(d, "preset: exp2\nrobot_follow_probability: 0.7\n"
+                                 "gaussian_variance: 0.4\ngaussian_share: 0.6\nvisibility_cone: 0.9\n")
+            out = subprocess.run([tool, "--map", map_path, "--graph", graph_path, "--goal", "5",
+                                  "--model", path], capture_output=True, text=True, check=True)
+            m = hm.HumanModel.from_files(graph_path, map_path, hm.ModelParams.from_option(path))
+            compared = 0
+            for line in out.stdout.splitlines():
+                if not line or line.startswith("#") or line.startswith("cur_node"):
+                    continue
+                cur, cur_dir, vis, point, nxt, prob = line.split(",")
+                p = as_dict(m.motion(int(cur), int(cur_dir), int(vis), int(point), goal=5))
+                self.assertAlmostEqual(p[int(nxt)], float(prob), places=6, msg=line)
+                compared += 1
+            self.assertGreater(compared, 100)
+
+
 REFERENCE = reference.reference_dir()
 
 
