@@ -159,7 +159,16 @@ TEST(HumanModelFit, AConeOutsideTheBestIntervalIsMovedIntoIt) {
   EXPECT_LT(fit.cone_lower, fit.cone_upper);
   EXPECT_DOUBLE_EQ(fit.params.visibility_cone, 0.5 * (fit.cone_lower + fit.cone_upper));
   EXPECT_EQ(parameter(fit, "visibility_cone").hand_coded, 0.1);
-  EXPECT_EQ(parameter(fit, "visibility_cone").lower, fit.cone_lower);
+  // The reported range is the likelihood-ratio confidence set: it holds the best interval and
+  // the true cone (pi/3), and not the given 0.1, whose likelihood is far below the best.
+  const FittedParameter& cone = parameter(fit, "visibility_cone");
+  EXPECT_EQ(cone.lower, fit.cone_confidence_lower);
+  EXPECT_EQ(cone.upper, fit.cone_confidence_upper);
+  EXPECT_LE(cone.lower, fit.cone_lower);
+  EXPECT_GE(cone.upper, fit.cone_upper);
+  EXPECT_LT(cone.lower, truth.visibility_cone);
+  EXPECT_GE(cone.upper, truth.visibility_cone);
+  EXPECT_GT(cone.lower, given.visibility_cone);
   // The likelihood is the same over the interval (its upper end included, its lower end
   // excluded: an observed difference) and no better just outside it or at the given cone.
   auto at_cone = [&](double cone) {

@@ -364,6 +364,17 @@ HumanModelFit fit(const Prepared& prepared, const std::vector<size_t>& which, co
   result.cone_lower = intervals[first].lo;
   result.cone_lower_open = intervals[first].lo_open;
   result.cone_upper = intervals[last].hi;
+  {
+    size_t lo_k = intervals.size(), hi_k = 0;
+    for (size_t k = 0; k < intervals.size(); ++k) {
+      if (intervals[k].log_likelihood >= best_ll - kConeLikelihoodDrop) {
+        lo_k = std::min(lo_k, k);
+        hi_k = k;
+      }
+    }
+    result.cone_confidence_lower = intervals[lo_k].lo;
+    result.cone_confidence_upper = intervals[hi_k].hi;
+  }
 
   ModelParams& m = result.params;
   m = given;
@@ -391,10 +402,10 @@ HumanModelFit fit(const Prepared& prepared, const std::vector<size_t>& which, co
   FittedParameter share = parameter("gaussian_share", given.gaussian_share, m.gaussian_share);
   FittedParameter cone = parameter("visibility_cone", given.visibility_cone, m.visibility_cone);
   cone.standard_error = kNaN;
-  cone.lower = result.cone_lower;
-  cone.upper = result.cone_upper;
-  cone.note = "no standard error: the likelihood is a step function of the cone; lower..upper is the "
-              "interval of cones with the best likelihood";
+  cone.lower = result.cone_confidence_lower;
+  cone.upper = result.cone_confidence_upper;
+  cone.note = "no standard error: the likelihood is a step function of the cone; lower..upper is its "
+              "likelihood-ratio 95 % confidence set (hull)";
   for (FittedParameter* f : {&follow, &variance, &share}) f->standard_error = kNaN;
   if (with_standard_errors) {
     const CaseGroups groups = fitter.groupsFor(which, iv.hi);

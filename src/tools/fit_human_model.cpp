@@ -115,7 +115,8 @@ std::string report(const std::string& decisions_path, const GuidanceProblem& pro
       << "## Parameters\n\n"
       << "Fitted +- standard error (from the observed information, the numerical Hessian of the "
          "log-likelihood at the optimum); lower..upper is fitted -+ 1.96 standard errors, for the cone "
-         "the interval of cones with the best likelihood.\n\n"
+         "its likelihood-ratio 95 % confidence set (the cones whose profile log-likelihood is within "
+         "1.92 of the best; the hull of them).\n\n"
       << "| parameter | hand-coded | fitted | standard error | lower | upper | note |\n|---|---|---|---|---|---|---|\n";
   for (const FittedParameter& p : fit.parameters) {
     out << "| " << p.name << " | " << number(p.hand_coded) << " | " << number(p.fitted) << " | "
@@ -123,7 +124,9 @@ std::string report(const std::string& decisions_path, const GuidanceProblem& pro
         << " |\n";
   }
   out << "\nCones with the best likelihood: " << (fit.cone_lower_open ? "(" : "[") << number(fit.cone_lower) << ", "
-      << number(fit.cone_upper) << "] rad; the fitted model uses " << number(fit.params.visibility_cone) << ".\n\n"
+      << number(fit.cone_upper) << "] rad; the fitted model uses " << number(fit.params.visibility_cone)
+      << "; their likelihood-ratio 95 % confidence set (hull): " << number(fit.cone_confidence_lower)
+      << " .. " << number(fit.cone_confidence_upper) << " rad.\n\n"
       << "## Cross-validated by participant\n\n";
   if (cv.folds.empty()) {
     out << (folds == 0 ? "Not asked for (--folds 0).\n" : "Needs at least two participants.\n");

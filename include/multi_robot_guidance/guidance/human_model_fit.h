@@ -78,6 +78,9 @@ double decisionLogLikelihood(const Graph& graph, const VisibilityTable& visibili
 // uniform to the precision of any data.
 constexpr double kVarianceSearchMin = 1e-2;
 constexpr double kVarianceSearchMax = 1e3;
+// Half the 95 % quantile of chi-squared with one degree of freedom (3.841 / 2): the drop of the
+// profile log-likelihood that bounds the cone's likelihood-ratio confidence set.
+constexpr double kConeLikelihoodDrop = 1.920729;
 
 struct FittedParameter {
   std::string name;  // the ModelParams field
@@ -89,7 +92,8 @@ struct FittedParameter {
   // cone has none (the likelihood is a step function of it).
   double standard_error = 0.0;
   // fitted -+ 1.96 standard errors, within the field's bounds (NaN with the standard error);
-  // for the cone the interval of cones with the best likelihood.
+  // for the cone the likelihood-ratio 95 % confidence set (the cones whose profile
+  // log-likelihood is within kConeLikelihoodDrop of the best; its hull where it has gaps).
   double lower = 0.0, upper = 0.0;
   std::string note;  // why the standard error is NaN or the value was kept, "" otherwise
 };
@@ -104,6 +108,12 @@ struct HumanModelFit {
   // when it lies inside, else the midpoint.
   double cone_lower = 0.0, cone_upper = 0.0;
   bool cone_lower_open = false;
+  // The cones whose profile log-likelihood (follow probability, variance and share fitted
+  // again for each) is within kConeLikelihoodDrop of the best: the likelihood-ratio confidence
+  // set, as an interval (its hull). The best interval alone says little when the decisions
+  // barely tell cones apart: on a grid map nearly every robot is straight ahead or far to the
+  // side, and a few hundred decisions leave the best interval anywhere in a wide flat range.
+  double cone_confidence_lower = 0.0, cone_confidence_upper = 0.0;
   // robot_follow_probability, gaussian_variance, gaussian_share, visibility_cone.
   std::vector<FittedParameter> parameters;
 };
