@@ -239,6 +239,22 @@ def find_print_motion():
     return find_program("print_motion", env_var="MRG_PRINT_MOTION")
 
 
+def assert_agrees(test, print_motion_output, model, goal, places, label=""):
+    """Asserts that every probability print_motion printed (lines cur_node,cur_dir,vis_robot,
+    point_to,next,probability) is the Python model's; returns how many were compared."""
+    compared, cache = 0, {}
+    for line in print_motion_output.splitlines():
+        if not line or line.startswith("#") or line.startswith("cur_node"):
+            continue
+        cur, cur_dir, vis, point, nxt, prob = line.split(",")
+        key = (cur, cur_dir, vis, point)
+        if key not in cache:  # one state has a line per adjacent node
+            cache[key] = as_dict(model.motion(int(cur), int(cur_dir), int(vis), int(point), goal=goal))
+        test.assertAlmostEqual(cache[key][int(nxt)], float(prob), places=places, msg=label + line)
+        compared += 1
+    return compared
+
+
 class AgreesWithCpp(unittest.TestCase):
     def test_every_state_of_the_small_graph(self):
         tool = find_print_motion()
@@ -265,16 +281,7 @@ class AgreesWithCpp(unittest.TestCase):
                 params = hm.ModelParams.preset(preset)
                 m = hm.HumanModel(g, hm.visibility_table(g, grid, params.visibility_range,
                                                          params.unknown_blocks_sight), params)
-                compared = 0
-                for line in out.stdout.splitlines():
-                    if not line or line.startswith("#") or line.startswith("cur_node"):
-                        continue
-                    # cur_node,cur_dir,vis_robot,point_to,next,probability
-                    cur, cur_dir, vis, point, nxt, prob = line.split(",")
-                    p = as_dict(m.motion(int(cur), int(cur_dir), int(vis), int(point), goal=5))
-                    self.assertAlmostEqual(p[int(nxt)], float(prob), places=9, msg=line)
-                    compared += 1
-                self.assertGreater(compared, 100)
+                self.assertGreater(assert_agrees(self, out.stdout, m, goal=5, places=9), 100)
 
 
 class ModelFile(unittest.TestCase):
@@ -326,15 +333,7 @@ class ModelFile(unittest.TestCase):
             out = subprocess.run([tool, "--map", map_path, "--graph", graph_path, "--goal", "5",
                                   "--model", path], capture_output=True, text=True, check=True)
             m = hm.HumanModel.from_files(graph_path, map_path, hm.ModelParams.from_option(path))
-            compared = 0
-            for line in out.stdout.splitlines():
-                if not line or line.startswith("#") or line.startswith("cur_node"):
-                    continue
-                cur, cur_dir, vis, point, nxt, prob = line.split(",")
-                p = as_dict(m.motion(int(cur), int(cur_dir), int(vis), int(point), goal=5))
-                self.assertAlmostEqual(p[int(nxt)], float(prob), places=6, msg=line)
-                compared += 1
-            self.assertGreater(compared, 100)
+            self.assertGreater(assert_agrees(self, out.stdout, m, goal=5, places=6), 100)
 
 
 REFERENCE = reference.reference_dir()
@@ -359,17 +358,8 @@ class AgreesWithCppOnReferenceMap(unittest.TestCase):
                                                          params.unknown_blocks_sight), params)
             out = subprocess.run([tool, "--map", map_path, "--graph", graph_path, "--goal", str(goal),
                                   "--model", preset], capture_output=True, text=True, check=True)
-            compared, cache = 0, {}
-            for line in out.stdout.splitlines():
-                if not line or line[0] == "#" or line.startswith("cur_node"):
-                    continue
-                cur, cur_dir, vis, point, nxt, prob = line.split(",")
-                key = (cur, cur_dir, vis, point)
-                if key not in cache:
-                    cache[key] = as_dict(m.motion(int(cur), int(cur_dir), int(vis), int(point), goal=goal))
-                self.assertAlmostEqual(cache[key][int(nxt)], float(prob), places=9, msg=preset + ": " + line)
-                compared += 1
-            self.assertGreater(compared, 10000)
+            self.assertGreater(assert_agrees(self, out.stdout, m, goal, places=9, label=preset + ": "),
+                               10000)
 
 
 if __name__ == "__main__":
