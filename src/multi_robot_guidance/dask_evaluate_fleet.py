@@ -37,7 +37,8 @@ import time
 
 from multi_robot_guidance.dask_solve_policies import (RunnerError, add_cluster_arguments, check_cluster_arguments,
                                                       close_cluster, find_executable, open_cluster,
-                                                      reports_as_completed, split_passthrough)
+                                                      reports_as_completed, require_map_and_graph,
+                                                      split_passthrough)
 from multi_robot_guidance.files import write_atomically
 
 # Flags the runner sets itself for every task.
@@ -115,9 +116,7 @@ def parse_args(argv):
 def run(args):
     log = (lambda *a: None) if args.quiet else (lambda *a: print(*a, flush=True))
     exe = find_executable("evaluate_fleet", args.evaluate_fleet)
-    for path, what in ((args.map, "--map"), (args.graph, "--graph")):
-        if not os.path.isfile(path):
-            raise RunnerError(f"{what}: {path} does not exist")
+    require_map_and_graph(args)
     common = ["--map", args.map, "--graph", args.graph, "--num-instances", str(args.num_instances)] + args.passthrough
     t0 = time.time()
     client, cluster = open_cluster(args, sys.modules[__name__])

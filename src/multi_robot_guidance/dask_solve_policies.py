@@ -95,6 +95,13 @@ def find_executable(name, explicit):
     raise RunnerError(f"{name} not found (source a devel/setup.bash, or give {flag} PATH)")
 
 
+def require_map_and_graph(args):
+    """RunnerError unless --map and --graph name existing files (before any cluster starts)."""
+    for path, what in ((args.map, "--map"), (args.graph, "--graph")):
+        if not os.path.isfile(path):
+            raise RunnerError(f"{what}: {path} does not exist")
+
+
 def count_vertices(graph_path):
     """Vertex count of a graph YAML (a list of {id, x, y, edges}), for the default task count."""
     import yaml
@@ -308,9 +315,7 @@ def parse_args(argv):
 def run(args):
     log = (lambda *a: None) if args.quiet else (lambda *a: print(*a, flush=True))
     exe = find_executable("solve_policies", args.solve_policies)
-    for path, what in ((args.map, "--map"), (args.graph, "--graph")):
-        if not os.path.isfile(path):
-            raise RunnerError(f"{what}: {path} does not exist")
+    require_map_and_graph(args)
     num_vertices = count_vertices(args.graph)
     goals = goal_count(args.goals, num_vertices)
     os.makedirs(args.out, exist_ok=True)
