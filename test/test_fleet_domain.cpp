@@ -110,6 +110,14 @@ TEST(FleetDomain, ShortestPathTablesAndDetours) {
   EXPECT_DOUBLE_EQ(d.detourLoss(r, 2), 14.0);
 }
 
+TEST(FleetDomain, TabledShortestPathIsTheGraphsShortestPath) {
+  // Every pair of the 3 x 3 grid, where most pairs have several shortest paths (the ties).
+  const FleetDomain d = gridDomain();
+  for (VertexId u = 0; u < 9; ++u) {
+    for (VertexId v = 0; v < 9; ++v) EXPECT_EQ(d.shortestPath(u, v), shortestPath(d.graph(), u, v)) << u << " -> " << v;
+  }
+}
+
 TEST(FleetDomain, RobotsDriveAlongShortestPathsAndWorkOnTheirTasks) {
   FleetParams params;
   params.task_hops_mean = 0.0;  // every task at the home base

@@ -96,6 +96,40 @@ TEST(FleetSingleRobot, RolloutEqualsSteppingTheWholeFleet) {
   EXPECT_GE(long_ones, 10);  // rollouts that chase the person a while, not only a lead
 }
 
+TEST(FleetHeuristic, RolloutEqualsSteppingTheFleetWithTheHeuristic) {
+  const GridFleet& fleet = gridFleet();
+  int compared = 0, helped = 0;
+  for (double speed : {0.3, 0.5, 1.0}) {
+    const FleetDomain d = fleet.domain(speed, 1.0);
+    HeuristicPlanner planner(d);
+    std::mt19937_64 scramble(4);
+    for (const FleetInstance& inst : randomFleetInstances(d.graph(), d.homeBases(), 20, 11)) {
+      // A state inside a search: a few random moves, one robot sent to the person's
+      // neighbour and one to the goal (the heuristic releases what is of no use).
+      FleetState s = d.startState(inst.start, inst.prev, inst.goal, -1, inst.task_seed);
+      s.robots[static_cast<size_t>(inst.assigned)].help_node = d.graph().adjacentNodes(inst.start)[0];
+      s.robots[(static_cast<size_t>(inst.assigned) + 1) % 10].help_node = inst.goal;
+      for (int k = 0; k < 2 && !d.isTerminal(s); ++k) d.wait(s, scramble);
+      if (d.isTerminal(s)) continue;
+      const double end = s.time + 150.0;
+      std::mt19937_64 a(inst.person_seed), b(inst.person_seed);
+      const double rollout = heuristicRollout(d, s, end, a);
+      double full = 0.0;
+      int assigns = 0;
+      while (!d.isTerminal(s) && s.time < end) {
+        const FleetAction action = planner.decide(s);
+        assigns += action.type == FleetActionType::AssignRobot ? 1 : 0;
+        full += d.apply(s, action, b).reward;
+      }
+      EXPECT_NEAR(rollout, full, 1e-9 * std::max(1.0, std::fabs(full))) << inst.id << " at " << speed << " m/s";
+      ++compared;
+      helped += assigns > 0 ? 1 : 0;
+    }
+  }
+  EXPECT_GE(compared, 40);
+  EXPECT_GE(helped, 10);  // rollouts in which the heuristic sends helpers, not only a lead
+}
+
 TEST(FleetPlanners, RestrictedActionSet) {
   const Graph g = gridGraph();
   const FleetDomain d(g, VisibilityTable(g, freeGrid(60)), FleetParams{}, {0, 8});
@@ -151,8 +185,10 @@ TEST(FleetPlanners, EveryPlannerFinishesItsEpisodes) {
     UctParams params;
     params.rollouts = 50;
     UctPlanner uct(d, params, 1);
+    params.heuristic_rollout = true;
+    UctPlanner uct_heuristic(d, params, 1);
     for (const FleetInstance& inst : randomFleetInstances(d.graph(), d.homeBases(), 5, 2)) {
-      for (FleetPlanner* planner : std::vector<FleetPlanner*>{&single, &heuristic, &uct}) {
+      for (FleetPlanner* planner : std::vector<FleetPlanner*>{&single, &heuristic, &uct, &uct_heuristic}) {
         const FleetEpisodeResult r = runFleetEpisode(d, *planner, inst);
         EXPECT_GT(r.steps, 0) << planner->name();
         EXPECT_GE(r.utility_loss, -1e-9) << planner->name();

@@ -177,6 +177,27 @@ FleetDomain::FleetDomain(const Graph& graph, VisibilityTable visibility, const F
   }
 }
 
+std::vector<VertexId> FleetDomain::shortestPath(VertexId u, VertexId v) const {
+  if (pathDistance(u, v) == kInfinity) return {};
+  // The walk of mrg::shortestPath back from v over the same sums: the predecessor is the
+  // lowest-id neighbour w not yet on the path with d(u, w) + |w cur| == d(u, cur).
+  std::vector<VertexId> path{v};
+  std::vector<char> on_path(n_, 0);
+  on_path[static_cast<size_t>(v)] = 1;
+  for (VertexId cur = v; cur != u;) {
+    const auto& adj = graph_.adjacentNodes(cur);
+    const auto pred = std::find_if(adj.begin(), adj.end(), [&](VertexId w) {
+      return !on_path[static_cast<size_t>(w)] && pathDistance(u, w) + edge_length_[index(w, cur)] == pathDistance(u, cur);
+    });
+    if (pred == adj.end()) return mrg::shortestPath(graph_, u, v);  // its error for degenerate lengths
+    cur = *pred;
+    on_path[static_cast<size_t>(cur)] = 1;
+    path.push_back(cur);
+  }
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
 double FleetDomain::robotDistance(const RobotState& r, VertexId v) const {
   if (r.atNode()) return dist_[index(r.from, v)];
   const double len = edge_length_[index(r.from, r.to)];

@@ -148,6 +148,22 @@ double singleRobotRollout(const FleetDomain& d, const FleetState& s, double end_
   return total;
 }
 
+double heuristicRollout(const FleetDomain& d, const FleetState& s, double end_time, std::mt19937_64& rng) {
+  HeuristicPlanner heuristic(d);
+  FleetState x = s;
+  double total = 0.0;
+  int instant = 0;
+  while (!d.isTerminal(x) && x.time < end_time) {
+    const FleetAction a = heuristic.decide(x);
+    if (a.type != FleetActionType::Wait && ++instant > 1000) {
+      throw std::logic_error("heuristicRollout: the heuristic took more than 1000 actions without WAIT");
+    }
+    if (a.type == FleetActionType::Wait) instant = 0;
+    total += d.apply(x, a, rng).reward;
+  }
+  return total;
+}
+
 // ---- SingleRobot ------------------------------------------------------------------------------
 
 FleetAction SingleRobotPlanner::decide(const FleetState& s) {
@@ -219,7 +235,7 @@ FleetAction HeuristicPlanner::decide(const FleetState& s) {
   const VertexId next = p.assistance == Assistance::Directed ? p.toward : likelyNext(p);
   // Release the robots that are no longer of use: sent off the way ahead, or to the person's
   // node when they already have their assistance or the robot is not there.
-  std::vector<VertexId> ahead = shortestPath(d.graph(), p.node, s.goal);
+  std::vector<VertexId> ahead = d.shortestPath(p.node, s.goal);
   ahead.push_back(next);
   for (size_t i = 0; i < s.robots.size(); ++i) {
     const RobotState& r = s.robots[i];
@@ -255,6 +271,9 @@ std::vector<ParamField> UctParams::fields() {
                                &threads, 1, 256),
       ParamField::integerField("max_nodes", "tree search: nodes per tree beyond which no node is added",
                                &max_nodes, 1, 1e9),
+      ParamField::flagField("heuristic_rollout",
+                            "tree search: rollouts follow the heuristic (whole fleet) instead of SingleRobot",
+                            &heuristic_rollout),
   };
 }
 
@@ -303,12 +322,13 @@ double secondsSince(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 // The fleet domain as the generic tree search (util/uct.h) sees it: the restricted action set,
-// simulations up to the horizon of the decision, SingleRobot rollouts.
+// simulations up to the horizon of the decision, SingleRobot (or heuristic) rollouts.
 struct UctPlanner::SearchDomain {
   using State = FleetState;
   using Action = FleetAction;
   const FleetDomain* domain = nullptr;
   double horizon_end = 0.0;
+  bool heuristic_rollout = false;
 
   std::vector<FleetAction> actions(const FleetState& s) const { return restrictedActions(*domain, s); }
   // The robot of an ASSIGN is chosen on the concrete state.
@@ -331,7 +351,8 @@ struct UctPlanner::SearchDomain {
   }
   uint64_t key(const FleetState& s) const { return stateKey(*domain, s); }
   double rollout(const FleetState& s, std::mt19937_64& rng) const {
-    return singleRobotRollout(*domain, s, horizon_end, rng);
+    return heuristic_rollout ? heuristicRollout(*domain, s, horizon_end, rng)
+                             : singleRobotRollout(*domain, s, horizon_end, rng);
   }
 };
 
@@ -373,6 +394,7 @@ FleetAction UctPlanner::decide(const FleetState& s) {
   SearchDomain search_domain;
   search_domain.domain = &domain_;
   search_domain.horizon_end = s.time + params_.horizon;
+  search_domain.heuristic_rollout = params_.heuristic_rollout;
   const UctSearchParams search_params = params_.searchParams();
   for (auto& tree : trees_) tree->refreshRoot(search_domain, s);
   const size_t threads = trees_.size();

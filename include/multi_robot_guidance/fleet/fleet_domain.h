@@ -118,6 +118,9 @@ class FleetDomain {
   // ties to the lower id, as shortestPath).
   double pathDistance(VertexId u, VertexId v) const { return dist_[index(u, v)]; }
   VertexId nextHop(VertexId u, VertexId v) const { return next_hop_[index(u, v)]; }
+  // shortestPath(graph(), u, v) (graph.h: u to v, the same vertices, ties alike) from the tables,
+  // without a Dijkstra search; empty when v is unreachable.
+  std::vector<VertexId> shortestPath(VertexId u, VertexId v) const;
   // The robot's path distance (m) to v from where it stands on its edge.
   double robotDistance(const RobotState& r, VertexId v) const;
   double robotTime(const RobotState& r, VertexId v) const { return robotDistance(r, v) / params_.robot_speed; }

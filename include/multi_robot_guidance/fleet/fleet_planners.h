@@ -7,7 +7,7 @@
 //   HeuristicPlanner: sends the robot losing least utility among those arriving in time to the
 //     next likely decision point, directs, releases (in the spirit of the 2014 heuristic).
 //   UctPlanner: online Monte-Carlo tree search (UCT) over the restricted action set of the
-//     authors' planner, SingleRobot rollouts, an anytime budget or a fixed rollout count.
+//     authors' planner, SingleRobot (or heuristic) rollouts, an anytime budget or a fixed rollout count.
 #include <cstdint>
 #include <memory>
 #include <random>
@@ -58,6 +58,10 @@ std::vector<FleetAction> restrictedActions(const FleetDomain& d, const FleetStat
 // domain with SingleRobotPlanner.
 double singleRobotRollout(const FleetDomain& d, const FleetState& s, double end_time, std::mt19937_64& rng);
 
+// The reward of following HeuristicPlanner from `s` (the whole fleet stepped) until the goal,
+// the episode's time cap or `end_time` (s): the tree search's rollout with heuristic_rollout.
+double heuristicRollout(const FleetDomain& d, const FleetState& s, double end_time, std::mt19937_64& rng);
+
 class SingleRobotPlanner : public FleetPlanner {
  public:
   explicit SingleRobotPlanner(const FleetDomain& domain) : domain_(domain) {}
@@ -92,6 +96,7 @@ struct UctParams {
   int rollouts = 0;              // > 0: exactly this many simulations per decision instead (reproducible)
   int threads = 1;               // trees searched in parallel (root parallelism), merged at the root
   int max_nodes = 200000;        // per tree; beyond it simulations add no nodes (bounds the memory)
+  bool heuristic_rollout = false;  // rollouts follow HeuristicPlanner (whole fleet), not SingleRobot
   std::vector<ParamField> fields();
   UctSearchParams searchParams() const { return {reward_bound, exploration, max_nodes}; }
 };
