@@ -22,7 +22,6 @@ the database has no finished walk; 1 also when fit_human_model fails.
 import argparse
 import csv
 import io
-import math
 import os
 import subprocess
 import sys
@@ -30,6 +29,7 @@ import sys
 import numpy as np
 
 from multi_robot_guidance.files import write_atomically, write_with
+from multi_robot_guidance.sample_stats import mean_se
 from multi_robot_guidance.programs import find_program
 from multi_robot_guidance.study_db import DatabaseError, StudyDB, is_postgres_url
 
@@ -48,9 +48,8 @@ def summary(rows):
         groups.setdefault((int(r["robots"]), r["policy"]), []).append(r["distance"] / r["shortest"])
     out = {}
     for key, values in groups.items():
-        v = np.asarray(values, float)
-        se = v.std(ddof=1) / math.sqrt(v.size) if v.size > 1 else float("nan")
-        out[key] = (float(v.mean()), float(se), int(v.size), v)
+        mean, se = mean_se(values)
+        out[key] = (mean, se, len(values), np.asarray(values, float))
     return out
 
 

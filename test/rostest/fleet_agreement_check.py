@@ -29,14 +29,8 @@ import rospy
 import rostest
 
 from multi_robot_guidance.msg import FleetGuidanceState
+from multi_robot_guidance.sample_stats import mean_se
 from multi_robot_guidance.srv import StartFleetInstance
-
-
-def mean_se(values):
-    n = len(values)
-    mean = sum(values) / n
-    sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1))
-    return mean, sd / math.sqrt(n)
 
 
 class FleetAgreement(unittest.TestCase):

@@ -21,13 +21,7 @@ import rospy
 import rostest
 
 from multi_robot_guidance.guidance_recorder import GuidanceRecorder, load_model
-
-
-def mean_se(values):
-    n = len(values)
-    mean = sum(values) / n
-    sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (n - 1))
-    return mean, sd / math.sqrt(n)
+from multi_robot_guidance.sample_stats import mean_se
 
 
 class Agreement(unittest.TestCase):
