@@ -34,30 +34,42 @@ GuidanceUctParams fixedRollouts(int rollouts, uint64_t seed) {
 }  // namespace
 
 TEST(UctPolicy, DecisionsDependOnlyOnTheStateAndTheSeed) {
+  // For both backups (the expected one with fewer simulations: it draws only the outcomes it
+  // descends, and with many its values no longer depend on which).
   const GuidanceModel model(gridGraph(), freeGrid(), ModelParams{}, 2);
-  const UctPolicy a(model, 8, fixedRollouts(300, 5));
-  const UctPolicy b(model, 8, fixedRollouts(300, 5));
-  const UctPolicy other_seed(model, 8, fixedRollouts(300, 6));
-  int differs = 0;
-  const auto firstDecision = [](const UctPolicy& policy, const State& s) {
-    policy.startEpisode();  // a decision that begins an episode: no tree kept from before
-    return policy.act(s);
-  };
-  for (size_t i = 0; i < model.numStates(); i += 29) {
-    const State s = model.state(i);
-    if (s.cur_node == 8) continue;
-    const Action first = firstDecision(a, s);
-    EXPECT_EQ(first, firstDecision(a, s)) << toString(s);
-    EXPECT_EQ(first, firstDecision(b, s)) << toString(s);
-    differs += first != firstDecision(other_seed, s) ? 1 : 0;
-    const auto actions = model.actions(s, 8);
-    EXPECT_NE(std::find(actions.begin(), actions.end(), first), actions.end()) << toString(s);
+  for (const auto& [backup, rollouts] : {std::pair<int, int>{0, 300}, {2, 30}}) {
+    GuidanceUctParams params = fixedRollouts(rollouts, 5);
+    params.backup = backup;
+    const UctPolicy a(model, 8, params);
+    const UctPolicy b(model, 8, params);
+    params.seed = 6;
+    const UctPolicy other_seed(model, 8, params);
+    int differs = 0;
+    const auto firstDecision = [](const UctPolicy& policy, const State& s) {
+      policy.startEpisode();  // a decision that begins an episode: no tree kept from before
+      return policy.act(s);
+    };
+    for (size_t i = 0; i < model.numStates(); i += 29) {
+      const State s = model.state(i);
+      if (s.cur_node == 8) continue;
+      const Action first = firstDecision(a, s);
+      EXPECT_EQ(first, firstDecision(a, s)) << toString(s);
+      EXPECT_EQ(first, firstDecision(b, s)) << toString(s);
+      differs += first != firstDecision(other_seed, s) ? 1 : 0;
+      const auto actions = model.actions(s, 8);
+      EXPECT_NE(std::find(actions.begin(), actions.end(), first), actions.end()) << toString(s);
+    }
+    EXPECT_GT(differs, 0) << "backup " << backup << ": the seed is used";
   }
-  EXPECT_GT(differs, 0);  // the seed is used
   EXPECT_THROW(UctPolicy(model, 8, fixedRollouts(0, 5)), std::invalid_argument);
   GuidanceUctParams bad_leaf = fixedRollouts(10, 5);
   bad_leaf.leaf = 3;
   EXPECT_THROW(UctPolicy(model, 8, bad_leaf), std::invalid_argument);
+  GuidanceUctParams sampled_leaf = fixedRollouts(10, 5);
+  sampled_leaf.leaf = 1;  // rollouts: not the exact leaf values the expected backup needs
+  EXPECT_THROW(UctPolicy(model, 8, sampled_leaf), std::invalid_argument);
+  sampled_leaf.backup = 0;
+  EXPECT_NO_THROW(UctPolicy(model, 8, sampled_leaf));
 }
 
 TEST(UctPolicy, NoPlacementWhileAPlacedRobotGuides) {
@@ -112,29 +124,67 @@ TEST(UctPolicy, NoRobotDistancesAreTheValuesWithoutRobots) {
 TEST(UctPolicy, ExpectedDistanceNearValueIteration) {
   // Every start node and direction with 1 and 2 robots: the exact expected distance under the
   // tree search (fixed rollouts and seed; a fresh tree per decision, as expectedDistanceUnderPolicy
-  // asks it) against VI's, summed over the starts. Measured: 1.6 % above VI with one robot,
-  // 3.1 % with two (5.8 % with rollouts to the goal or the bound, --no-uct-no-robot-leaf).
+  // asks it) against VI's, summed over the starts. Measured with the expected backup (the
+  // default): 0.00 % above VI with one robot, 0.37 % with two; with mean backups 1.6 % and 3.1 %
+  // (5.8 % with rollouts to the goal or the bound, leaf 0).
   const GuidanceModel model(gridGraph(), freeGrid(), ModelParams{}, 2);
   const VertexId goal = 8;
   const ValueIterationPolicy vi(model, std::make_shared<ValueIterationSolution>(solveValueIteration(model, goal)));
-  const UctPolicy uct(model, goal, fixedRollouts(kRollouts, 3));
   const HeuristicPolicy heuristic(model, goal);
-  for (int robots : {1, 2}) {
-    double vi_sum = 0.0, uct_sum = 0.0, heuristic_sum = 0.0;
-    for (VertexId start = 0; start < goal; ++start) {
-      for (DirectionBin dir = 0; dir < kNumDirections; dir += 4) {
-        const State s = model.startState(start, dir, robots);
-        vi_sum += vi.expectedDistance(s);
-        uct_sum += expectedDistanceUnderPolicy(model, uct, s);
-        heuristic_sum += expectedDistanceUnderPolicy(model, heuristic, s);
+  for (const auto& [backup, limit] : {std::pair<int, double>{2, 0.02}, {0, 0.05}}) {
+    GuidanceUctParams params = fixedRollouts(kRollouts, 3);
+    params.backup = backup;
+    const UctPolicy uct(model, goal, params);
+    for (int robots : {1, 2}) {
+      double vi_sum = 0.0, uct_sum = 0.0, heuristic_sum = 0.0;
+      for (VertexId start = 0; start < goal; ++start) {
+        for (DirectionBin dir = 0; dir < kNumDirections; dir += 4) {
+          const State s = model.startState(start, dir, robots);
+          vi_sum += vi.expectedDistance(s);
+          uct_sum += expectedDistanceUnderPolicy(model, uct, s);
+          heuristic_sum += expectedDistanceUnderPolicy(model, heuristic, s);
+        }
       }
+      const double gap = uct_sum / vi_sum - 1.0;
+      std::printf("backup %d, %d robots: UCT %.3f m, VI %.3f m, heuristic %.3f m in all; UCT - VI %.2f %%\n", backup,
+                  robots, uct_sum, vi_sum, heuristic_sum, 100.0 * gap);
+      EXPECT_LT(gap, limit) << "backup " << backup << ", " << robots << " robots";
+      EXPECT_GT(gap, -0.01) << "backup " << backup << ", " << robots << " robots: better than optimal";
     }
-    const double gap = uct_sum / vi_sum - 1.0;
-    std::printf("%d robots: UCT %.3f m, VI %.3f m, heuristic %.3f m in all; UCT - VI %.2f %%\n", robots, uct_sum,
-                vi_sum, heuristic_sum, 100.0 * gap);
-    EXPECT_LT(gap, 0.05) << robots << " robots";
-    EXPECT_GT(gap, -0.01) << robots << " robots: better than optimal";
   }
+}
+
+TEST(UctPolicy, ExpectedBackupValuesAreAchievableAndReachValueIteration) {
+  // The expected backup's root values are those of policies the tree spells out: never better
+  // than VI's Q of the same action (beyond VI's epsilon), and with one robot on this small map,
+  // once the search has solved the tree, VI's values.
+  const GuidanceModel model(gridGraph(), freeGrid(), ModelParams{}, 1);
+  const VertexId goal = 8;
+  const ValueIterationPolicy vi(model, std::make_shared<ValueIterationSolution>(solveValueIteration(model, goal)));
+  const auto remaining = [&](const State& s) { return *vi.expectedRemainingDistance(s); };
+  const auto q = [&](const State& s, const Action& a) {
+    if (a.type != ActionType::Wait) return remaining(model.applyDeterministic(s, a));
+    double value = 0.0;
+    for (const MotionOutcome& m : model.humanMotion(s, goal)) {
+      value += m.probability * (euclidDist(model.graph(), s.cur_node, m.next) + remaining(model.moveTo(s, m.next)));
+    }
+    return value;
+  };
+  GuidanceUctParams params = fixedRollouts(20000, 9);
+  const UctPolicy uct(model, goal, params);
+  int compared = 0;
+  for (VertexId start = 0; start < goal; ++start) {
+    const State s = model.startState(start, 2, 1);
+    double best = kInfinity;
+    for (const UctRootAction& root : uct.search(s)) {
+      if (root.visits == 0) continue;
+      EXPECT_GE(-root.mean_return, q(s, root.action) - 0.1) << toString(s) << " " << toString(root.action);
+      best = std::min(best, -root.mean_return);
+      ++compared;
+    }
+    EXPECT_NEAR(best, remaining(s), 0.1) << toString(s);
+  }
+  EXPECT_GT(compared, 8 * 4);
 }
 
 TEST(UctPolicy, TheNextDecisionContinuesTheSubtreeOfTheStateReached) {

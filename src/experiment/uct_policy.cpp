@@ -23,9 +23,11 @@ std::vector<ParamField> GuidanceUctParams::fields() {
                                &max_nodes, 1, 1e9),
       ParamField::flagField("uct_keep_tree", "tree search: keep and re-root the tree across an episode's decisions",
                             &keep_tree),
-      ParamField::flagField("uct_max_backup",
-                            "tree search: back values up as MaxUCT (outcome-weighted, best edge) instead of means",
-                            &max_backup),
+      ParamField::integerField("uct_backup",
+                               "tree search: values backed up as 0 the means of the returns (UCT), 1 MaxUCT "
+                               "(outcome-weighted, best edge), 2 expectations with the model's probabilities "
+                               "(needs leaf 2; the choice: the best value)",
+                               &backup, 0, 2),
       ParamField::integerField("uct_leaf",
                                "tree search: leaf value: 0 heuristic rollout, 1 the same until no robot is left then "
                                "the exact no-robot distance, 2 exact: one robot placed now at the best node or none",
@@ -68,6 +70,21 @@ struct GuidanceSearchDomain {
     return true;
   }
   bool sameEdge(const Action& a, const Action& b) const { return a == b; }
+  // Every outcome of a in s (the expected backup): the person's moves with the model's
+  // probabilities for WAIT, else the one deterministic state.
+  void outcomes(const State& s, const Action& a, std::vector<UctDraw<State>>* out) const {
+    if (a.type != ActionType::Wait) {
+      out->push_back(UctDraw<State>{1.0, 0.0, State{model->applyDeterministic(s.state, a), s.walked}});
+      return;
+    }
+    for (const MotionOutcome& m : model->humanMotion(s.state, goal)) {
+      if (m.probability <= 0.0) continue;
+      const double metres = euclidDist(model->graph(), s.state.cur_node, m.next);
+      out->push_back(UctDraw<State>{m.probability, -metres, State{model->moveTo(s.state, m.next), s.walked + metres}});
+    }
+  }
+  // With no robot left the exact leaf (2) is the exact value: only the arrow is left to choose.
+  bool exact(const State& s) const { return leaf == 2 && s.state.robots_left == 0; }
   void beginSimulation(State& s, std::mt19937_64& rng) const {  // the model has no hidden future
     (void)s;
     (void)rng;
@@ -170,6 +187,10 @@ UctPolicy::UctPolicy(const GuidanceModel& model, VertexId goal, const GuidanceUc
   if (params_.rollouts < 1) throw std::invalid_argument("UctPolicy: rollouts must be at least 1");
   if (!(params_.reward_bound > 0.0)) throw std::invalid_argument("UctPolicy: reward_bound must be positive");
   if (params_.leaf < 0 || params_.leaf > 2) throw std::invalid_argument("UctPolicy: leaf must be 0, 1 or 2");
+  if (params_.backup < 0 || params_.backup > 2) throw std::invalid_argument("UctPolicy: backup must be 0, 1 or 2");
+  if (params_.backup == 2 && params_.leaf != 2) {
+    throw std::invalid_argument("UctPolicy: backup 2 (expectations) needs leaf 2 (exact leaf values)");
+  }
   if (params_.leaf > 0) no_robot_ = noRobotDistances(model_, goal_, params_.reward_bound);
 }
 
@@ -185,11 +206,11 @@ template <typename Domain>
 void searchFrom(const GuidanceModel& model, const Domain& domain, const GuidanceUctParams& params, const State& s,
                 UctTree<Domain>& tree) {
   const UctSearchParams search{params.reward_bound, params.exploration, params.max_nodes, params.leaf != 2,
-                               params.max_backup};
+                               static_cast<UctBackup>(params.backup)};
   tree.rng.seed(splitmix64(params.seed ^ splitmix64(model.stateIndex(s) + 1)));
   const typename Domain::State root{s, 0.0};
   tree.refreshRoot(domain, root);
-  for (int i = 0; i < params.rollouts; ++i) tree.simulate(domain, root, search);
+  for (int i = 0; i < params.rollouts && !tree.rootSolved(); ++i) tree.simulate(domain, root, search);
 }
 
 std::vector<UctRootAction> UctPolicy::search(const State& s) const {
@@ -200,7 +221,7 @@ std::vector<UctRootAction> UctPolicy::search(const State& s) const {
   std::vector<UctRootAction> out;
   for (const auto& edge : tree.rootEdges()) {
     out.push_back(UctRootAction{edge.action, edge.visits,
-                                 edge.visits == 0 ? 0.0 : params_.max_backup ? edge.value : edge.total / edge.visits});
+                                 edge.visits == 0 ? 0.0 : params_.backup != 0 ? edge.value : edge.total / edge.visits});
   }
   return out;
 }
@@ -230,7 +251,11 @@ Action UctPolicy::act(const State& s) const {
   if (actions.size() > 1) {
     searchFrom(model_, domain, params_, s, tree);
     const GuidanceSearchDomain::State root{s, 0.0};
-    mostVisitedRootAction(domain, {&tree}, root, &action);
+    if (params_.backup == 2) {
+      bestValueRootAction(domain, tree, root, &action);
+    } else {
+      mostVisitedRootAction(domain, {&tree}, root, &action);
+    }
   }
   memory.has_last = params_.keep_tree;
   memory.last_action = action;

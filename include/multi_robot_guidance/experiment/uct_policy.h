@@ -3,7 +3,10 @@
 // model, as the authors' check of their online planner: from each state it is asked about it runs
 // a fixed number of simulations of the hand-coded human model (the tree over the model's exact
 // states, returns the metres walked up to the value floor; no placeRobot while a placed robot
-// still guides, as in the authors' restricted set) and takes the most simulated action.
+// still guides, as in the authors' restricted set). With `backup` 2 (the default) the values are
+// backed up as expectations over the person's moves with the model's probabilities (util/uct.h,
+// UctBackup::kExpected) and the action of the best value is taken; with 0 (UCT's means) and 1
+// (MaxUCT) the most simulated one.
 //
 // A simulation's leaf is valued (`leaf`) by 0: a rollout of the heuristic policy to the goal or
 // the bound; 1: the same rollout until no robot is left, then the exact expected distance still
@@ -31,10 +34,11 @@ struct GuidanceUctParams {
   int rollouts = 2000;          // simulations per decision
   double reward_bound = 500.0;  // m: UCB scale; leaf 0, 1: a simulation ends once this much is
                                 // walked; leaf 2: the exact leaf values' cap (VI's value floor)
-  double exploration = 0.3;     // UCB constant on returns scaled to [-1, 0]
+  double exploration = 3.0;     // UCB constant on returns scaled to [-1, 0]
   int max_nodes = 200000;       // per tree
   bool keep_tree = true;        // re-root the tree across an episode's decisions
-  bool max_backup = false;      // values backed up as MaxUCT (util/uct.h), else as means
+  int backup = 2;               // UctBackup (util/uct.h): 0 means, 1 MaxUCT, 2 expectations with
+                                // the model's probabilities (needs leaf 2)
   int leaf = 2;                 // leaf value: 0 heuristic rollout, 1 the same until no robot
                                 // is left then exact, 2 exact: one robot now at the best node or none
   uint64_t seed = 0;            // mixed with the state index into each decision's generator

@@ -24,15 +24,50 @@
 //   uint64_t key(const State& s)                       the abstract state the tree looks up
 //   double rollout(const State& s, std::mt19937_64& rng)  the default policy's return from s
 //                                                      (0 where stop(s))
+// and, for UctBackup::kExpected only (a domain whose model it knows exactly):
+//   void outcomes(const State& s, const Action& a, std::vector<UctDraw<State>>* out)
+//                                                      every outcome of a in s, with its
+//                                                      probability and reward
+//   bool exact(const State& s)                         rollout(s) (then deterministic) is the
+//                                                      exact value of s: no choice is left there
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <stdexcept>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 namespace mrg {
+
+// How an edge's value is formed from the simulations through it.
+enum class UctBackup {
+  // The mean of the returns simulated through the edge (UCT), which undervalues an edge that
+  // leads to many choices, all tried while its mean is formed.
+  kMean = 0,
+  // As MaxUCT: the mean over the edge's outcomes, weighted by how often each came, of its reward
+  // plus its child's value; a node's value the best of its tried edges' (a new node's: its
+  // rollout).
+  kMax = 1,
+  // Bellman backups with the model's probabilities (as DP-UCT in trial-based heuristic tree
+  // search): trying an edge enumerates all its outcomes (Domain::outcomes), each valued by the
+  // domain's (deterministic) rollout until it has a node; an edge's value is the expectation of
+  // reward plus value over them, a node's the best of its leaf value and its tried edges'. Each
+  // value is then that of a policy the tree spells out, with no sampling noise. A simulation
+  // draws only outcomes whose value is not yet exact; an edge whose outcomes are all exact (and a
+  // node whose edges all are) is solved and no longer descended.
+  kExpected = 2,
+};
+
+// One outcome of an action, as Domain::outcomes gives it (UctBackup::kExpected).
+template <typename State>
+struct UctDraw {
+  double probability = 0.0;
+  double reward = 0.0;
+  State next;
+};
 
 struct UctSearchParams {
   double reward_bound = 500.0;  // returns clamped to [-bound, 0] and scaled by it in UCB
@@ -41,13 +76,19 @@ struct UctSearchParams {
   // Each simulation's return clamped to [-bound, 0] before it is backed up. Off: returns are
   // backed up as they are (the domain bounds them; UCB still scales by the bound).
   bool clamp_returns = true;
-  // Max backup (as MaxUCT): an edge's value is the mean over its outcomes, weighted by how often
-  // each came, of its reward plus its child's value, a node's value the best of its tried edges'
-  // (a new node's: its rollout); UCB and the choice use these values. Off: each edge's value is
-  // the mean of the returns simulated through it (UCT), which undervalues an edge that leads to
-  // many choices, all tried while its mean is formed.
-  bool max_backup = false;
+  // UCB and (kExpected) the final choice use the values this backup forms.
+  UctBackup backup = UctBackup::kMean;
 };
+
+// Whether Domain has outcomes() (needed by UctBackup::kExpected).
+template <typename Domain, typename = void>
+struct UctKnowsOutcomes : std::false_type {};
+template <typename Domain>
+struct UctKnowsOutcomes<Domain, std::void_t<decltype(std::declval<const Domain&>().outcomes(
+                                    std::declval<const typename Domain::State&>(),
+                                    std::declval<const typename Domain::Action&>(),
+                                    std::declval<std::vector<UctDraw<typename Domain::State>>*>()))>>
+    : std::true_type {};
 
 template <typename Domain>
 class UctTree {
@@ -62,18 +103,27 @@ class UctTree {
     uint32_t count = 0;        // simulations that came here (max backup)
     double reward_total = 0.0;
     double leaf_total = 0.0;   // their rollout returns, where there is no child
+    // Expected backup: the outcome's probability, reward and leaf value (its value while it has
+    // no node), and whether that value is exact.
+    double probability = 0.0;
+    double reward = 0.0;
+    double leaf = 0.0;
+    bool exact = false;
   };
   struct Edge {
     Action action;
     uint32_t visits = 0;
     double total = 0.0;
-    double value = 0.0;  // max backup: the outcomes' mean reward plus child value
+    double value = 0.0;  // max and expected backup: the outcomes' mean reward plus child value
     std::vector<Outcome> outcomes;
+    bool solved = false;  // expected backup: every outcome's value is exact
   };
   struct Node {
     uint32_t visits = 0;
-    double value = 0.0;  // max backup: the best tried edge's value, else the first rollout
+    double value = 0.0;  // max and expected backup: the best tried edge's value (or the leaf's)
     std::vector<Edge> edges;
+    double leaf = -std::numeric_limits<double>::infinity();  // expected backup: the leaf value
+    bool solved = false;  // expected backup: every edge is solved, value is exact
   };
 
   std::mt19937_64 rng;
@@ -87,6 +137,8 @@ class UctTree {
   // The root's edges and its simulations (valid while the tree is not empty).
   const std::vector<Edge>& rootEdges() const { return nodes_[root_].edges; }
   uint32_t rootVisits() const { return nodes_[root_].visits; }
+  // The expected backup has found the root's exact value: further simulations change nothing.
+  bool rootSolved() const { return root_ != kNoNode && nodes_[root_].solved; }
   // The simulations through the root's child that edge `a` led to with key `key` (the visits
   // advance(d, a, key) keeps at the new root); 0 when that outcome has no node.
   uint32_t childVisits(const Domain& d, const Action& a, uint64_t key) const {
@@ -109,14 +161,23 @@ class UctTree {
         edges.push_back(std::move(*it));
         edges.back().action = a;
       } else {
-        edges.push_back(Edge{a, 0, 0.0, 0.0, {}});
+        edges.push_back(Edge{a, 0, 0.0, 0.0, {}, false});
       }
     }
     nodes_[root_].edges = std::move(edges);
   }
 
-  // One simulation from the root, whose state is `root_state` (refreshRoot first).
+  // One simulation from the root, whose state is `root_state` (refreshRoot first). Throws
+  // std::invalid_argument for the expected backup with a domain that has no outcomes().
   void simulate(const Domain& d, const State& root_state, const UctSearchParams& params) {
+    if (params.backup == UctBackup::kExpected) {
+      if constexpr (UctKnowsOutcomes<Domain>::value) {
+        simulateExpected(d, root_state, params);
+        return;
+      } else {
+        throw std::invalid_argument("UctTree: the expected backup needs a domain that enumerates outcomes");
+      }
+    }
     State s = root_state;
     d.beginSimulation(s, rng);
     std::vector<std::pair<uint32_t, uint32_t>> path;  // (node, edge)
@@ -141,7 +202,7 @@ class UctTree {
           action = a;
           break;
         }
-        const double mean = params.max_backup ? edge.value : edge.total / edge.visits;
+        const double mean = params.backup == UctBackup::kMax ? edge.value : edge.total / edge.visits;
         const double score = mean / params.reward_bound +
                              params.exploration * std::sqrt(log_visits / edge.visits);
         if (score > best) {
@@ -184,7 +245,7 @@ class UctTree {
       ++n.visits;
       ++edge.visits;
       edge.total += params.clamp_returns ? std::max(ret, -params.reward_bound) : ret;
-      if (params.max_backup && i < taken.size()) {
+      if (params.backup == UctBackup::kMax && i < taken.size()) {
         const bool last = i + 1 == path.size();
         backUpMax(n, edge, taken[i], rewards[i], last ? leaf : 0.0, last && !added, params.reward_bound);
       }
@@ -204,6 +265,122 @@ class UctTree {
   }
 
  private:
+  bool settled(const Outcome& o) const { return o.exact || (o.child != kNoNode && nodes_[o.child].solved); }
+
+  // A simulation of the expected backup: UCB1 over the unsolved edges (an untried one first,
+  // which is then tried: its outcomes enumerated and valued), drawing among the outcomes not yet
+  // exact by their probabilities, until it tries an edge or adds a node; then the Bellman
+  // backups along its path.
+  void simulateExpected(const Domain& d, const State& root_state, const UctSearchParams& params) {
+    State s = root_state;
+    d.beginSimulation(s, rng);
+    std::vector<std::pair<uint32_t, uint32_t>> path;  // (node, edge)
+    std::vector<UctDraw<State>> draws;
+    uint32_t node = root_;
+    while (!nodes_[node].solved && !d.stop(s)) {
+      Node& n = nodes_[node];
+      int chosen = -1;
+      Action action{};
+      double best = -std::numeric_limits<double>::infinity();
+      const double log_visits = std::log(static_cast<double>(std::max<uint32_t>(n.visits, 1)));
+      for (size_t e = 0; e < n.edges.size(); ++e) {
+        Action a{};
+        const Edge& edge = n.edges[e];
+        if (edge.solved || !d.concrete(s, edge.action, &a)) continue;
+        if (edge.visits == 0) {  // an untried edge first
+          chosen = static_cast<int>(e);
+          break;
+        }
+        const double score =
+            edge.value / params.reward_bound + params.exploration * std::sqrt(log_visits / edge.visits);
+        if (score > best) {
+          best = score;
+          chosen = static_cast<int>(e);
+          action = a;
+        }
+      }
+      if (chosen < 0) {  // every edge that applies solved
+        n.solved = std::all_of(n.edges.begin(), n.edges.end(), [](const Edge& e) { return e.solved; });
+        break;
+      }
+      path.emplace_back(node, static_cast<uint32_t>(chosen));
+      if (n.edges[static_cast<size_t>(chosen)].visits == 0) {  // tried: its outcomes valued
+        tryEdge(d, s, n.edges[static_cast<size_t>(chosen)]);
+        break;
+      }
+      draws.clear();
+      d.outcomes(s, action, &draws);
+      Edge& edge = n.edges[static_cast<size_t>(chosen)];
+      double mass = 0.0;  // of the outcomes not yet exact (> 0: the edge is not solved)
+      for (const Outcome& o : edge.outcomes) mass += settled(o) ? 0.0 : o.probability;
+      double u = std::uniform_real_distribution<double>(0.0, mass)(rng);
+      size_t k = 0;
+      for (size_t i = 0; i < edge.outcomes.size(); ++i) {
+        if (settled(edge.outcomes[i])) continue;
+        k = i;
+        u -= edge.outcomes[i].probability;
+        if (u < 0.0) break;
+      }
+      s = draws[k].next;
+      if (edge.outcomes[k].child != kNoNode) {
+        node = edge.outcomes[k].child;
+        continue;
+      }
+      if (nodes_.size() >= static_cast<size_t>(params.max_nodes)) break;
+      const double leaf = edge.outcomes[k].leaf;
+      const uint32_t child = newNode(d, s);  // may move nodes_: `n` and `edge` are not used after this
+      nodes_[child].leaf = leaf;
+      nodes_[child].value = leaf;
+      nodes_[path.back().first].edges[path.back().second].outcomes[k].child = child;
+      break;
+    }
+    for (size_t i = path.size(); i-- > 0;) {
+      Node& n = nodes_[path[i].first];
+      Edge& edge = n.edges[path[i].second];
+      ++n.visits;
+      ++edge.visits;
+      backUpExpected(n, edge, params);
+    }
+  }
+
+  // Enumerates the outcomes of `edge` (untried) in s, each with its leaf value.
+  void tryEdge(const Domain& d, const State& s, Edge& edge) {
+    Action a{};
+    d.concrete(s, edge.action, &a);
+    std::vector<UctDraw<State>> draws;
+    d.outcomes(s, a, &draws);
+    edge.outcomes.clear();
+    for (const auto& draw : draws) {
+      Outcome o;
+      o.key = d.key(draw.next);
+      o.probability = draw.probability;
+      o.reward = draw.reward;
+      o.exact = d.stop(draw.next) || d.exact(draw.next);
+      o.leaf = d.stop(draw.next) ? 0.0 : d.rollout(draw.next, rng);
+      edge.outcomes.push_back(o);
+    }
+  }
+
+  // The Bellman backup of `edge` (from node n), then of n.
+  void backUpExpected(Node& n, Edge& edge, const UctSearchParams& params) {
+    double value = 0.0;
+    bool solved = true;
+    for (const Outcome& o : edge.outcomes) {
+      value += o.probability * (o.reward + (o.child != kNoNode ? nodes_[o.child].value : o.leaf));
+      solved = solved && settled(o);
+    }
+    edge.value = value;
+    edge.solved = solved;
+    double best = n.leaf;
+    bool all_solved = true;
+    for (const Edge& e : n.edges) {
+      if (e.visits > 0) best = std::max(best, e.value);
+      all_solved = all_solved && e.solved;
+    }
+    n.value = std::max(best, -params.reward_bound);  // at least minus the bound, as VI's value floor
+    n.solved = all_solved;
+  }
+
   uint32_t childOf(const Domain& d, const Action& a, uint64_t key) const {
     if (root_ == kNoNode) return kNoNode;
     uint32_t child = kNoNode;
@@ -242,7 +419,7 @@ class UctTree {
 
   uint32_t newNode(const Domain& d, const State& s) {
     Node node;
-    for (const Action& a : d.actions(s)) node.edges.push_back(Edge{a, 0, 0.0, 0.0, {}});
+    for (const Action& a : d.actions(s)) node.edges.push_back(Edge{a, 0, 0.0, 0.0, {}, false});
     nodes_.push_back(std::move(node));
     return static_cast<uint32_t>(nodes_.size() - 1);
   }
@@ -309,6 +486,28 @@ bool mostVisitedRootAction(const Domain& d, const std::vector<const UctTree<Doma
       found = true;
       best_mean = mean;
       best_visits = visits;
+      *out = a;
+    }
+  }
+  return found;
+}
+
+// The tried root edge that applies in s with the greatest value (the expected backup's choice;
+// ties: more visits, then the earlier edge). False when no applicable edge was tried.
+template <typename Domain>
+bool bestValueRootAction(const Domain& d, const UctTree<Domain>& tree, const typename Domain::State& s,
+                         typename Domain::Action* out) {
+  using Action = typename Domain::Action;
+  bool found = false;
+  double best_value = 0.0;
+  uint32_t best_visits = 0;
+  for (const auto& edge : tree.rootEdges()) {
+    Action a{};
+    if (edge.visits == 0 || !d.concrete(s, edge.action, &a)) continue;
+    if (!found || edge.value > best_value || (edge.value == best_value && edge.visits > best_visits)) {
+      found = true;
+      best_value = edge.value;
+      best_visits = edge.visits;
       *out = a;
     }
   }

@@ -1,0 +1,117 @@
+// The generic tree search (util/uct.h) on a toy problem whose values are known by hand: its
+// expected backup reaches them exactly, and refuses a domain that cannot enumerate outcomes.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "multi_robot_guidance/util/uct.h"
+
+using namespace mrg;
+
+namespace {
+
+// Two steps; in each, action 0 costs 1 for sure, action 1 costs nothing with probability 0.9 and
+// 20 with 0.1 (expected 2). The optimum takes action 0 twice: value -2; Q(root, 1) = -2 + V(1) = -3.
+struct TwoStepsDomain {
+  struct State {
+    int step = 0;
+    bool lost = false;  // the last gamble lost (only to tell the outcomes apart)
+  };
+  using Action = int;
+  static constexpr double kLoss = 20.0;
+  static constexpr double kLossProbability = 0.1;
+
+  std::vector<Action> actions(const State&) const { return {0, 1}; }
+  bool concrete(const State&, const Action& edge, Action* out) const {
+    *out = edge;
+    return true;
+  }
+  bool sameEdge(const Action& a, const Action& b) const { return a == b; }
+  void beginSimulation(State&, std::mt19937_64&) const {}
+  bool stop(const State& s) const { return s.step == 2; }
+  double apply(State& s, const Action& a, std::mt19937_64& rng) const {
+    ++s.step;
+    if (a == 0) {
+      s.lost = false;
+      return -1.0;
+    }
+    s.lost = std::uniform_real_distribution<double>(0.0, 1.0)(rng) < kLossProbability;
+    return s.lost ? -kLoss : 0.0;
+  }
+  uint64_t key(const State& s) const { return static_cast<uint64_t>(s.step * 2 + (s.lost ? 1 : 0)); }
+  // A pessimistic leaf: worse than any policy from s.
+  double rollout(const State& s, std::mt19937_64&) const { return -kLoss * (2 - s.step); }
+};
+
+struct TwoStepsWithOutcomes : TwoStepsDomain {
+  void outcomes(const State& s, const Action& a, std::vector<UctDraw<State>>* out) const {
+    const State safe{s.step + 1, false};
+    if (a == 0) {
+      out->push_back({1.0, -1.0, safe});
+      return;
+    }
+    out->push_back({1.0 - kLossProbability, 0.0, safe});
+    out->push_back({kLossProbability, -kLoss, State{s.step + 1, true}});
+  }
+  bool exact(const State& s) const { return s.step == 2; }
+};
+
+}  // namespace
+
+TEST(UctTree, ExpectedBackupFindsTheExactValuesAndSolvesTheTree) {
+  const TwoStepsWithOutcomes domain;
+  UctTree<TwoStepsWithOutcomes> tree;
+  tree.rng.seed(1);
+  UctSearchParams params;
+  params.reward_bound = 50.0;
+  params.exploration = 1.0;
+  params.backup = UctBackup::kExpected;
+  const TwoStepsWithOutcomes::State root;
+  tree.refreshRoot(domain, root);
+  int simulations = 0;
+  while (!tree.rootSolved() && simulations < 100) {
+    tree.simulate(domain, root, params);
+    ++simulations;
+  }
+  ASSERT_TRUE(tree.rootSolved()) << "after " << simulations << " simulations";
+  // Root, both edges, their three distinct children (safe, lost), each child's two edges.
+  EXPECT_LE(simulations, 12);
+  ASSERT_EQ(tree.rootEdges().size(), 2u);
+  EXPECT_NEAR(tree.rootEdges()[0].value, -2.0, 1e-12);
+  EXPECT_NEAR(tree.rootEdges()[1].value, -3.0, 1e-12);
+  TwoStepsWithOutcomes::Action best = -1;
+  ASSERT_TRUE(bestValueRootAction(domain, tree, root, &best));
+  EXPECT_EQ(best, 0);
+}
+
+TEST(UctTree, MeanBackupPrefersTheSaferAction) {
+  // The same problem with sampled returns (UCT): the most simulated root action is the optimum.
+  // (Exploration must outweigh the pessimistic leaf: at 0.1 the first return of action 0, -21,
+  // keeps it from being tried again.)
+  const TwoStepsDomain domain;
+  UctTree<TwoStepsDomain> tree;
+  tree.rng.seed(2);
+  UctSearchParams params;
+  params.reward_bound = 50.0;
+  params.exploration = 1.0;
+  const TwoStepsDomain::State root;
+  tree.refreshRoot(domain, root);
+  for (int i = 0; i < 4000; ++i) tree.simulate(domain, root, params);
+  TwoStepsDomain::Action best = -1;
+  ASSERT_TRUE(mostVisitedRootAction(domain, {&tree}, root, &best));
+  EXPECT_EQ(best, 0);
+  const auto& edges = tree.rootEdges();
+  EXPECT_NEAR(edges[0].total / edges[0].visits, -2.0, 0.5);
+}
+
+TEST(UctTree, ExpectedBackupNeedsADomainThatEnumeratesOutcomes) {
+  const TwoStepsDomain domain;
+  UctTree<TwoStepsDomain> tree;
+  UctSearchParams params;
+  params.backup = UctBackup::kExpected;
+  const TwoStepsDomain::State root;
+  tree.refreshRoot(domain, root);
+  EXPECT_THROW(tree.simulate(domain, root, params), std::invalid_argument);
+}
