@@ -8,7 +8,8 @@
 // the domain's key). A simulation descends by UCB1 over the edges that apply in the concrete
 // state (an untried one first), adds one node, then rolls out with the domain's default policy;
 // the return (clamped to [-reward_bound, 0] unless clamp_returns is off) is backed up along the
-// path.
+// path. With the expected backup (a domain that lists outcomes with their probabilities) the
+// values are Bellman backups instead (UctBackup::kExpected).
 //
 // The domain (a class with the types State and Action and these const members):
 //   std::vector<Action> actions(const State& s)        the edges of a new node for s
@@ -27,7 +28,8 @@
 // and, for UctBackup::kExpected only (a domain whose model it knows exactly):
 //   void outcomes(const State& s, const Action& a, std::vector<UctDraw<State>>* out)
 //                                                      every outcome of a in s, with its
-//                                                      probability and reward
+//                                                      probability and reward (the same list,
+//                                                      in the same order, each time)
 //   bool exact(const State& s)                         rollout(s) (then deterministic) is the
 //                                                      exact value of s: no choice is left there
 #include <algorithm>
