@@ -9,3 +9,7 @@ bool reached_goal
 # Metres walked (the step that crosses the cap is counted).
 float64 distance
 int32 steps
+# fleet_simulator: the utility the robots' tasks lost in the episode, as the batch evaluator's
+# FleetStep::utility_loss summed (every robot with a help node loses its task's utility per
+# second for the delay); 0 from simulated_human (the 2014 model has no tasks).
+float64 utility_loss

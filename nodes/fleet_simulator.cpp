@@ -336,7 +336,11 @@ class FleetSimulatorNode {
     for (SimRobot& r : robots_) {
       if (!r.alive) continue;
       const mrg::Point2 before = mrg::robotPosition(world_.graph, r.state);
-      domain_->advanceRobot(r.state, r.id, dt, task_seed_);
+      // As the batch evaluator's WAIT (FleetDomain::stepRobot): a robot with a help node loses
+      // its task's utility for the delay.
+      mrg::FleetStep step;
+      step.duration = dt;
+      utility_loss_ += domain_->stepRobot(r.state, r.id, step, /*led=*/false, task_seed_);
       const mrg::Point2 after = mrg::robotPosition(world_.graph, r.state);
       const double moved = std::hypot(after.x - before.x, after.y - before.y);
       if (moved > 1e-9) r.yaw = std::atan2(after.y - before.y, after.x - before.x);
@@ -521,6 +525,7 @@ class FleetSimulatorNode {
     seq_ = 0;
     steps_ = 0;
     walked_ = 0.0;
+    utility_loss_ = 0.0;
     publishLocation();
   }
 
@@ -556,10 +561,11 @@ class FleetSimulatorNode {
     r.reached_goal = reached;
     r.distance = walked_;
     r.steps = steps_;
+    r.utility_loss = utility_loss_;
     result_pub_.publish(r);
     phase_ = PersonPhase::Idle;
-    ROS_INFO("fleet_simulator: episode %u over: %s after %d steps, %.1f m", episode_,
-             reached ? "goal reached" : "not reached", steps_, walked_);
+    ROS_INFO("fleet_simulator: episode %u over: %s after %d steps, %.1f m, utility lost %.1f", episode_,
+             reached ? "goal reached" : "not reached", steps_, walked_, utility_loss_);
   }
 
   // What the person sees at their node: a robot standing there showing "follow me" (led) or an
@@ -813,6 +819,7 @@ class FleetSimulatorNode {
   mrg::VertexId next_ = mrg::kNoVertex, goal_ = mrg::kNoVertex, start_ = mrg::kNoVertex;
   int start_dir_ = 0, robots_asked_ = 0, steps_ = 0;
   double progress_ = 0.0, walked_ = 0.0, person_yaw_ = 0.0;
+  double utility_loss_ = 0.0;  // the robots' tasks lost in this episode (EpisodeResult.utility_loss)
   mrg::Point2 person_point_{0.0, 0.0};
   uint32_t episode_ = 0, seq_ = 0;
   std::mt19937_64 rng_;
