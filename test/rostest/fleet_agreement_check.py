@@ -8,8 +8,9 @@ batch's (same start and goal), and the mean normalised times (the controller's f
 state.time over the shortest time) and the mean rewards (-(time + w x the utility lost), w the
 controller's /fleet_controller/utility_weight, the utility lost fleet_simulator's
 EpisodeResult.utility_loss: evaluate_fleet's reward) must each agree within 3 combined
-standard errors. The ROS loop drives continuously in
-simulated time, so the two agree in distribution, not necessarily episode by episode; with a
+standard errors (the log prints both means, their standard errors and the difference in
+combined s.e.). The ROS loop drives continuously in simulated time, so the two agree in
+distribution, not necessarily episode by episode; with a
 deterministic planner (heuristic, single_robot) the same state gives the same decision and the
 person the same draws, so at least ~min_same episodes must take the batch's time within 1 %
 (this catches a loop whose timing drifts while its mean stays within the standard errors).
@@ -17,8 +18,8 @@ A planner that is not deterministic episode by episode (uct: the two loops seed 
 differently) takes ~min_same 0 and is checked on the means alone.
 Parameters: ~map_file, ~graph_file, ~robots (3), ~planner ("heuristic"), ~rollouts (uct: the
 controller's ~rollouts, required), ~utility_weight (the batch's; default the controller's, whose
-default is FleetParams' 1), ~num_episodes (100),
-~seed (7), ~min_same (0), ~episode_timeout (20 s of wall time).
+default is FleetParams' 1), ~num_episodes (100), ~seed (7), ~min_same (0), ~episode_timeout (20 s
+of wall time).
 """
 import csv
 import math
