@@ -7,8 +7,8 @@
     could (robot_time <= person_time), or to the person's own node (catching up with them);
     after every LEAD(robot, n) the person's next node is n (they walked with the robot); no goal
     was aborted, preempted or late (state.replans 0: every robot sent arrived in time).
-  - test_b_abort: an episode's first move_base goal is aborted (robot_i/abort_goal); the
-    controller replans (its state counts a replan naming the robot) and the episode ends.
+  - test_b_abort: a move_base goal of an episode is aborted (robot_i/abort_goal; the first
+    still active when the call arrives); the controller replans (its state counts a replan naming the robot) and the episode ends.
   - test_c_killed_robot: a robot stops reporting (robot_i/set_alive false: no tf); the
     controller takes it out of the fleet (state.removed) and the next episode still ends.
 Parameters: ~instances, ~faults (true: run b and c), ~expect_leads (false: true asserts that
@@ -143,15 +143,31 @@ class FleetLoop(unittest.TestCase):
             self.skipTest("~faults is false")
         aborted = []
 
-        def abort_first_goal(ep):
-            d = self.wait_for("a goal sent in episode %d" % ep, lambda: next(
-                (d for d in self.decisions if d.episode == ep and d.action in ("ASSIGN", "LEAD")), None))
-            res = rospy.ServiceProxy("/robot_%d/abort_goal" % d.robot, Trigger)()
-            if res.success:
-                aborted.append(d.robot)
-                self.wait_for("a replan", lambda: self.state is not None and self.state.episode == ep
-                              and self.state.replans >= 1)
-        ep, state = self.run_episode(0, 48, during=abort_first_goal)
+        def abort_a_goal(ep):
+            # A goal may be reached before the call arrives (simulated time runs 20 times faster
+            # than the wall clock, and slower still for a loaded test process): the episode's
+            # goals are tried in turn until one is still active.
+            tried = 0
+
+            def next_goal_or_end():
+                goals = [d for d in self.decisions if d.episode == ep and d.action in ("ASSIGN", "LEAD")]
+                if len(goals) > tried:
+                    return goals[tried]
+                ended = ep in self.results or (self.state is not None and self.state.episode == ep
+                                               and not self.state.active)
+                return "end" if ended else None
+
+            while not aborted:
+                d = self.wait_for("goal %d of episode %d or its end" % (tried + 1, ep), next_goal_or_end)
+                if d == "end":
+                    return
+                tried += 1
+                res = rospy.ServiceProxy("/robot_%d/abort_goal" % d.robot, Trigger)()
+                if res.success:
+                    aborted.append(d.robot)
+                    self.wait_for("a replan", lambda: self.state is not None and self.state.episode == ep
+                                  and self.state.replans >= 1)
+        ep, state = self.run_episode(0, 48, during=abort_a_goal)
         self.assertTrue(aborted, "no goal was active to abort")
         self.assertGreaterEqual(state.replans, 1)
         self.assertIn("robot_%d" % aborted[0], state.last_replan)
