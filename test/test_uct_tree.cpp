@@ -58,16 +58,22 @@ struct TwoStepsWithOutcomes : TwoStepsDomain {
   bool exact(const State& s) const { return s.step == 2; }
 };
 
+// Returns bounded by the loss of two gambles, UCB exploration 1.
+UctSearchParams toyParams(UctBackup backup) {
+  UctSearchParams params;
+  params.reward_bound = 50.0;
+  params.exploration = 1.0;
+  params.backup = backup;
+  return params;
+}
+
 }  // namespace
 
 TEST(UctTree, ExpectedBackupFindsTheExactValuesAndSolvesTheTree) {
   const TwoStepsWithOutcomes domain;
   UctTree<TwoStepsWithOutcomes> tree;
   tree.rng.seed(1);
-  UctSearchParams params;
-  params.reward_bound = 50.0;
-  params.exploration = 1.0;
-  params.backup = UctBackup::kExpected;
+  const UctSearchParams params = toyParams(UctBackup::kExpected);
   const TwoStepsWithOutcomes::State root;
   tree.refreshRoot(domain, root);
   int simulations = 0;
@@ -93,9 +99,7 @@ TEST(UctTree, MeanBackupPrefersTheSaferAction) {
   const TwoStepsDomain domain;
   UctTree<TwoStepsDomain> tree;
   tree.rng.seed(2);
-  UctSearchParams params;
-  params.reward_bound = 50.0;
-  params.exploration = 1.0;
+  const UctSearchParams params = toyParams(UctBackup::kMean);
   const TwoStepsDomain::State root;
   tree.refreshRoot(domain, root);
   for (int i = 0; i < 4000; ++i) tree.simulate(domain, root, params);
