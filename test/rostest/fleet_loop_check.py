@@ -108,20 +108,24 @@ class FleetLoop(unittest.TestCase):
                             (d.robot, d.node, d.robot_time, d.person_time))
         return assigns
 
-    def check_leads(self, ep):
-        """Every LEAD(robot, n) at node p is followed by the person's next node being n."""
+    def check_leads(self, ep, final_node):
+        """Every LEAD(robot, n) at node p is followed by the person's next node being n (the
+        node of the next decision at another node, or for the episode's last step the node it
+        ended at, final_node)."""
         with self.lock:
             ds = [d for d in self.decisions if d.episode == ep]
         leads = 0
         for k, d in enumerate(ds):
             if d.action != "LEAD":
                 continue
-            after = next((e for e in ds[k + 1:] if e.person_node != d.person_node), None)
+            after = next((e.person_node for e in ds[k + 1:] if e.person_node != d.person_node), None)
             if after is None:
-                continue  # the episode ended on this step
+                if final_node == d.person_node:
+                    continue  # the episode ended (capped) before this step
+                after = final_node
             leads += 1
-            self.assertEqual(after.person_node, d.node, "led by robot_%d from %d to %d, the person went to %d" %
-                             (d.robot, d.person_node, d.node, after.person_node))
+            self.assertEqual(after, d.node, "led by robot_%d from %d to %d, the person went to %d" %
+                             (d.robot, d.person_node, d.node, after))
         return leads
 
     def test_a_episodes(self):
@@ -129,7 +133,7 @@ class FleetLoop(unittest.TestCase):
         for start, goal in rospy.get_param("~instances"):
             ep, state = self.run_episode(start, goal)
             self.check_assigns(ep)
-            leads += self.check_leads(ep)
+            leads += self.check_leads(ep, state.person_node)
             with self.lock:
                 n = len([d for d in self.decisions if d.episode == ep])
             self.assertGreater(n, 0, "no decision published in episode %d" % ep)
