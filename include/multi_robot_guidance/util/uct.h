@@ -189,30 +189,8 @@ class UctTree {
     uint32_t node = root_;
     double leaf = 0.0;
     while (!d.stop(s)) {
-      // UCB1 over the edges that apply here; an untried one first.
-      const Node& n = nodes_[node];
-      int chosen = -1;
       Action action{};
-      double best = -std::numeric_limits<double>::infinity();
-      const double log_visits = std::log(std::max<uint32_t>(n.visits, 1));
-      for (size_t e = 0; e < n.edges.size(); ++e) {
-        Action a{};
-        if (!d.concrete(s, n.edges[e].action, &a)) continue;
-        const Edge& edge = n.edges[e];
-        if (edge.visits == 0) {
-          chosen = static_cast<int>(e);
-          action = a;
-          break;
-        }
-        const double mean = params.backup == UctBackup::kMax ? edge.value : edge.total / edge.visits;
-        const double score = mean / params.reward_bound +
-                             params.exploration * std::sqrt(log_visits / edge.visits);
-        if (score > best) {
-          best = score;
-          chosen = static_cast<int>(e);
-          action = a;
-        }
-      }
+      const int chosen = selectEdge(d, s, nodes_[node], params, &action);
       if (chosen < 0) {
         leaf = d.rollout(s, rng);
         break;
@@ -267,6 +245,34 @@ class UctTree {
   }
 
  private:
+  // UCB1 over n's edges that apply in s (with the expected backup, those not solved): an untried
+  // one first, else the best value (the mean return, or the backed-up value of kMax and
+  // kExpected) scaled by the bound plus the exploration term. Its index and its action in s, or
+  // -1 when none applies.
+  int selectEdge(const Domain& d, const State& s, const Node& n, const UctSearchParams& params, Action* action) const {
+    int chosen = -1;
+    double best = -std::numeric_limits<double>::infinity();
+    const double log_visits = std::log(std::max<uint32_t>(n.visits, 1));
+    for (size_t e = 0; e < n.edges.size(); ++e) {
+      const Edge& edge = n.edges[e];
+      if (params.backup == UctBackup::kExpected && edge.solved) continue;
+      Action a{};
+      if (!d.concrete(s, edge.action, &a)) continue;
+      if (edge.visits == 0) {
+        *action = a;
+        return static_cast<int>(e);
+      }
+      const double mean = params.backup == UctBackup::kMean ? edge.total / edge.visits : edge.value;
+      const double score = mean / params.reward_bound + params.exploration * std::sqrt(log_visits / edge.visits);
+      if (score > best) {
+        best = score;
+        chosen = static_cast<int>(e);
+        *action = a;
+      }
+    }
+    return chosen;
+  }
+
   bool settled(const Outcome& o) const { return o.exact || (o.child != kNoNode && nodes_[o.child].solved); }
 
   // A simulation of the expected backup: UCB1 over the unsolved edges (an untried one first,
@@ -281,38 +287,20 @@ class UctTree {
     uint32_t node = root_;
     while (!nodes_[node].solved && !d.stop(s)) {
       Node& n = nodes_[node];
-      int chosen = -1;
       Action action{};
-      double best = -std::numeric_limits<double>::infinity();
-      const double log_visits = std::log(static_cast<double>(std::max<uint32_t>(n.visits, 1)));
-      for (size_t e = 0; e < n.edges.size(); ++e) {
-        Action a{};
-        const Edge& edge = n.edges[e];
-        if (edge.solved || !d.concrete(s, edge.action, &a)) continue;
-        if (edge.visits == 0) {  // an untried edge first
-          chosen = static_cast<int>(e);
-          break;
-        }
-        const double score =
-            edge.value / params.reward_bound + params.exploration * std::sqrt(log_visits / edge.visits);
-        if (score > best) {
-          best = score;
-          chosen = static_cast<int>(e);
-          action = a;
-        }
-      }
+      const int chosen = selectEdge(d, s, n, params, &action);  // (solved edges skipped)
       if (chosen < 0) {  // every edge that applies solved
         n.solved = std::all_of(n.edges.begin(), n.edges.end(), [](const Edge& e) { return e.solved; });
         break;
       }
       path.emplace_back(node, static_cast<uint32_t>(chosen));
-      if (n.edges[static_cast<size_t>(chosen)].visits == 0) {  // tried: its outcomes valued
-        tryEdge(d, s, n.edges[static_cast<size_t>(chosen)]);
-        break;
-      }
       draws.clear();
       d.outcomes(s, action, &draws);
       Edge& edge = n.edges[static_cast<size_t>(chosen)];
+      if (edge.visits == 0) {  // tried: its outcomes valued
+        tryEdge(d, draws, edge);
+        break;
+      }
       double mass = 0.0;  // of the outcomes not yet exact (> 0: the edge is not solved)
       for (const Outcome& o : edge.outcomes) mass += settled(o) ? 0.0 : o.probability;
       double u = std::uniform_real_distribution<double>(0.0, mass)(rng);
@@ -345,12 +333,8 @@ class UctTree {
     }
   }
 
-  // Enumerates the outcomes of `edge` (untried) in s, each with its leaf value.
-  void tryEdge(const Domain& d, const State& s, Edge& edge) {
-    Action a{};
-    d.concrete(s, edge.action, &a);
-    std::vector<UctDraw<State>> draws;
-    d.outcomes(s, a, &draws);
+  // Gives `edge` (untried) its outcomes, `draws`, each with its leaf value.
+  void tryEdge(const Domain& d, const std::vector<UctDraw<State>>& draws, Edge& edge) {
     edge.outcomes.clear();
     for (const auto& draw : draws) {
       Outcome o;
