@@ -37,7 +37,7 @@ TEST(UctPolicy, DecisionsDependOnlyOnTheStateAndTheSeed) {
   // For both backups (the expected one with fewer simulations: it draws only the outcomes it
   // descends, and with many its values no longer depend on which).
   const GuidanceModel model(gridGraph(), freeGrid(), ModelParams{}, 2);
-  for (const auto& [backup, rollouts] : {std::pair<int, int>{0, 300}, {2, 30}}) {
+  for (const auto& [backup, rollouts] : {std::pair<int, int>{0, 300}, {2, 30}, {3, 30}}) {
     GuidanceUctParams params = fixedRollouts(rollouts, 5);
     params.backup = backup;
     const UctPolicy a(model, 8, params);
@@ -68,8 +68,13 @@ TEST(UctPolicy, DecisionsDependOnlyOnTheStateAndTheSeed) {
   GuidanceUctParams sampled_leaf = fixedRollouts(10, 5);
   sampled_leaf.leaf = 1;  // rollouts: not the exact leaf values the expected backup needs
   EXPECT_THROW(UctPolicy(model, 8, sampled_leaf), std::invalid_argument);
+  sampled_leaf.backup = 3;
+  EXPECT_THROW(UctPolicy(model, 8, sampled_leaf), std::invalid_argument);
   sampled_leaf.backup = 0;
   EXPECT_NO_THROW(UctPolicy(model, 8, sampled_leaf));
+  GuidanceUctParams bad_backup = fixedRollouts(10, 5);
+  bad_backup.backup = 4;
+  EXPECT_THROW(UctPolicy(model, 8, bad_backup), std::invalid_argument);
 }
 
 TEST(UctPolicy, NoPlacementWhileAPlacedRobotGuides) {
@@ -124,14 +129,14 @@ TEST(UctPolicy, NoRobotDistancesAreTheValuesWithoutRobots) {
 TEST(UctPolicy, ExpectedDistanceNearValueIteration) {
   // Every start node and direction with 1 and 2 robots: the exact expected distance under the
   // tree search (fixed rollouts and seed; a fresh tree per decision, as expectedDistanceUnderPolicy
-  // asks it) against VI's, summed over the starts. Measured with the expected backup (the
-  // default): 0.00 % above VI with one robot, 0.37 % with two; with mean backups 1.6 % and 3.1 %
-  // (5.8 % with rollouts to the goal or the bound, leaf 0).
+  // asks it) against VI's, summed over the starts. Measured with the expected and the bounded
+  // backup (the default): 0.00 % above VI with one robot, 0.37 % with two; with mean backups
+  // 1.6 % and 3.1 % (5.8 % with rollouts to the goal or the bound, leaf 0).
   const GuidanceModel model(gridGraph(), freeGrid(), ModelParams{}, 2);
   const VertexId goal = 8;
   const ValueIterationPolicy vi(model, std::make_shared<ValueIterationSolution>(solveValueIteration(model, goal)));
   const HeuristicPolicy heuristic(model, goal);
-  for (const auto& [backup, limit] : {std::pair<int, double>{2, 0.02}, {0, 0.05}}) {
+  for (const auto& [backup, limit] : {std::pair<int, double>{2, 0.02}, {3, 0.02}, {0, 0.05}}) {
     GuidanceUctParams params = fixedRollouts(kRollouts, 3);
     params.backup = backup;
     const UctPolicy uct(model, goal, params);
@@ -154,10 +159,37 @@ TEST(UctPolicy, ExpectedDistanceNearValueIteration) {
   }
 }
 
+TEST(UctPolicy, UnlimitedRobotDistancesBoundEveryLevelOfValueIteration) {
+  // The bounded backup's optimistic bounds: with robots to place at every step the person walks
+  // no more than VI's optimum with any number of robots, no more than with none, and no less than
+  // the shortest path.
+  const GuidanceModel model(gridGraph(), freeGrid(), ModelParams{}, 2);
+  const VertexId goal = 8;
+  const ValueIterationPolicy vi(model, std::make_shared<ValueIterationSolution>(solveValueIteration(model, goal)));
+  const std::vector<double> unlimited = unlimitedRobotDistances(model, goal, 500.0);
+  const std::vector<double> no_robot = noRobotDistances(model, goal, 500.0);
+  const std::vector<double> to_goal = shortestPathDistances(model.graph(), goal);
+  ASSERT_EQ(unlimited.size(), model.numCombos());
+  int tighter_than_no_robot = 0;
+  for (size_t i = 0; i < model.numStates(); ++i) {
+    const State s = model.state(i);
+    const size_t combo = i - model.levelOffset(s.robots_left);
+    EXPECT_LE(unlimited[combo], *vi.expectedRemainingDistance(s) + 0.1) << toString(s);
+    EXPECT_GE(unlimited[combo], to_goal[static_cast<size_t>(s.cur_node)] - 1e-9) << toString(s);
+    if (s.robots_left == 0) {
+      EXPECT_LE(unlimited[combo], no_robot[combo] + 1e-9) << toString(s);
+      tighter_than_no_robot += unlimited[combo] < no_robot[combo] - 1.0 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(tighter_than_no_robot, 100);
+  EXPECT_THROW(unlimitedRobotDistances(model, 99, 500.0), std::out_of_range);
+}
+
 TEST(UctPolicy, ExpectedBackupValuesAreAchievableAndReachValueIteration) {
   // The expected backup's root values are those of policies the tree spells out: never better
   // than VI's Q of the same action (beyond VI's epsilon), and with one robot on this small map,
-  // once the search has solved the tree, VI's values.
+  // once the search has solved the tree, VI's values. The bounded backup's upper bounds are
+  // never worse than VI's Q.
   const GuidanceModel model(gridGraph(), freeGrid(), ModelParams{}, 1);
   const VertexId goal = 8;
   const ValueIterationPolicy vi(model, std::make_shared<ValueIterationSolution>(solveValueIteration(model, goal)));
@@ -170,31 +202,43 @@ TEST(UctPolicy, ExpectedBackupValuesAreAchievableAndReachValueIteration) {
     }
     return value;
   };
-  GuidanceUctParams params = fixedRollouts(20000, 9);
-  const UctPolicy uct(model, goal, params);
-  int compared = 0;
-  for (VertexId start = 0; start < goal; ++start) {
-    const State s = model.startState(start, 2, 1);
-    double best = kInfinity;
-    for (const UctRootAction& root : uct.search(s)) {
-      if (root.visits == 0) continue;
-      EXPECT_GE(-root.mean_return, q(s, root.action) - 0.1) << toString(s) << " " << toString(root.action);
-      best = std::min(best, -root.mean_return);
-      ++compared;
+  for (int backup : {2, 3}) {
+    GuidanceUctParams params = fixedRollouts(20000, 9);
+    params.backup = backup;
+    const UctPolicy uct(model, goal, params);
+    int compared = 0;
+    for (VertexId start = 0; start < goal; ++start) {
+      const State s = model.startState(start, 2, 1);
+      double best = kInfinity;
+      for (const UctRootAction& root : uct.search(s)) {
+        if (root.visits == 0) continue;
+        const double q_vi = q(s, root.action);
+        EXPECT_GE(-root.mean_return, q_vi - 0.1) << "backup " << backup << " " << toString(s) << " " << toString(root.action);
+        if (backup == 3) {
+          EXPECT_LE(-root.upper_bound, q_vi + 0.1) << toString(s) << " " << toString(root.action);
+          EXPECT_GE(root.upper_bound, root.mean_return) << toString(s) << " " << toString(root.action);
+        }
+        best = std::min(best, -root.mean_return);
+        ++compared;
+      }
+      EXPECT_NEAR(best, remaining(s), 0.1) << "backup " << backup << " " << toString(s);
     }
-    EXPECT_NEAR(best, remaining(s), 0.1) << toString(s);
+    EXPECT_GT(compared, 8 * 4) << "backup " << backup;
   }
-  EXPECT_GT(compared, 8 * 4);
 }
 
 TEST(UctPolicy, TheNextDecisionContinuesTheSubtreeOfTheStateReached) {
   // With keep_tree the decision in the state the episode reached starts from that state's node
   // of the last decision's tree: its simulations plus this decision's. Without, a fresh tree.
+  // (The mean backup runs every simulation asked for; the expected and bounded backups stop
+  // once the root is solved, which this small graph allows.)
   const GuidanceModel model(gridGraph(), freeGrid(), ModelParams{}, 2);
   const VertexId goal = 8;
   const int rollouts = 500;
-  const UctPolicy kept(model, goal, fixedRollouts(rollouts, 2));
-  GuidanceUctParams fresh_params = fixedRollouts(rollouts, 2);
+  GuidanceUctParams kept_params = fixedRollouts(rollouts, 2);
+  kept_params.backup = 0;
+  const UctPolicy kept(model, goal, kept_params);
+  GuidanceUctParams fresh_params = kept_params;
   fresh_params.keep_tree = false;
   const UctPolicy fresh(model, goal, fresh_params);
   std::mt19937_64 rng(7);

@@ -1,5 +1,6 @@
 // The generic tree search (util/uct.h) on a toy problem whose values are known by hand: its
-// expected backup reaches them exactly, and refuses a domain that cannot enumerate outcomes.
+// expected and bounded backups reach them exactly, and refuse a domain that cannot enumerate
+// outcomes (or, bounded, give bounds).
 #include <gtest/gtest.h>
 
 #include <random>
@@ -58,6 +59,11 @@ struct TwoStepsWithOutcomes : TwoStepsDomain {
   bool exact(const State& s) const { return s.step == 2; }
 };
 
+// With optimistic bounds (the bounded backup): no step costs less than nothing.
+struct TwoStepsWithBounds : TwoStepsWithOutcomes {
+  double optimistic(const State&) const { return 0.0; }
+};
+
 // Returns bounded by the loss of two gambles, UCB exploration 1.
 UctSearchParams toyParams(UctBackup backup) {
   UctSearchParams params;
@@ -67,20 +73,28 @@ UctSearchParams toyParams(UctBackup backup) {
   return params;
 }
 
+// Simulates from the toy's start (seed 1) until the root is solved or 100 simulations, calling
+// check(simulations) after each; returns the simulations run.
+template <typename Domain, typename Check>
+int simulateUntilSolved(const Domain& domain, const UctSearchParams& params, UctTree<Domain>& tree, Check check) {
+  tree.rng.seed(1);
+  const typename Domain::State root;
+  tree.refreshRoot(domain, root);
+  int simulations = 0;
+  while (!tree.rootSolved() && simulations < 100) {
+    tree.simulate(domain, root, params);
+    check(++simulations);
+  }
+  return simulations;
+}
+
 }  // namespace
 
 TEST(UctTree, ExpectedBackupFindsTheExactValuesAndSolvesTheTree) {
   const TwoStepsWithOutcomes domain;
   UctTree<TwoStepsWithOutcomes> tree;
-  tree.rng.seed(1);
-  const UctSearchParams params = toyParams(UctBackup::kExpected);
   const TwoStepsWithOutcomes::State root;
-  tree.refreshRoot(domain, root);
-  int simulations = 0;
-  while (!tree.rootSolved() && simulations < 100) {
-    tree.simulate(domain, root, params);
-    ++simulations;
-  }
+  const int simulations = simulateUntilSolved(domain, toyParams(UctBackup::kExpected), tree, [](int) {});
   ASSERT_TRUE(tree.rootSolved()) << "after " << simulations << " simulations";
   // Root, both edges, their three distinct children (safe, lost), each child's two edges.
   EXPECT_LE(simulations, 12);
@@ -110,12 +124,45 @@ TEST(UctTree, MeanBackupPrefersTheSaferAction) {
   EXPECT_NEAR(edges[0].total / edges[0].visits, -2.0, 0.5);
 }
 
-TEST(UctTree, ExpectedBackupNeedsADomainThatEnumeratesOutcomes) {
-  const TwoStepsDomain domain;
-  UctTree<TwoStepsDomain> tree;
+// One simulation of `backup` on a fresh tree of `domain` (which lacks what that backup needs).
+template <typename Domain>
+void simulateOnce(const Domain& domain, UctBackup backup) {
+  UctTree<Domain> tree;
   UctSearchParams params;
-  params.backup = UctBackup::kExpected;
-  const TwoStepsDomain::State root;
+  params.backup = backup;
+  const typename Domain::State root;
   tree.refreshRoot(domain, root);
-  EXPECT_THROW(tree.simulate(domain, root, params), std::invalid_argument);
+  tree.simulate(domain, root, params);
+}
+
+TEST(UctTree, ExpectedAndBoundedBackupsRefuseADomainWithoutWhatTheyNeed) {
+  EXPECT_THROW(simulateOnce(TwoStepsDomain{}, UctBackup::kExpected), std::invalid_argument);  // no outcomes
+  EXPECT_THROW(simulateOnce(TwoStepsDomain{}, UctBackup::kBounded), std::invalid_argument);
+  EXPECT_THROW(simulateOnce(TwoStepsWithOutcomes{}, UctBackup::kBounded), std::invalid_argument);  // no bounds
+  EXPECT_NO_THROW(simulateOnce(TwoStepsWithBounds{}, UctBackup::kBounded));
+}
+
+TEST(UctTree, BoundedBackupProvesTheOptimumAndStopsLookingAtTheWorseAction) {
+  const TwoStepsWithBounds domain;
+  UctTree<TwoStepsWithBounds> tree;
+  const UctSearchParams params = toyParams(UctBackup::kBounded);
+  const TwoStepsWithBounds::State root;
+  const int simulations = simulateUntilSolved(domain, params, tree, [&](int done) {
+    for (const auto& edge : tree.rootEdges()) {
+      if (edge.visits == 0) continue;
+      EXPECT_GE(edge.upper, edge.value) << "after " << done;
+      // Never below the true Q (-2, -3): the bounds are admissible all along.
+      EXPECT_GE(edge.upper, edge.action == 0 ? -2.0 : -3.0) << "after " << done;
+    }
+  });
+  ASSERT_TRUE(tree.rootSolved()) << "after " << simulations << " simulations";
+  EXPECT_LE(simulations, 12);
+  ASSERT_EQ(tree.rootEdges().size(), 2u);
+  EXPECT_NEAR(tree.rootEdges()[0].value, -2.0, 1e-12);
+  EXPECT_NEAR(tree.rootEdges()[0].upper, -2.0, 1e-9);
+  // The gamble is proved no better than -2 (its bound), whether or not its value reached -3.
+  EXPECT_LE(tree.rootEdges()[1].upper, -2.0 + 1e-9);
+  TwoStepsWithBounds::Action best = -1;
+  ASSERT_TRUE(bestValueRootAction(domain, tree, root, &best, -params.reward_bound));
+  EXPECT_EQ(best, 0);
 }

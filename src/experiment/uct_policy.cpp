@@ -26,8 +26,9 @@ std::vector<ParamField> GuidanceUctParams::fields() {
       ParamField::integerField("uct_backup",
                                "tree search: values backed up as 0 the means of the returns (UCT), 1 MaxUCT "
                                "(outcome-weighted, best edge), 2 expectations with the model's probabilities "
-                               "(needs leaf 2; the choice: the best value)",
-                               &backup, 0, 2),
+                               "(needs leaf 2; the choice: the best value), 3 the same with upper bounds (a robot to place at every "
+                               "step) steering the search (needs leaf 2; exploration unused)",
+                               &backup, 0, 3),
       ParamField::integerField("uct_leaf",
                                "tree search: leaf value: 0 heuristic rollout, 1 the same until no robot is left then "
                                "the exact no-robot distance, 2 exact: one robot placed now at the best node or none",
@@ -59,6 +60,7 @@ struct GuidanceSearchDomain {
   const GuidanceModel* model = nullptr;
   const Policy* rollout_policy = nullptr;
   const std::vector<double>* no_robot = nullptr;  // noRobotDistances by combo (leaf 1, 2)
+  const std::vector<double>* unlimited = nullptr;  // unlimitedRobotDistances by combo (backup 3)
   int leaf = 0;
   VertexId goal = kNoVertex;
   double bound = 0.0;
@@ -117,6 +119,13 @@ struct GuidanceSearchDomain {
     return best;
   }
   uint64_t key(const State& s) const { return model->stateIndex(s.state); }
+  // The bounded backup's upper bound: no policy makes the person walk less than one with a robot
+  // to place at every step (with no robot left the exact leaf is the value).
+  double optimistic(const State& s) const {
+    if (s.state.cur_node == goal) return 0.0;
+    if (s.state.robots_left == 0) return -placeOneOrNone(s.state);
+    return -(*unlimited)[model->stateIndex(s.state) - model->levelOffset(s.state.robots_left)];
+  }
   double rollout(const State& s, std::mt19937_64& rng) const {
     if (stop(s)) return 0.0;
     if (leaf == 2) return -placeOneOrNone(s.state);
@@ -136,10 +145,16 @@ struct GuidanceSearchDomain {
 
 }  // namespace
 
-std::vector<double> noRobotDistances(const GuidanceModel& model, VertexId goal, double floor, double epsilon) {
+namespace {
+
+// The sweep of noRobotDistances and unlimitedRobotDistances: the expected metres to walk from
+// every combo of one robotsLeft level, where a placement (`placements`) leads to its combo in the
+// same level, as if the robots never ran out.
+std::vector<double> levelDistances(const GuidanceModel& model, VertexId goal, double floor, double epsilon,
+                                   bool placements, const char* caller) {
   const Graph& graph = model.graph();
   if (!graph.contains(goal)) {
-    throw std::out_of_range("noRobotDistances: goal " + std::to_string(goal) + " outside the graph");
+    throw std::out_of_range(std::string(caller) + ": goal " + std::to_string(goal) + " outside the graph");
   }
   const auto dist = model.waitDistributionFor(goal);
   const auto& wait_begin = model.waitBegin();
@@ -158,13 +173,17 @@ std::vector<double> noRobotDistances(const GuidanceModel& model, VertexId goal, 
     change = 0.0;
     for (size_t c = 0; c < n; ++c) {
       if (model.comboNode(c) == goal) continue;
-      double v = 0.0;
+      double v = kInfinity;
       if (model.comboUnassigned(c)) {  // the best arrow (directHuman stays in the level)
-        v = kInfinity;
         for (uint32_t e = det_begin[c]; e < det_begin[c + 1]; ++e) v = std::min(v, value[det_next[e]]);
       } else {
+        double wait = 0.0;
         for (uint32_t e = wait_begin[c]; e < wait_begin[c + 1]; ++e) {
-          v += dist->probability[e] * (metres[e] + value[wait_next[e]]);
+          wait += dist->probability[e] * (metres[e] + value[wait_next[e]]);
+        }
+        v = wait;
+        if (placements) {
+          for (uint32_t e = det_begin[c]; e < det_begin[c + 1]; ++e) v = std::min(v, value[det_next[e]]);
         }
       }
       v = std::min(v, floor);
@@ -173,6 +192,16 @@ std::vector<double> noRobotDistances(const GuidanceModel& model, VertexId goal, 
     }
   }
   return value;
+}
+
+}  // namespace
+
+std::vector<double> noRobotDistances(const GuidanceModel& model, VertexId goal, double floor, double epsilon) {
+  return levelDistances(model, goal, floor, epsilon, false, "noRobotDistances");
+}
+
+std::vector<double> unlimitedRobotDistances(const GuidanceModel& model, VertexId goal, double floor, double epsilon) {
+  return levelDistances(model, goal, floor, epsilon, true, "unlimitedRobotDistances");
 }
 
 // The kept tree (keep_tree) and the decision that the next act continues from.
@@ -187,11 +216,13 @@ UctPolicy::UctPolicy(const GuidanceModel& model, VertexId goal, const GuidanceUc
   if (params_.rollouts < 1) throw std::invalid_argument("UctPolicy: rollouts must be at least 1");
   if (!(params_.reward_bound > 0.0)) throw std::invalid_argument("UctPolicy: reward_bound must be positive");
   if (params_.leaf < 0 || params_.leaf > 2) throw std::invalid_argument("UctPolicy: leaf must be 0, 1 or 2");
-  if (params_.backup < 0 || params_.backup > 2) throw std::invalid_argument("UctPolicy: backup must be 0, 1 or 2");
-  if (params_.backup == 2 && params_.leaf != 2) {
-    throw std::invalid_argument("UctPolicy: backup 2 (expectations) needs leaf 2 (exact leaf values)");
+  if (params_.backup < 0 || params_.backup > 3) throw std::invalid_argument("UctPolicy: backup must be 0, 1, 2 or 3");
+  if (params_.backup >= 2 && params_.leaf != 2) {
+    throw std::invalid_argument("UctPolicy: backup " + std::to_string(params_.backup) +
+                                " (expectations) needs leaf 2 (exact leaf values)");
   }
   if (params_.leaf > 0) no_robot_ = noRobotDistances(model_, goal_, params_.reward_bound);
+  if (params_.backup == 3) unlimited_ = unlimitedRobotDistances(model_, goal_, params_.reward_bound);
 }
 
 UctPolicy::~UctPolicy() = default;
@@ -215,20 +246,20 @@ void searchFrom(const GuidanceModel& model, const Domain& domain, const Guidance
 
 std::vector<UctRootAction> UctPolicy::search(const State& s) const {
   if (!model_.isValid(s)) throw std::out_of_range("UctPolicy::search: invalid state " + toString(s));
-  const GuidanceSearchDomain domain{&model_, &rollout_policy_, &no_robot_, params_.leaf, goal_, params_.reward_bound};
+  const GuidanceSearchDomain domain{&model_, &rollout_policy_, &no_robot_, &unlimited_, params_.leaf, goal_, params_.reward_bound};
   UctTree<GuidanceSearchDomain> tree;
   searchFrom(model_, domain, params_, s, tree);
   std::vector<UctRootAction> out;
   for (const auto& edge : tree.rootEdges()) {
-    out.push_back(UctRootAction{edge.action, edge.visits,
-                                 edge.visits == 0 ? 0.0 : params_.backup != 0 ? edge.value : edge.total / edge.visits});
+    const double value = edge.visits == 0 ? 0.0 : params_.backup != 0 ? edge.value : edge.total / edge.visits;
+    out.push_back(UctRootAction{edge.action, edge.visits, value, params_.backup == 3 && edge.visits > 0 ? edge.upper : value});
   }
   return out;
 }
 
 uint32_t UctPolicy::keptVisits(const State& s) const {
   if (!memory_->has_last) return 0;
-  const GuidanceSearchDomain domain{&model_, &rollout_policy_, &no_robot_, params_.leaf, goal_, params_.reward_bound};
+  const GuidanceSearchDomain domain{&model_, &rollout_policy_, &no_robot_, &unlimited_, params_.leaf, goal_, params_.reward_bound};
   return memory_->tree.childVisits(domain, memory_->last_action, model_.stateIndex(s));
 }
 
@@ -238,7 +269,7 @@ Action UctPolicy::act(const State& s) const {
   if (!model_.isValid(s)) throw std::out_of_range("UctPolicy::act: invalid state " + toString(s));
   const std::vector<Action> actions = uctSearchActions(model_, s, goal_);
   if (actions.empty()) return Action{};  // the goal
-  const GuidanceSearchDomain domain{&model_, &rollout_policy_, &no_robot_, params_.leaf, goal_, params_.reward_bound};
+  const GuidanceSearchDomain domain{&model_, &rollout_policy_, &no_robot_, &unlimited_, params_.leaf, goal_, params_.reward_bound};
   Memory& memory = *memory_;
   UctTree<GuidanceSearchDomain>& tree = memory.tree;
   // Continue from s's subtree when s is an outcome of the last decision, else a fresh tree.
@@ -251,7 +282,9 @@ Action UctPolicy::act(const State& s) const {
   if (actions.size() > 1) {
     searchFrom(model_, domain, params_, s, tree);
     const GuidanceSearchDomain::State root{s, 0.0};
-    if (params_.backup == 2) {
+    if (params_.backup == 3) {
+      bestValueRootAction(domain, tree, root, &action, -params_.reward_bound);
+    } else if (params_.backup == 2) {
       bestValueRootAction(domain, tree, root, &action);
     } else {
       mostVisitedRootAction(domain, {&tree}, root, &action);

@@ -3,10 +3,12 @@
 // model, as the authors' check of their online planner: from each state it is asked about it runs
 // a fixed number of simulations of the hand-coded human model (the tree over the model's exact
 // states, returns the metres walked up to the value floor; no placeRobot while a placed robot
-// still guides, as in the authors' restricted set). With `backup` 2 (the default) the values are
-// backed up as expectations over the person's moves with the model's probabilities (util/uct.h,
-// UctBackup::kExpected) and the action of the best value is taken; with 0 (UCT's means) and 1
-// (MaxUCT) the most simulated one.
+// still guides, as in the authors' restricted set). With `backup` 2 the values are backed up as
+// expectations over the person's moves with the model's probabilities (util/uct.h,
+// UctBackup::kExpected) and the action of the best value is taken; 3 (the default) adds upper
+// bounds, the distances with a robot to place at every step (unlimitedRobotDistances), which
+// steer the search to where the best policy may be and prove where it is not
+// (UctBackup::kBounded); with 0 (UCT's means) and 1 (MaxUCT) the most simulated action.
 //
 // A simulation's leaf is valued (`leaf`) by 0: a rollout of the heuristic policy to the goal or
 // the bound; 1: the same rollout until no robot is left, then the exact expected distance still
@@ -37,8 +39,9 @@ struct GuidanceUctParams {
   double exploration = 3.0;     // UCB constant on returns scaled to [-1, 0]
   int max_nodes = 200000;       // per tree
   bool keep_tree = true;        // re-root the tree across an episode's decisions
-  int backup = 2;               // UctBackup (util/uct.h): 0 means, 1 MaxUCT, 2 expectations with
-                                // the model's probabilities (needs leaf 2)
+  int backup = 3;               // UctBackup (util/uct.h): 0 means, 1 MaxUCT, 2 expectations with
+                                // the model's probabilities (needs leaf 2), 3 the same guided by
+                                // upper bounds (unlimitedRobotDistances; needs leaf 2)
   int leaf = 2;                 // leaf value: 0 heuristic rollout, 1 the same until no robot
                                 // is left then exact, 2 exact: one robot now at the best node or none
   uint64_t seed = 0;            // mixed with the state index into each decision's generator
@@ -50,7 +53,8 @@ struct GuidanceUctParams {
 struct UctRootAction {
   Action action;
   uint32_t visits = 0;
-  double mean_return = 0.0;
+  double mean_return = 0.0;  // backup 0 the mean return, 1-3 the backed-up value
+  double upper_bound = 0.0;  // backup 3: the upper bound of the value (others: mean_return)
 };
 
 // A_s without placeRobot while a placed robot still guides the person (visible ahead, or
@@ -64,6 +68,11 @@ std::vector<Action> uctSearchActions(const GuidanceModel& model, const State& s,
 // std::out_of_range for a goal outside the graph.
 std::vector<double> noRobotDistances(const GuidanceModel& model, VertexId goal, double floor,
                                      double epsilon = 0.01);
+// The same when a robot can be placed at every step, as if they never ran out (a placement leads
+// to its combo in the same level): no policy with any number of robots makes the person walk less
+// (the optimistic bounds of backup 3).
+std::vector<double> unlimitedRobotDistances(const GuidanceModel& model, VertexId goal, double floor,
+                                            double epsilon = 0.01);
 
 class UctPolicy : public Policy {
  public:
@@ -97,6 +106,7 @@ class UctPolicy : public Policy {
   GuidanceUctParams params_;
   HeuristicPolicy rollout_policy_;
   std::vector<double> no_robot_;  // noRobotDistances, with leaf > 0
+  std::vector<double> unlimited_;  // unlimitedRobotDistances, with backup 3
   std::unique_ptr<Memory> memory_;  // the kept tree and the last decision
 };
 

@@ -9,7 +9,8 @@
 // state (an untried one first), adds one node, then rolls out with the domain's default policy;
 // the return (clamped to [-reward_bound, 0] unless clamp_returns is off) is backed up along the
 // path. With the expected backup (a domain that lists outcomes with their probabilities) the
-// values are Bellman backups instead (UctBackup::kExpected).
+// values are Bellman backups instead (UctBackup::kExpected), and with the bounded backup upper
+// bounds as well, which steer the descent (UctBackup::kBounded).
 //
 // The domain (a class with the types State and Action and these const members):
 //   std::vector<Action> actions(const State& s)        the edges of a new node for s
@@ -32,6 +33,9 @@
 //                                                      in the same order, each time)
 //   bool exact(const State& s)                         rollout(s) (then deterministic) is the
 //                                                      exact value of s: no choice is left there
+// and, for UctBackup::kBounded also:
+//   double optimistic(const State& s)                  an upper bound of the value of s (no
+//                                                      policy does better from s)
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -61,6 +65,14 @@ enum class UctBackup {
   // draws only outcomes whose value is not yet exact; an edge whose outcomes are all exact (and a
   // node whose edges all are) is solved and no longer descended.
   kExpected = 2,
+  // kExpected with optimistic bounds as well (as bounded RTDP, McMahan, Likhachev and Gordon
+  // 2005, in a tree): every outcome and node also carries an upper bound of its value
+  // (Domain::optimistic until it has a node, then backed up as the values are). A simulation
+  // descends by the best upper bound (optimism: an edge whose bound is above the others' must be
+  // looked at, however poor its value so far) and draws outcomes by probability times the gap
+  // between bound and value, so the search goes where the best policy may still be better than
+  // the tree's; a node whose gap has closed is solved. The action taken is the best value's.
+  kBounded = 3,
 };
 
 // One outcome of an action, as Domain::outcomes gives it (UctBackup::kExpected).
@@ -82,7 +94,7 @@ struct UctSearchParams {
   UctBackup backup = UctBackup::kMean;
 };
 
-// Whether Domain has outcomes() (needed by UctBackup::kExpected).
+// Whether Domain has outcomes() (needed by UctBackup::kExpected and kBounded).
 template <typename Domain, typename = void>
 struct UctKnowsOutcomes : std::false_type {};
 template <typename Domain>
@@ -91,6 +103,14 @@ struct UctKnowsOutcomes<Domain, std::void_t<decltype(std::declval<const Domain&>
                                     std::declval<const typename Domain::Action&>(),
                                     std::declval<std::vector<UctDraw<typename Domain::State>>*>()))>>
     : std::true_type {};
+
+// Whether Domain has `double optimistic(const State& s)`, an upper bound of the value of s
+// (needed by UctBackup::kBounded).
+template <typename Domain, typename = void>
+struct UctKnowsBounds : std::false_type {};
+template <typename Domain>
+struct UctKnowsBounds<Domain, std::void_t<decltype(std::declval<const Domain&>().optimistic(
+                                  std::declval<const typename Domain::State&>()))>> : std::true_type {};
 
 template <typename Domain>
 class UctTree {
@@ -111,6 +131,7 @@ class UctTree {
     double reward = 0.0;
     double leaf = 0.0;
     bool exact = false;
+    double upper = 0.0;  // bounded backup: the upper bound of its value while it has no node
   };
   struct Edge {
     Action action;
@@ -119,6 +140,7 @@ class UctTree {
     double value = 0.0;  // max and expected backup: the outcomes' mean reward plus child value
     std::vector<Outcome> outcomes;
     bool solved = false;  // expected backup: every outcome's value is exact
+    double upper = std::numeric_limits<double>::infinity();  // bounded backup: of value
   };
   struct Node {
     uint32_t visits = 0;
@@ -126,6 +148,10 @@ class UctTree {
     std::vector<Edge> edges;
     double leaf = -std::numeric_limits<double>::infinity();  // expected backup: the leaf value
     bool solved = false;  // expected backup: every edge is solved, value is exact
+    // Bounded backup: the upper bound of the node's value, and the domain's for its state (the
+    // bound of an edge not yet tried; the root's is not asked for: infinite).
+    double upper = std::numeric_limits<double>::infinity();
+    double leaf_upper = std::numeric_limits<double>::infinity();
   };
 
   std::mt19937_64 rng;
@@ -172,8 +198,11 @@ class UctTree {
   // One simulation from the root, whose state is `root_state` (refreshRoot first). Throws
   // std::invalid_argument for the expected backup with a domain that has no outcomes().
   void simulate(const Domain& d, const State& root_state, const UctSearchParams& params) {
-    if (params.backup == UctBackup::kExpected) {
+    if (params.backup == UctBackup::kExpected || params.backup == UctBackup::kBounded) {
       if constexpr (UctKnowsOutcomes<Domain>::value) {
+        if (params.backup == UctBackup::kBounded && !UctKnowsBounds<Domain>::value) {
+          throw std::invalid_argument("UctTree: the bounded backup needs a domain with optimistic bounds");
+        }
         simulateExpected(d, root_state, params);
         return;
       } else {
@@ -245,17 +274,18 @@ class UctTree {
   }
 
  private:
-  // UCB1 over n's edges that apply in s (with the expected backup, those not solved): an untried
-  // one first, else the best value (the mean return, or the backed-up value of kMax and
-  // kExpected) scaled by the bound plus the exploration term. Its index and its action in s, or
-  // -1 when none applies.
+  // UCB1 over n's edges that apply in s (with the expected and bounded backups, those not
+  // solved): an untried one first, else the best value (the mean return, or the backed-up value
+  // of kMax and kExpected) scaled by the bound plus the exploration term; kBounded: the best
+  // upper bound. Its index and its action in s, or -1 when none applies.
   int selectEdge(const Domain& d, const State& s, const Node& n, const UctSearchParams& params, Action* action) const {
     int chosen = -1;
     double best = -std::numeric_limits<double>::infinity();
     const double log_visits = std::log(std::max<uint32_t>(n.visits, 1));
+    const bool bounded = params.backup == UctBackup::kBounded;
     for (size_t e = 0; e < n.edges.size(); ++e) {
       const Edge& edge = n.edges[e];
-      if (params.backup == UctBackup::kExpected && edge.solved) continue;
+      if ((params.backup == UctBackup::kExpected || bounded) && edge.solved) continue;
       Action a{};
       if (!d.concrete(s, edge.action, &a)) continue;
       if (edge.visits == 0) {
@@ -263,7 +293,10 @@ class UctTree {
         return static_cast<int>(e);
       }
       const double mean = params.backup == UctBackup::kMean ? edge.total / edge.visits : edge.value;
-      const double score = mean / params.reward_bound + params.exploration * std::sqrt(log_visits / edge.visits);
+      // Bounded: the best upper bound, ties to the better value (no exploration term: the bounds
+      // already say where to look).
+      const double score = bounded ? edge.upper + 1e-9 * mean / params.reward_bound
+                                   : mean / params.reward_bound + params.exploration * std::sqrt(log_visits / edge.visits);
       if (score > best) {
         best = score;
         chosen = static_cast<int>(e);
@@ -274,11 +307,16 @@ class UctTree {
   }
 
   bool settled(const Outcome& o) const { return o.exact || (o.child != kNoNode && nodes_[o.child].solved); }
+  // Bounded backup: how much better than its value an outcome may still be.
+  double gap(const Outcome& o) const {
+    if (o.exact) return 0.0;
+    return o.child != kNoNode ? nodes_[o.child].upper - nodes_[o.child].value : o.upper - o.leaf;
+  }
 
-  // A simulation of the expected backup: UCB1 over the unsolved edges (an untried one first,
-  // which is then tried: its outcomes enumerated and valued), drawing among the outcomes not yet
-  // exact by their probabilities, until it tries an edge or adds a node; then the Bellman
-  // backups along its path.
+  // A simulation of the expected (and bounded) backup: selectEdge over the unsolved edges (an
+  // untried one first, which is then tried: its outcomes enumerated and valued), drawing among
+  // the outcomes not yet exact by their probabilities (bounded: times their gaps), until it tries
+  // an edge or adds a node; then the Bellman backups along its path.
   void simulateExpected(const Domain& d, const State& root_state, const UctSearchParams& params) {
     State s = root_state;
     d.beginSimulation(s, rng);
@@ -298,17 +336,22 @@ class UctTree {
       d.outcomes(s, action, &draws);
       Edge& edge = n.edges[static_cast<size_t>(chosen)];
       if (edge.visits == 0) {  // tried: its outcomes valued
-        tryEdge(d, draws, edge);
+        tryEdge(d, draws, params, edge);
         break;
       }
-      double mass = 0.0;  // of the outcomes not yet exact (> 0: the edge is not solved)
-      for (const Outcome& o : edge.outcomes) mass += settled(o) ? 0.0 : o.probability;
+      // The outcomes not yet exact, by probability (bounded: times their gap).
+      const auto weight = [&](const Outcome& o) {
+        return settled(o) ? 0.0 : o.probability * (params.backup == UctBackup::kBounded ? gap(o) : 1.0);
+      };
+      double mass = 0.0;  // (> 0: the edge is not solved)
+      for (const Outcome& o : edge.outcomes) mass += weight(o);
       double u = std::uniform_real_distribution<double>(0.0, mass)(rng);
       size_t k = 0;
       for (size_t i = 0; i < edge.outcomes.size(); ++i) {
-        if (settled(edge.outcomes[i])) continue;
+        const double w = weight(edge.outcomes[i]);
+        if (w <= 0.0) continue;
         k = i;
-        u -= edge.outcomes[i].probability;
+        u -= w;
         if (u < 0.0) break;
       }
       s = draws[k].next;
@@ -318,9 +361,11 @@ class UctTree {
       }
       if (nodes_.size() >= static_cast<size_t>(params.max_nodes)) break;
       const double leaf = edge.outcomes[k].leaf;
+      const double upper = edge.outcomes[k].upper;
       const uint32_t child = newNode(d, s);  // may move nodes_: `n` and `edge` are not used after this
       nodes_[child].leaf = leaf;
       nodes_[child].value = leaf;
+      if (params.backup == UctBackup::kBounded) nodes_[child].upper = nodes_[child].leaf_upper = upper;
       nodes_[path.back().first].edges[path.back().second].outcomes[k].child = child;
       break;
     }
@@ -334,7 +379,7 @@ class UctTree {
   }
 
   // Gives `edge` (untried) its outcomes, `draws`, each with its leaf value.
-  void tryEdge(const Domain& d, const std::vector<UctDraw<State>>& draws, Edge& edge) {
+  void tryEdge(const Domain& d, const std::vector<UctDraw<State>>& draws, const UctSearchParams& params, Edge& edge) {
     edge.outcomes.clear();
     for (const auto& draw : draws) {
       Outcome o;
@@ -343,28 +388,49 @@ class UctTree {
       o.reward = draw.reward;
       o.exact = d.stop(draw.next) || d.exact(draw.next);
       o.leaf = d.stop(draw.next) ? 0.0 : d.rollout(draw.next, rng);
+      o.upper = o.leaf;
+      if constexpr (UctKnowsBounds<Domain>::value) {
+        if (params.backup == UctBackup::kBounded && !o.exact) o.upper = std::max(o.leaf, d.optimistic(draw.next));
+      }
       edge.outcomes.push_back(o);
     }
   }
 
   // The Bellman backup of `edge` (from node n), then of n.
+  // Bounded: the same for the upper bounds, and an edge or node whose bound has come down to its
+  // value is solved.
   void backUpExpected(Node& n, Edge& edge, const UctSearchParams& params) {
+    const bool bounded = params.backup == UctBackup::kBounded;
+    const double tolerance = 1e-9 * params.reward_bound;
     double value = 0.0;
+    double upper = 0.0;
     bool solved = true;
     for (const Outcome& o : edge.outcomes) {
       value += o.probability * (o.reward + (o.child != kNoNode ? nodes_[o.child].value : o.leaf));
+      if (bounded) upper += o.probability * (o.reward + (o.child != kNoNode ? nodes_[o.child].upper : o.upper));
       solved = solved && settled(o);
     }
     edge.value = value;
+    if (bounded) {
+      edge.upper = std::max(upper, value);
+      solved = solved || edge.upper - edge.value <= tolerance;
+    }
     edge.solved = solved;
     double best = n.leaf;
+    double best_upper = -std::numeric_limits<double>::infinity();
     bool all_solved = true;
     for (const Edge& e : n.edges) {
       if (e.visits > 0) best = std::max(best, e.value);
+      best_upper = std::max(best_upper, e.visits > 0 ? e.upper : n.leaf_upper);  // untried: the node's bound
       all_solved = all_solved && e.solved;
     }
     n.value = std::max(best, -params.reward_bound);  // at least minus the bound, as VI's value floor
     n.solved = all_solved;
+    if (bounded) {
+      // The floored value is at least -bound, whatever the edges promise.
+      n.upper = std::max({std::min(n.leaf_upper, best_upper), -params.reward_bound, n.value});
+      n.solved = n.solved || n.upper - n.value <= tolerance;
+    }
   }
 
   uint32_t childOf(const Domain& d, const Action& a, uint64_t key) const {
@@ -480,19 +546,28 @@ bool mostVisitedRootAction(const Domain& d, const std::vector<const UctTree<Doma
 
 // The tried root edge that applies in s with the greatest value (the expected backup's choice;
 // ties: more visits, then the earlier edge). False when no applicable edge was tried.
+// With `floor` (the bounded backup, floor = -reward_bound): when no edge's value is above the
+// floor, the search has found nothing better than the floor anywhere, and the values only say
+// that an action costing nothing now (a placement) beats one that walks; then the edge of the
+// greatest upper bound is taken instead, the one that may be best.
 template <typename Domain>
 bool bestValueRootAction(const Domain& d, const UctTree<Domain>& tree, const typename Domain::State& s,
-                         typename Domain::Action* out) {
+                         typename Domain::Action* out,
+                         double floor = -std::numeric_limits<double>::infinity()) {
   using Action = typename Domain::Action;
+  bool above_floor = false;
+  for (const auto& edge : tree.rootEdges()) above_floor = above_floor || (edge.visits > 0 && edge.value > floor);
+  const auto score = [&](const typename UctTree<Domain>::Edge& e) { return above_floor ? e.value : e.upper; };
   bool found = false;
-  double best_value = 0.0;
+  double best_score = 0.0;
   uint32_t best_visits = 0;
   for (const auto& edge : tree.rootEdges()) {
     Action a{};
     if (edge.visits == 0 || !d.concrete(s, edge.action, &a)) continue;
-    if (!found || edge.value > best_value || (edge.value == best_value && edge.visits > best_visits)) {
+    const double x = score(edge);
+    if (!found || x > best_score || (x == best_score && edge.visits > best_visits)) {
       found = true;
-      best_value = edge.value;
+      best_score = x;
       best_visits = edge.visits;
       *out = a;
     }
