@@ -21,6 +21,8 @@
   <arg name="seed" default="0" doc="seed of the planner and of the simulated person"/>
   <arg name="time_scale" default="1.0" doc="simulated seconds per wall second"/>
   <arg name="person" default="simulated" doc="simulated: fleet_simulator's person (the fleet human model of the C++ core); none: a person tracker publishes person_location"/>
+  <arg name="person_frame" default="person" doc="tf frame of the person (the simulated person's, or the tracker's): a released robot showing its screen leaves once the person has left the node"/>
+  <arg name="screen_hold_max" default="10.0" doc="s a released robot shows its screen at most (0: until the person has left)"/>
   <arg name="hold_for_controller" default="false" doc="true: simulated time stands still while the person waits for the controller (as the batch evaluator)"/>
   <arg name="rviz" default="false" doc="start rviz with rviz/fleet.rviz"/>
 
@@ -40,6 +42,7 @@
     <param name="time_scale" value="$(arg time_scale)"/>
     <param name="person" value="$(eval arg('person') == 'simulated')"/>
     <param name="hold_for_controller" value="$(arg hold_for_controller)"/>
+    <param name="person_frame" value="$(arg person_frame)"/>
   </node>
   <node pkg="multi_robot_guidance" type="fleet_controller" name="fleet_controller" output="screen" required="true">
     <param name="map_file" value="$(arg map)"/>
@@ -51,6 +54,8 @@
     <param name="planner" value="$(arg planner)"/>
     <param name="rollouts" value="$(arg rollouts)"/>
     <param name="seed" value="$(arg seed)"/>
+    <param name="person_frame" value="$(arg person_frame)"/>
+    <param name="screen_hold_max" value="$(arg screen_hold_max)"/>
   </node>
   <!-- rviz with rviz/fleet.rviz, its view fitted to the map (nodes/rviz_view). -->
   <node if="$(arg rviz)" pkg="multi_robot_guidance" type="rviz_view" name="rviz"

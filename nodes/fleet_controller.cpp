@@ -3,7 +3,8 @@
 // (robot_i/base_link) and task reports (robot_i/status), asks the planner (~planner:
 // single_robot, heuristic or uct) for actions until WAIT, and carries them out: ASSIGN and LEAD
 // as move_base goals (robot_i/move_base), DIRECT and LEAD on the robot's screen
-// (robot_i/set_screen), RELEASE as a cancel. A goal that is aborted, preempted by someone else
+// (robot_i/set_screen), RELEASE as a cancel (a robot showing its screen keeps it until the person
+// has left the node: their tf ~person_frame). A goal that is aborted, preempted by someone else
 // or late, and a robot whose tf stops for ~robot_timeout (taken out of the fleet), make it
 // replan; each is logged and counted in ~state. Parameters, topics and services: docs/fleet.md.
 #include <cmath>
@@ -49,7 +50,8 @@ struct FleetRobot {
   ros::Time goal_deadline;
   uint8_t screen = Screen::NONE;
   uint64_t goal_serial = 0;  // which goal the done callback belongs to
-  bool pending_release = false;  // released while showing its screen: leaves at the next location
+  bool pending_release = false;  // released while showing its screen: leaves once the person has left
+  ros::Time released_at;         // when it was released (~screen_hold_max counts from here)
   ros::Time first_missing;       // when tf was first found missing (zero: seen)
 };
 
@@ -75,6 +77,8 @@ class FleetControllerNode {
       late_margin_ = params.number("late_margin", 5.0, 0.0, 1e6);
       server_timeout_ = params.number("server_timeout", 10.0, 0.0, 1e6);
       check_rate_ = params.number("check_rate", 10.0, 0.1, 1000.0);
+      person_frame_ = params.string("person_frame", "person");
+      screen_hold_max_ = params.number("screen_hold_max", 10.0, -1e6, 1e6);
       params.warnUnknown();
     } catch (const std::exception& e) {
       ROS_FATAL("fleet_controller: %s", e.what());
@@ -201,16 +205,21 @@ class FleetControllerNode {
   }
 
   // ---- the state -------------------------------------------------------------------------------
-  // Where robot r stands (from tf); false when tf has nothing recent.
-  bool robotPoint(const FleetRobot& r, mrg::Point2& p, ros::Time* stamp = nullptr) {
+  // Where `frame` is in ~frame_id (the latest tf); false when tf has none.
+  bool framePoint(const std::string& frame, mrg::Point2& p, ros::Time* stamp = nullptr) {
     try {
-      const auto t = tf_buffer_->lookupTransform(frame_id_, mrg_ros::robotName(r.id) + "/base_link", ros::Time(0));
+      const auto t = tf_buffer_->lookupTransform(frame_id_, frame, ros::Time(0));
       p = mrg::Point2{t.transform.translation.x, t.transform.translation.y};
       if (stamp) *stamp = t.header.stamp;
       return true;
     } catch (const tf2::TransformException&) {
       return false;
     }
+  }
+
+  // Where robot r stands (from tf); false when tf has nothing recent.
+  bool robotPoint(const FleetRobot& r, mrg::Point2& p, ros::Time* stamp = nullptr) {
+    return framePoint(mrg_ros::robotName(r.id) + "/base_link", p, stamp);
   }
 
   mrg::FleetState buildState() {
@@ -354,9 +363,10 @@ class FleetControllerNode {
       case mrg::FleetActionType::ReleaseRobot:
         // Cancelled at the end of the decision unless sent again in it (a cancel and a later
         // goal travel on two topics and could arrive the other way round); a robot showing its
-        // screen stays until the person has left (the next location).
+        // screen stays until the person has left (releaseOnceLeft).
         r.help_node = mrg::kNoVertex;
         r.pending_release = true;
+        r.released_at = ros::Time::now();
         break;
       case mrg::FleetActionType::Wait:
         break;
@@ -437,6 +447,7 @@ class FleetControllerNode {
       if (r.in_fleet && active_episode_) replan(r, f.second);
     }
     const ros::Time now = ros::Time::now();
+    if (active_episode_) releaseOnceLeft(now);
     for (FleetRobot& r : robots_) {
       if (!r.in_fleet) continue;
       mrg::Point2 p{0.0, 0.0};
@@ -462,6 +473,31 @@ class FleetControllerNode {
         replan(r, mrg_ros::robotName(r.id) + " is late for " + std::to_string(r.help_node));
       }
     }
+  }
+
+  // A released robot showing its screen goes back to its task once the person has left their
+  // node (the batch's goes at once, and every second it stays costs its task's utility; the
+  // person must see the screen first): their tf farther than ~node_tolerance from the node,
+  // stamped after the release (a tf from before the arrival is not a departure), or
+  // ~screen_hold_max s after the release; else at the next location (a tracker with no tf).
+  void releaseOnceLeft(const ros::Time& now) {
+    mrg::Point2 p{0.0, 0.0};
+    ros::Time stamp;
+    const mrg::Point2 at = world_.graph.position(person_node_);
+    const bool away = framePoint(person_frame_, p, &stamp) && std::hypot(p.x - at.x, p.y - at.y) > node_tolerance_;
+    bool released = false;
+    for (FleetRobot& r : robots_) {
+      if (!r.pending_release) continue;
+      const bool left = away && stamp > r.released_at;
+      if (!left && !(screen_hold_max_ > 0.0 && (now - r.released_at).toSec() >= screen_hold_max_)) continue;
+      ROS_INFO("fleet_controller: %s leaves: %s", mrg_ros::robotName(r.id).c_str(),
+               left ? "the person has left their node" : "~screen_hold_max is over");
+      // The cancel before the screen's service round trip, which at 300 steps a second cost a step now and then.
+      releaseRobot(r);
+      setScreen(r, Screen::NONE, -1);
+      released = true;
+    }
+    if (released) publishState();
   }
 
   void removeRobot(FleetRobot& r, const std::string& why) {
@@ -529,10 +565,11 @@ class FleetControllerNode {
 
   ros::NodeHandle nh_, pnh_;
   mrg_ros::FleetWorld world_;
-  std::string planner_kind_, frame_id_;
+  std::string planner_kind_, frame_id_, person_frame_;
   mrg::UctParams uct_;
   uint64_t seed_ = 0;
   double server_timeout_ = 10.0, check_rate_ = 10.0, robot_timeout_ = 2.0, node_tolerance_ = 0.3, late_factor_ = 2.0, late_margin_ = 5.0;
+  double screen_hold_max_ = 10.0;
   std::vector<FleetRobot> robots_;
   std::vector<int> active_, removed_;
   std::unique_ptr<mrg::FleetDomain> domain_;

@@ -5,21 +5,25 @@ instances of evaluate_fleet's ~seed are run through the ROS nodes (fleet_simulat
 assigned robot, task seed and person seed) and through `evaluate_fleet` (the C++ core's
 runFleetEpisode, event-driven) with ~planner and ~utility_weight; each ROS instance must be the
 batch's (same start and goal), and the mean normalised times (the controller's final
-state.time over the shortest time) and the mean rewards (-(time + w x the utility lost), w the
+state.time over the shortest time), the mean rewards (-(time + w x the utility lost), w the
 controller's /fleet_controller/utility_weight, the utility lost fleet_simulator's
-EpisodeResult.utility_loss: evaluate_fleet's reward) must each agree within 3 combined
-standard errors (the log prints both means, their standard errors and the difference in
-combined s.e.). The ROS loop drives continuously in simulated time, so the two agree in
-distribution, not necessarily episode by episode; with a
-deterministic planner (heuristic, single_robot) the same state gives the same decision and the
-person the same draws, so at least ~min_same episodes must take the batch's time within 1 %
-(this catches a loop whose timing drifts while its mean stays within the standard errors).
+EpisodeResult.utility_loss: evaluate_fleet's reward) and the mean utility lost must each agree
+within 3 combined standard errors (the log prints both means, their standard errors and the
+difference in combined s.e.). The ROS loop drives continuously in simulated time, so the two
+agree in distribution, not necessarily episode by episode; with a deterministic planner
+(heuristic, single_robot) the same state gives the same decision and the person the same
+draws, so at least ~min_same episodes must take the batch's time within 1 % (this catches a
+loop whose timing drifts while its mean stays within the standard errors), and the ROS loop
+may lose at most ~max_extra_loss more utility per episode than the batch, on average
+(negative: not checked): with the episodes the batch's, this difference is what the released
+robots' stays cost, which the standard errors, measuring the spread between instances, miss
+(robots that stayed for the person's whole edge lost 8.7 per episode more, 2.36 combined s.e.).
 A planner that is not deterministic episode by episode (uct: the two loops seed their searches
 differently) takes ~min_same 0 and is checked on the means alone.
 Parameters: ~map_file, ~graph_file, ~robots (3), ~planner ("heuristic"), ~rollouts (uct: the
 controller's ~rollouts, required), ~utility_weight (the batch's; default the controller's, whose
-default is FleetParams' 1), ~num_episodes (100), ~seed (7), ~min_same (0), ~episode_timeout (20 s
-of wall time).
+default is FleetParams' 1), ~num_episodes (100), ~seed (7), ~min_same (0), ~max_extra_loss (-1),
+~episode_timeout (20 s of wall time).
 """
 import csv
 import math
@@ -115,13 +119,13 @@ class FleetAgreement(unittest.TestCase):
         wall = time.time() - began
         column = lambda name: [float(rows[i][name]) for i in range(count)]
         compared = [compare("normalised time", ros, column("normalised_time")),
-                    compare("reward", ros_reward, column("reward"))]
-        summary = ("%s%s, utility weight %s, %d instances of seed %d: %s; utility lost ROS %.2f, batch %.2f; "
+                    compare("reward", ros_reward, column("reward")),
+                    compare("utility lost", ros_loss, column("utility_loss"))]
+        summary = ("%s%s, utility weight %s, %d instances of seed %d: %s; "
                    "%d episodes within 1 %% of the batch's time, %d capped; %.1f s of wall time"
                    % (planner, " (%d rollouts)" % rospy.get_param("~rollouts") if planner == "uct" else "",
                       "%g" % weight if weight == batch_weight else "ROS %g, batch %g" % (weight, batch_weight),
-                      count, seed, "; ".join(line for line, _ in compared), sum(ros_loss) / count,
-                      sum(column("utility_loss")) / count, same, capped, wall))
+                      count, seed, "; ".join(line for line, _ in compared), same, capped, wall))
         summary += "; the others (instance: ROS against batch): " + ", ".join(differ)
         print(summary)
         sys.stdout.flush()
@@ -129,6 +133,11 @@ class FleetAgreement(unittest.TestCase):
         for _, agree in compared:
             self.assertTrue(agree, summary)
         self.assertGreaterEqual(same, int(rospy.get_param("~min_same", 0)), summary)
+        max_extra = float(rospy.get_param("~max_extra_loss", -1.0))
+        if max_extra >= 0.0:
+            extra = (sum(ros_loss) - sum(column("utility_loss"))) / count
+            self.assertLessEqual(extra, max_extra, "the ROS loop lost %.2f more utility per episode than the batch, "
+                                 "more than ~max_extra_loss %g: %s" % (extra, max_extra, summary))
 
 
 def compare(name, ros, batch):
