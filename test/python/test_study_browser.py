@@ -212,8 +212,11 @@ class Browser(unittest.TestCase):
         self.assertGreater(moved, 0.3)
         self.assertAlmostEqual(math.atan2(after["y"] - before["y"], after["x"] - before["x"]),
                                before["yaw"], delta=0.05)
-        self.hold(Keys.ARROW_LEFT, 0.3)
-        self.assertGreater(self.pose()["yaw"], after["yaw"] + 0.2)
+        # Left turns counter-clockwise. 0.6 s at 1.6 rad/s is 0.96 rad on an idle machine; under load
+        # the page's frames come late and each counts at most 0.1 s (a CI run turned 0.16 rad in
+        # 0.3 s), so only the direction and a clear turn are asserted.
+        self.hold(Keys.ARROW_LEFT, 0.6)
+        self.assertGreater(self.pose()["yaw"], after["yaw"] + 0.1)
 
         # the bot steers to the goal: practice, then the instance, then the questions
         t0 = time.time()
