@@ -31,6 +31,11 @@ GuidanceUctParams fixedRollouts(int rollouts, uint64_t seed) {
   return p;
 }
 
+// Value iteration's policy for `goal` (the optimum the tree search is checked against).
+ValueIterationPolicy solvedVi(const GuidanceModel& model, VertexId goal) {
+  return ValueIterationPolicy(model, std::make_shared<ValueIterationSolution>(solveValueIteration(model, goal)));
+}
+
 }  // namespace
 
 TEST(UctPolicy, DecisionsDependOnlyOnTheStateAndTheSeed) {
@@ -96,7 +101,7 @@ TEST(UctPolicy, NoPlacementWhileAPlacedRobotGuides) {
 TEST(UctPolicy, ExactEvaluationOfAPolicyMatchesValueIteration) {
   // The evaluator the next test relies on: for the VI policy it gives minus V.
   const GuidanceModel model(gridGraph(), freeGrid(), ModelParams{}, 2);
-  const ValueIterationPolicy vi(model, std::make_shared<ValueIterationSolution>(solveValueIteration(model, 8)));
+  const ValueIterationPolicy vi = solvedVi(model, 8);
   for (int robots : {0, 1, 2}) {
     const State s = model.startState(0, 8, robots);
     EXPECT_NEAR(expectedDistanceUnderPolicy(model, vi, s), vi.expectedDistance(s), 0.2) << robots << " robots";
@@ -108,7 +113,7 @@ TEST(UctPolicy, NoRobotDistancesAreTheValuesWithoutRobots) {
   // exact no-robot distances the search's leaves use are VI's values of that level.
   const GuidanceModel model(gridGraph(), freeGrid(), ModelParams{}, 1);
   const VertexId goal = 8;
-  const ValueIterationPolicy vi(model, std::make_shared<ValueIterationSolution>(solveValueIteration(model, goal)));
+  const ValueIterationPolicy vi = solvedVi(model, goal);
   const std::vector<double> no_robot = noRobotDistances(model, goal, 500.0);
   ASSERT_EQ(no_robot.size(), model.numCombos());
   int far = 0;
@@ -134,7 +139,7 @@ TEST(UctPolicy, ExpectedDistanceNearValueIteration) {
   // 1.6 % and 3.1 % (5.8 % with rollouts to the goal or the bound, leaf 0).
   const GuidanceModel model(gridGraph(), freeGrid(), ModelParams{}, 2);
   const VertexId goal = 8;
-  const ValueIterationPolicy vi(model, std::make_shared<ValueIterationSolution>(solveValueIteration(model, goal)));
+  const ValueIterationPolicy vi = solvedVi(model, goal);
   const HeuristicPolicy heuristic(model, goal);
   for (const auto& [backup, limit] : {std::pair<int, double>{2, 0.02}, {3, 0.02}, {0, 0.05}}) {
     GuidanceUctParams params = fixedRollouts(kRollouts, 3);
@@ -165,7 +170,7 @@ TEST(UctPolicy, UnlimitedRobotDistancesBoundEveryLevelOfValueIteration) {
   // the shortest path.
   const GuidanceModel model(gridGraph(), freeGrid(), ModelParams{}, 2);
   const VertexId goal = 8;
-  const ValueIterationPolicy vi(model, std::make_shared<ValueIterationSolution>(solveValueIteration(model, goal)));
+  const ValueIterationPolicy vi = solvedVi(model, goal);
   const std::vector<double> unlimited = unlimitedRobotDistances(model, goal, 500.0);
   const std::vector<double> no_robot = noRobotDistances(model, goal, 500.0);
   const std::vector<double> to_goal = shortestPathDistances(model.graph(), goal);
@@ -192,7 +197,7 @@ TEST(UctPolicy, ExpectedBackupValuesAreAchievableAndReachValueIteration) {
   // never worse than VI's Q.
   const GuidanceModel model(gridGraph(), freeGrid(), ModelParams{}, 1);
   const VertexId goal = 8;
-  const ValueIterationPolicy vi(model, std::make_shared<ValueIterationSolution>(solveValueIteration(model, goal)));
+  const ValueIterationPolicy vi = solvedVi(model, goal);
   const auto remaining = [&](const State& s) { return *vi.expectedRemainingDistance(s); };
   const auto q = [&](const State& s, const Action& a) {
     if (a.type != ActionType::Wait) return remaining(model.applyDeterministic(s, a));

@@ -120,10 +120,8 @@ struct GuidanceSearchDomain {
   }
   uint64_t key(const State& s) const { return model->stateIndex(s.state); }
   // The bounded backup's upper bound: no policy makes the person walk less than one with a robot
-  // to place at every step (with no robot left the exact leaf is the value).
+  // to place at every step (asked only where the leaf is not exact: robots left, not the goal).
   double optimistic(const State& s) const {
-    if (s.state.cur_node == goal) return 0.0;
-    if (s.state.robots_left == 0) return -placeOneOrNone(s.state);
     return -(*unlimited)[model->stateIndex(s.state) - model->levelOffset(s.state.robots_left)];
   }
   double rollout(const State& s, std::mt19937_64& rng) const {
@@ -204,8 +202,10 @@ std::vector<double> unlimitedRobotDistances(const GuidanceModel& model, VertexId
   return levelDistances(model, goal, floor, epsilon, true, "unlimitedRobotDistances");
 }
 
-// The kept tree (keep_tree) and the decision that the next act continues from.
+// The domain the searches run on (pointing at the policy's tables), the kept tree (keep_tree) and
+// the decision that the next act continues from.
 struct UctPolicy::Memory {
+  GuidanceSearchDomain domain;
   UctTree<GuidanceSearchDomain> tree;
   bool has_last = false;  // the tree's root is the state of the last act, which chose last_action
   Action last_action;
@@ -223,6 +223,8 @@ UctPolicy::UctPolicy(const GuidanceModel& model, VertexId goal, const GuidanceUc
   }
   if (params_.leaf > 0) no_robot_ = noRobotDistances(model_, goal_, params_.reward_bound);
   if (params_.backup == 3) unlimited_ = unlimitedRobotDistances(model_, goal_, params_.reward_bound);
+  memory_->domain = GuidanceSearchDomain{&model_, &rollout_policy_, &no_robot_, &unlimited_, params_.leaf, goal_,
+                                         params_.reward_bound};
 }
 
 UctPolicy::~UctPolicy() = default;
@@ -246,7 +248,7 @@ void searchFrom(const GuidanceModel& model, const Domain& domain, const Guidance
 
 std::vector<UctRootAction> UctPolicy::search(const State& s) const {
   if (!model_.isValid(s)) throw std::out_of_range("UctPolicy::search: invalid state " + toString(s));
-  const GuidanceSearchDomain domain{&model_, &rollout_policy_, &no_robot_, &unlimited_, params_.leaf, goal_, params_.reward_bound};
+  const GuidanceSearchDomain& domain = memory_->domain;
   UctTree<GuidanceSearchDomain> tree;
   searchFrom(model_, domain, params_, s, tree);
   std::vector<UctRootAction> out;
@@ -259,7 +261,7 @@ std::vector<UctRootAction> UctPolicy::search(const State& s) const {
 
 uint32_t UctPolicy::keptVisits(const State& s) const {
   if (!memory_->has_last) return 0;
-  const GuidanceSearchDomain domain{&model_, &rollout_policy_, &no_robot_, &unlimited_, params_.leaf, goal_, params_.reward_bound};
+  const GuidanceSearchDomain& domain = memory_->domain;
   return memory_->tree.childVisits(domain, memory_->last_action, model_.stateIndex(s));
 }
 
@@ -269,7 +271,7 @@ Action UctPolicy::act(const State& s) const {
   if (!model_.isValid(s)) throw std::out_of_range("UctPolicy::act: invalid state " + toString(s));
   const std::vector<Action> actions = uctSearchActions(model_, s, goal_);
   if (actions.empty()) return Action{};  // the goal
-  const GuidanceSearchDomain domain{&model_, &rollout_policy_, &no_robot_, &unlimited_, params_.leaf, goal_, params_.reward_bound};
+  const GuidanceSearchDomain& domain = memory_->domain;
   Memory& memory = *memory_;
   UctTree<GuidanceSearchDomain>& tree = memory.tree;
   // Continue from s's subtree when s is an outcome of the last decision, else a fresh tree.

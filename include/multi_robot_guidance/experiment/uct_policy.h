@@ -80,6 +80,8 @@ class UctPolicy : public Policy {
   // std::out_of_range for a goal outside the graph and std::invalid_argument for rollouts < 1,
   // reward_bound <= 0 or a leaf other than 0, 1, 2.
   UctPolicy(const GuidanceModel& model, VertexId goal, const GuidanceUctParams& params);
+  UctPolicy(const UctPolicy&) = delete;  // its search domain points at its own tables
+  UctPolicy& operator=(const UctPolicy&) = delete;
   ~UctPolicy() override;
   // The most simulated root action after `rollouts` simulations from s (ties: the better mean,
   // then A_s order); the only action without a search where A_s has one. With keep_tree the
@@ -107,7 +109,9 @@ class UctPolicy : public Policy {
   HeuristicPolicy rollout_policy_;
   std::vector<double> no_robot_;  // noRobotDistances, with leaf > 0
   std::vector<double> unlimited_;  // unlimitedRobotDistances, with backup 3
-  std::unique_ptr<Memory> memory_;  // the kept tree and the last decision
+  // The search domain (pointing at the tables above: the policy is neither copied nor moved), the
+  // kept tree and the last decision.
+  std::unique_ptr<Memory> memory_;
 };
 
 }  // namespace mrg

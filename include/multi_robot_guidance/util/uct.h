@@ -196,7 +196,8 @@ class UctTree {
   }
 
   // One simulation from the root, whose state is `root_state` (refreshRoot first). Throws
-  // std::invalid_argument for the expected backup with a domain that has no outcomes().
+  // std::invalid_argument for the expected or bounded backup with a domain that has no
+  // outcomes(), and for the bounded one with a domain that has no optimistic().
   void simulate(const Domain& d, const State& root_state, const UctSearchParams& params) {
     if (params.backup == UctBackup::kExpected || params.backup == UctBackup::kBounded) {
       if constexpr (UctKnowsOutcomes<Domain>::value) {
