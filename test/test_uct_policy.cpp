@@ -39,12 +39,22 @@ ValueIterationPolicy solvedVi(const GuidanceModel& model, VertexId goal) {
 }  // namespace
 
 TEST(UctPolicy, DecisionsDependOnlyOnTheStateAndTheSeed) {
-  // For both backups (the expected one with fewer simulations: it draws only the outcomes it
-  // descends, and with many its values no longer depend on which).
+  // For the backups (the expected ones with fewer simulations: they draw only the outcomes they
+  // descend, and with many their values no longer depend on which; the expected backup on shared
+  // nodes is left out, as its values on this small graph are settled within as few simulations as
+  // still leave it a choice to draw).
   const GuidanceModel model(gridGraph(), freeGrid(), ModelParams{}, 2);
-  for (const auto& [backup, rollouts] : {std::pair<int, int>{0, 300}, {2, 30}, {3, 30}}) {
-    GuidanceUctParams params = fixedRollouts(rollouts, 5);
+  struct Setting {
+    int backup;
+    bool share_nodes;
+    int rollouts;
+  };
+  for (const Setting& setting : {Setting{0, false, 300}, Setting{2, false, 30}, Setting{3, false, 30},
+                                 Setting{3, true, 30}}) {
+    const int backup = setting.backup;
+    GuidanceUctParams params = fixedRollouts(setting.rollouts, 5);
     params.backup = backup;
+    params.share_nodes = setting.share_nodes;
     const UctPolicy a(model, 8, params);
     const UctPolicy b(model, 8, params);
     params.seed = 6;
@@ -64,7 +74,7 @@ TEST(UctPolicy, DecisionsDependOnlyOnTheStateAndTheSeed) {
       const auto actions = model.actions(s, 8);
       EXPECT_NE(std::find(actions.begin(), actions.end(), first), actions.end()) << toString(s);
     }
-    EXPECT_GT(differs, 0) << "backup " << backup << ": the seed is used";
+    EXPECT_GT(differs, 0) << "backup " << backup << (setting.share_nodes ? ", shared nodes" : "") << ": the seed is used";
   }
   EXPECT_THROW(UctPolicy(model, 8, fixedRollouts(0, 5)), std::invalid_argument);
   GuidanceUctParams bad_leaf = fixedRollouts(10, 5);
@@ -141,10 +151,20 @@ TEST(UctPolicy, ExpectedDistanceNearValueIteration) {
   const VertexId goal = 8;
   const ValueIterationPolicy vi = solvedVi(model, goal);
   const HeuristicPolicy heuristic(model, goal);
-  for (const auto& [backup, limit] : {std::pair<int, double>{2, 0.02}, {3, 0.02}, {0, 0.05}}) {
+  struct Setting {
+    int backup;
+    bool share_nodes;
+    double limit;
+  };
+  for (const Setting& setting : {Setting{2, true, 0.02}, Setting{3, true, 0.02}, Setting{3, false, 0.02},
+                                 Setting{0, false, 0.05}}) {
+    const int backup = setting.backup;
+    const double limit = setting.limit;
     GuidanceUctParams params = fixedRollouts(kRollouts, 3);
     params.backup = backup;
+    params.share_nodes = setting.share_nodes;
     const UctPolicy uct(model, goal, params);
+    EXPECT_EQ(uct.sharesNodes(), setting.share_nodes);
     for (int robots : {1, 2}) {
       double vi_sum = 0.0, uct_sum = 0.0, heuristic_sum = 0.0;
       for (VertexId start = 0; start < goal; ++start) {
@@ -156,8 +176,9 @@ TEST(UctPolicy, ExpectedDistanceNearValueIteration) {
         }
       }
       const double gap = uct_sum / vi_sum - 1.0;
-      std::printf("backup %d, %d robots: UCT %.3f m, VI %.3f m, heuristic %.3f m in all; UCT - VI %.2f %%\n", backup,
-                  robots, uct_sum, vi_sum, heuristic_sum, 100.0 * gap);
+      std::printf("backup %d%s, %d robots: UCT %.3f m, VI %.3f m, heuristic %.3f m in all; UCT - VI %.2f %%\n",
+                  backup, setting.share_nodes ? " (shared nodes)" : "", robots, uct_sum, vi_sum, heuristic_sum,
+                  100.0 * gap);
       EXPECT_LT(gap, limit) << "backup " << backup << ", " << robots << " robots";
       EXPECT_GT(gap, -0.01) << "backup " << backup << ", " << robots << " robots: better than optimal";
     }

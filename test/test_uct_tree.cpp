@@ -1,6 +1,7 @@
-// The generic tree search (util/uct.h) on a toy problem whose values are known by hand: its
+// The generic tree search (util/uct.h) on toy problems whose values are known by hand: its
 // expected and bounded backups reach them exactly, and refuse a domain that cannot enumerate
-// outcomes (or, bounded, give bounds).
+// outcomes (or, bounded, give bounds); with shared nodes a problem with a cycle is solved on a
+// graph of its two states.
 #include <gtest/gtest.h>
 
 #include <random>
@@ -62,6 +63,84 @@ struct TwoStepsWithOutcomes : TwoStepsDomain {
 // With optimistic bounds (the bounded backup): no step costs less than nothing.
 struct TwoStepsWithBounds : TwoStepsWithOutcomes {
   double optimistic(const State&) const { return 0.0; }
+};
+
+// A cycle: at A, `gamble` costs 1 and ends with probability 0.5, else leads to B, from where the
+// only way on is back to A (cost 1); `sure` costs 4 and ends. V(A) = -1 + 0.5 (-1 + V(A)), so
+// V(A) = -3 (the gamble, forever if need be), V(B) = -4, Q(A, sure) = -4. A tree has a node
+// per path (A, B, A, B, ...) and never closes the gap of its deepest; with shared nodes the
+// search sees the two states only.
+struct CycleDomain {
+  enum Place { kA, kB, kDone };
+  struct State {
+    Place place = kA;
+  };
+  using Action = int;  // at A: 0 gamble, 1 sure; at B: 0 back
+  std::vector<Action> actions(const State& s) const {
+    return s.place == kA ? std::vector<Action>{0, 1} : std::vector<Action>{0};
+  }
+  bool concrete(const State&, const Action& edge, Action* out) const {
+    *out = edge;
+    return true;
+  }
+  bool sameEdge(const Action& a, const Action& b) const { return a == b; }
+  void beginSimulation(State&, std::mt19937_64&) const {}
+  bool stop(const State& s) const { return s.place == kDone; }
+  double apply(State& s, const Action& a, std::mt19937_64& rng) const {
+    if (s.place == kB) {
+      s.place = kA;
+      return -1.0;
+    }
+    if (a == 1) {
+      s.place = kDone;
+      return -4.0;
+    }
+    s.place = std::uniform_real_distribution<double>(0.0, 1.0)(rng) < 0.5 ? kDone : kB;
+    return -1.0;
+  }
+  void outcomes(const State& s, const Action& a, std::vector<UctDraw<State>>* out) const {
+    if (s.place == kB) {
+      out->push_back({1.0, -1.0, State{kA}});
+    } else if (a == 1) {
+      out->push_back({1.0, -4.0, State{kDone}});
+    } else {
+      out->push_back({0.5, -1.0, State{kDone}});
+      out->push_back({0.5, -1.0, State{kB}});
+    }
+  }
+  bool exact(const State& s) const { return s.place == kDone; }
+  uint64_t key(const State& s) const { return static_cast<uint64_t>(s.place); }
+  double rollout(const State& s, std::mt19937_64&) const { return s.place == kDone ? 0.0 : -10.0; }  // pessimistic
+  double optimistic(const State&) const { return 0.0; }
+};
+
+// One choice, both actions end: 0 costs 5, 1 costs 1. The leaf (-1) and the bound (-1) are both
+// exact at the start, so the bounds prove the start's value before any edge says which action
+// has it.
+struct TightLeafDomain {
+  struct State {
+    bool done = false;
+  };
+  using Action = int;
+  std::vector<Action> actions(const State&) const { return {0, 1}; }
+  bool concrete(const State&, const Action& edge, Action* out) const {
+    *out = edge;
+    return true;
+  }
+  bool sameEdge(const Action& a, const Action& b) const { return a == b; }
+  void beginSimulation(State&, std::mt19937_64&) const {}
+  bool stop(const State& s) const { return s.done; }
+  double apply(State& s, const Action& a, std::mt19937_64&) const {
+    s.done = true;
+    return a == 0 ? -5.0 : -1.0;
+  }
+  void outcomes(const State&, const Action& a, std::vector<UctDraw<State>>* out) const {
+    out->push_back({1.0, a == 0 ? -5.0 : -1.0, State{true}});
+  }
+  bool exact(const State& s) const { return s.done; }
+  uint64_t key(const State& s) const { return s.done ? 1 : 0; }
+  double rollout(const State& s, std::mt19937_64&) const { return s.done ? 0.0 : -1.0; }
+  double optimistic(const State&) const { return -1.0; }
 };
 
 // Returns bounded by the loss of two gambles, UCB exploration 1.
@@ -165,4 +244,64 @@ TEST(UctTree, BoundedBackupProvesTheOptimumAndStopsLookingAtTheWorseAction) {
   TwoStepsWithBounds::Action best = -1;
   ASSERT_TRUE(bestValueRootAction(domain, tree, root, &best, -params.reward_bound));
   EXPECT_EQ(best, 0);
+}
+
+TEST(UctTree, SharedNodesSolveACycleOnTheGraphOfItsStates) {
+  const CycleDomain domain;
+  const UctSearchParams params = toyParams(UctBackup::kBounded);
+  UctTree<CycleDomain> shared;
+  shared.shareNodes(true);
+  const int simulations = simulateUntilSolved(domain, params, shared, [&](int done) {
+    for (const auto& edge : shared.rootEdges()) {
+      if (edge.visits == 0) continue;
+      // Values of policies and admissible bounds all along, around the true Q (-3, -4).
+      const double q = edge.action == 0 ? -3.0 : -4.0;
+      EXPECT_LE(edge.value, q + 1e-9) << "after " << done;
+      EXPECT_GE(edge.upper, q - 1e-9) << "after " << done;
+    }
+  });
+  ASSERT_TRUE(shared.rootSolved()) << "after " << simulations << " simulations";
+  EXPECT_EQ(shared.size(), 2u);  // A and B, however often the walk came round
+  ASSERT_EQ(shared.rootEdges().size(), 2u);
+  EXPECT_NEAR(shared.rootEdges()[0].value, -3.0, 1e-6);
+  EXPECT_NEAR(shared.rootEdges()[1].value, -4.0, 1e-12);
+  CycleDomain::Action best = -1;
+  ASSERT_TRUE(bestValueRootAction(domain, shared, CycleDomain::State{}, &best, -params.reward_bound));
+  EXPECT_EQ(best, 0);
+
+  // The same search in a tree: a node per lap, the gamble's gap never closed in 100 simulations.
+  UctTree<CycleDomain> tree;
+  simulateUntilSolved(domain, params, tree, [](int) {});
+  EXPECT_FALSE(tree.rootSolved());
+  EXPECT_GT(tree.size(), 10u);
+}
+
+TEST(UctTree, SharedNodesAreSetOnAnEmptyTreeAndOnlyForValueBackups) {
+  const CycleDomain domain;
+  UctTree<CycleDomain> tree;
+  tree.shareNodes(true);
+  UctSearchParams params;
+  params.backup = UctBackup::kMean;  // a mean is the returns of the paths through a node
+  const CycleDomain::State root;
+  tree.refreshRoot(domain, root);
+  EXPECT_THROW(tree.simulate(domain, root, params), std::invalid_argument);
+  EXPECT_THROW(tree.shareNodes(false), std::logic_error);  // the tree has its root
+  tree.clear();
+  EXPECT_NO_THROW(tree.shareNodes(false));
+}
+
+TEST(UctTree, ANodeProvedByItsLeafIsSolvedOnlyOnceAnEdgeHasItsValue) {
+  // With shared nodes the root is valued as any node (leaf -1, bound -1): after the first
+  // simulation tries action 0 (-5) the root's value and bound meet, but the value is the leaf's,
+  // not an edge's; solved then, the search would leave only action 0 to take.
+  const TightLeafDomain domain;
+  const UctSearchParams params = toyParams(UctBackup::kBounded);
+  UctTree<TightLeafDomain> tree;
+  tree.shareNodes(true);
+  const int simulations = simulateUntilSolved(domain, params, tree, [](int) {});
+  ASSERT_TRUE(tree.rootSolved());
+  EXPECT_EQ(simulations, 2);
+  TightLeafDomain::Action best = -1;
+  ASSERT_TRUE(bestValueRootAction(domain, tree, TightLeafDomain::State{}, &best, -params.reward_bound));
+  EXPECT_EQ(best, 1);
 }

@@ -29,6 +29,10 @@ std::vector<ParamField> GuidanceUctParams::fields() {
                                "(needs leaf 2; the choice: the best value), 3 the same with upper bounds (a robot to place at every "
                                "step) steering the search (needs leaf 2; exploration unused)",
                                &backup, 0, 3),
+      ParamField::flagField("uct_share_nodes",
+                            "tree search, backup 2 and 3: one node per state, shared by every path that "
+                            "reaches it (a graph searched as RTDP does); 0 and 1 keep a node per path",
+                            &share_nodes),
       ParamField::integerField("uct_leaf",
                                "tree search: leaf value: 0 heuristic rollout, 1 the same until no robot is left then "
                                "the exact no-robot distance, 2 exact: one robot placed now at the best node or none",
@@ -221,6 +225,7 @@ UctPolicy::UctPolicy(const GuidanceModel& model, VertexId goal, const GuidanceUc
     throw std::invalid_argument("UctPolicy: backup " + std::to_string(params_.backup) +
                                 " (expectations) needs leaf 2 (exact leaf values)");
   }
+  memory_->tree.shareNodes(sharesNodes());
   if (params_.leaf > 0) no_robot_ = noRobotDistances(model_, goal_, params_.reward_bound);
   if (params_.backup == 3) unlimited_ = unlimitedRobotDistances(model_, goal_, params_.reward_bound);
   memory_->domain = GuidanceSearchDomain{&model_, &rollout_policy_, &no_robot_, &unlimited_, params_.leaf, goal_,
@@ -250,6 +255,7 @@ std::vector<UctRootAction> UctPolicy::search(const State& s) const {
   if (!model_.isValid(s)) throw std::out_of_range("UctPolicy::search: invalid state " + toString(s));
   const GuidanceSearchDomain& domain = memory_->domain;
   UctTree<GuidanceSearchDomain> tree;
+  tree.shareNodes(sharesNodes());
   searchFrom(model_, domain, params_, s, tree);
   std::vector<UctRootAction> out;
   for (const auto& edge : tree.rootEdges()) {

@@ -9,6 +9,9 @@
 // bounds, the distances with a robot to place at every step (unlimitedRobotDistances), which
 // steer the search to where the best policy may be and prove where it is not
 // (UctBackup::kBounded); with 0 (UCT's means) and 1 (MaxUCT) the most simulated action.
+// With backup 2 and 3 the search's nodes are the model's states (`share_nodes`): a state the
+// person reaches along many walks is one node, valued once for all of them, and the person's
+// loops are cycles of that graph (searched as RTDP searches a state space).
 //
 // A simulation's leaf is valued (`leaf`) by 0: a rollout of the heuristic policy to the goal or
 // the bound; 1: the same rollout until no robot is left, then the exact expected distance still
@@ -42,6 +45,9 @@ struct GuidanceUctParams {
   int backup = 3;               // UctBackup (util/uct.h): 0 means, 1 MaxUCT, 2 expectations with
                                 // the model's probabilities (needs leaf 2), 3 the same guided by
                                 // upper bounds (unlimitedRobotDistances; needs leaf 2)
+  bool share_nodes = true;      // backup 2, 3: one node per state, shared by the paths that
+                                // reach it (util/uct.h, UctTree::shareNodes); backup 0, 1 keep
+                                // a node per path whatever it says (a mean is one path's)
   int leaf = 2;                 // leaf value: 0 heuristic rollout, 1 the same until no robot
                                 // is left then exact, 2 exact: one robot now at the best node or none
   uint64_t seed = 0;            // mixed with the state index into each decision's generator
@@ -97,6 +103,8 @@ class UctPolicy : public Policy {
   uint32_t keptVisits(const State& s) const;
   // The simulations at the kept tree's root (the state of the last act; 0 before any).
   uint32_t rootVisits() const;
+  // The search's nodes are states (share_nodes with backup 2 or 3).
+  bool sharesNodes() const { return params_.share_nodes && params_.backup >= 2; }
   std::string name() const override { return "uct"; }
   VertexId goal() const override { return goal_; }
   const GuidanceUctParams& params() const { return params_; }

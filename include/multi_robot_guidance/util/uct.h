@@ -10,7 +10,8 @@
 // the return (clamped to [-reward_bound, 0] unless clamp_returns is off) is backed up along the
 // path. With the expected backup (a domain that lists outcomes with their probabilities) the
 // values are Bellman backups instead (UctBackup::kExpected), and with the bounded backup upper
-// bounds as well, which steer the descent (UctBackup::kBounded).
+// bounds as well, which steer the descent (UctBackup::kBounded). With those two the nodes can be
+// shared (shareNodes): one per key, a graph of the states seen instead of a tree of paths.
 //
 // The domain (a class with the types State and Action and these const members):
 //   std::vector<Action> actions(const State& s)        the edges of a new node for s
@@ -43,6 +44,7 @@
 #include <random>
 #include <stdexcept>
 #include <type_traits>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -152,6 +154,8 @@ class UctTree {
     // bound of an edge not yet tried; the root's is not asked for: infinite).
     double upper = std::numeric_limits<double>::infinity();
     double leaf_upper = std::numeric_limits<double>::infinity();
+    uint64_t key = 0;        // with shared nodes: the state it stands for
+    uint32_t on_path = 0;    // with shared nodes: the simulation whose path holds it
   };
 
   std::mt19937_64 rng;
@@ -160,8 +164,20 @@ class UctTree {
   size_t size() const { return nodes_.size(); }
   void clear() {
     nodes_.clear();
+    by_key_.clear();
     root_ = kNoNode;
   }
+  // With the expected and bounded backups only, for a domain whose key is its exact state (its
+  // value depends on nothing else): one node per key, shared by every path that reaches it (a
+  // graph with cycles, as the person can come back to a state, searched as RTDP searches its
+  // state space), instead of a node per path. A state the person reaches along many walks, as
+  // the waits of a long guidance do, is then valued once and its value serves them all.
+  // Set it on an empty tree.
+  void shareNodes(bool on) {
+    if (!empty()) throw std::logic_error("UctTree::shareNodes: the tree is not empty");
+    share_nodes_ = on;
+  }
+  bool sharesNodes() const { return share_nodes_; }
   // The root's edges and its simulations (valid while the tree is not empty).
   const std::vector<Edge>& rootEdges() const { return nodes_[root_].edges; }
   uint32_t rootVisits() const { return nodes_[root_].visits; }
@@ -170,7 +186,7 @@ class UctTree {
   // The simulations through the root's child that edge `a` led to with key `key` (the visits
   // advance(d, a, key) keeps at the new root); 0 when that outcome has no node.
   uint32_t childVisits(const Domain& d, const Action& a, uint64_t key) const {
-    const uint32_t child = childOf(d, a, key);
+    const uint32_t child = share_nodes_ ? nodeOf(key) : childOf(d, a, key);
     return child == kNoNode ? 0 : nodes_[child].visits;
   }
 
@@ -180,6 +196,10 @@ class UctTree {
     if (root_ == kNoNode) {
       root_ = newNode(d, s);
       return;
+    }
+    if (share_nodes_ && nodes_[root_].key != d.key(s)) {  // a state of the graph, or a new one
+      const auto it = by_key_.find(d.key(s));
+      root_ = it != by_key_.end() ? it->second : newNode(d, s);
     }
     std::vector<Edge> old = std::move(nodes_[root_].edges);
     std::vector<Edge> edges;
@@ -209,6 +229,9 @@ class UctTree {
       } else {
         throw std::invalid_argument("UctTree: the expected backup needs a domain that enumerates outcomes");
       }
+    }
+    if (share_nodes_) {
+      throw std::invalid_argument("UctTree: shared nodes need the expected or the bounded backup (a mean is one path's)");
     }
     State s = root_state;
     d.beginSimulation(s, rng);
@@ -266,7 +289,7 @@ class UctTree {
   // (renumbered, the root first), or empties the tree when the outcome was never simulated.
   void advance(const Domain& d, const Action& a, uint64_t key) {
     if (root_ == kNoNode) return;
-    const uint32_t child = childOf(d, a, key);
+    const uint32_t child = share_nodes_ ? nodeOf(key) : childOf(d, a, key);
     if (child == kNoNode) {
       clear();
     } else {
@@ -324,6 +347,11 @@ class UctTree {
     std::vector<std::pair<uint32_t, uint32_t>> path;  // (node, edge)
     std::vector<UctDraw<State>> draws;
     uint32_t node = root_;
+    if (share_nodes_) {
+      ++simulation_;
+      nodes_[node].on_path = simulation_;
+      if (nodes_[node].leaf == -std::numeric_limits<double>::infinity()) valueRoot(d, s, params);
+    }
     while (!nodes_[node].solved && !d.stop(s)) {
       Node& n = nodes_[node];
       Action action{};
@@ -356,8 +384,13 @@ class UctTree {
         if (u < 0.0) break;
       }
       s = draws[k].next;
+      if (share_nodes_ && edge.outcomes[k].child == kNoNode) edge.outcomes[k].child = nodeOf(edge.outcomes[k].key);
       if (edge.outcomes[k].child != kNoNode) {
         node = edge.outcomes[k].child;
+        if (share_nodes_) {
+          if (nodes_[node].on_path == simulation_) break;  // a cycle: back up the path up to it
+          nodes_[node].on_path = simulation_;
+        }
         continue;
       }
       if (nodes_.size() >= static_cast<size_t>(params.max_nodes)) break;
@@ -388,7 +421,8 @@ class UctTree {
       o.probability = draw.probability;
       o.reward = draw.reward;
       o.exact = d.stop(draw.next) || d.exact(draw.next);
-      o.leaf = d.stop(draw.next) ? 0.0 : d.rollout(draw.next, rng);
+      if (share_nodes_ && !o.exact) o.child = nodeOf(o.key);  // valued already, along another path
+      o.leaf = d.stop(draw.next) ? 0.0 : o.child != kNoNode ? nodes_[o.child].leaf : d.rollout(draw.next, rng);
       o.upper = o.leaf;
       if constexpr (UctKnowsBounds<Domain>::value) {
         if (params.backup == UctBackup::kBounded && !o.exact) o.upper = std::max(o.leaf, d.optimistic(draw.next));
@@ -417,20 +451,25 @@ class UctTree {
       solved = solved || edge.upper - edge.value <= tolerance;
     }
     edge.solved = solved;
-    double best = n.leaf;
+    double best_edge = -std::numeric_limits<double>::infinity();
     double best_upper = -std::numeric_limits<double>::infinity();
     bool all_solved = true;
     for (const Edge& e : n.edges) {
-      if (e.visits > 0) best = std::max(best, e.value);
+      if (e.visits > 0) best_edge = std::max(best_edge, e.value);
       best_upper = std::max(best_upper, e.visits > 0 ? e.upper : n.leaf_upper);  // untried: the node's bound
       all_solved = all_solved && e.solved;
     }
-    n.value = std::max(best, -params.reward_bound);  // at least minus the bound, as VI's value floor
+    // At least minus the bound, as VI's value floor.
+    n.value = std::max({n.leaf, best_edge, -params.reward_bound});
     n.solved = all_solved;
     if (bounded) {
       // The floored value is at least -bound, whatever the edges promise.
       n.upper = std::max({std::min(n.leaf_upper, best_upper), -params.reward_bound, n.value});
-      n.solved = n.solved || n.upper - n.value <= tolerance;
+      // Proved once the bound has come down to the value, and the value is that of a tried edge
+      // (or the floor): a value that is still the leaf's belongs to an edge not yet tried, and a
+      // node solved then would leave, as the root of a later decision, only worse edges to take.
+      const bool attained = best_edge >= n.value - tolerance || n.value <= -params.reward_bound + tolerance;
+      n.solved = n.solved || (n.upper - n.value <= tolerance && attained);
     }
   }
 
@@ -473,8 +512,35 @@ class UctTree {
   uint32_t newNode(const Domain& d, const State& s) {
     Node node;
     for (const Action& a : d.actions(s)) node.edges.push_back(Edge{a, 0, 0.0, 0.0, {}, false});
+    const auto index = static_cast<uint32_t>(nodes_.size());
+    if (share_nodes_) {
+      node.key = d.key(s);
+      by_key_[node.key] = index;
+    }
     nodes_.push_back(std::move(node));
-    return static_cast<uint32_t>(nodes_.size() - 1);
+    return index;
+  }
+
+  // With shared nodes: the node of `key`, or kNoNode.
+  uint32_t nodeOf(uint64_t key) const {
+    const auto it = by_key_.find(key);
+    return it == by_key_.end() ? kNoNode : it->second;
+  }
+
+  // With shared nodes the root may be reached again as another node's outcome, where its leaf
+  // value and bound are needed as every other node's (a root of its own tree needs neither).
+  void valueRoot(const Domain& d, const State& s, const UctSearchParams& params) {
+    Node& root = nodes_[root_];
+    const bool exact = d.stop(s) || d.exact(s);
+    root.leaf = d.stop(s) ? 0.0 : d.rollout(s, rng);
+    root.leaf_upper = root.leaf;
+    if constexpr (UctKnowsBounds<Domain>::value) {
+      if (params.backup == UctBackup::kBounded && !exact) root.leaf_upper = std::max(root.leaf, d.optimistic(s));
+    }
+    if (root.visits == 0) {
+      root.value = root.leaf;
+      if (params.backup == UctBackup::kBounded) root.upper = root.leaf_upper;
+    }
   }
 
   void reroot(uint32_t new_root) {
@@ -503,10 +569,17 @@ class UctTree {
     }
     nodes_ = std::move(kept);
     root_ = 0;
+    if (share_nodes_) {
+      by_key_.clear();
+      for (uint32_t i = 0; i < nodes_.size(); ++i) by_key_[nodes_[i].key] = i;
+    }
   }
 
   std::vector<Node> nodes_;
   uint32_t root_ = kNoNode;
+  bool share_nodes_ = false;
+  std::unordered_map<uint64_t, uint32_t> by_key_;  // with shared nodes: the node of each key
+  uint32_t simulation_ = 0;  // with shared nodes: the number of the simulation running
 };
 
 // The action to take in `s` from the root statistics of `trees` (root parallelism: each edge's
