@@ -23,6 +23,7 @@
   <arg name="person" default="simulated" doc="simulated: fleet_simulator's person (the fleet human model of the C++ core); none: a person tracker publishes person_location"/>
   <arg name="person_frame" default="person" doc="tf frame of the person (the simulated person's, or the tracker's): a released robot showing its screen leaves once the person has left the node"/>
   <arg name="screen_hold_max" default="10.0" doc="s a released robot shows its screen at most (0: until the person has left)"/>
+  <arg name="departure_radius" default="1.0" doc="m from their node beyond which the person's tf has left it (about 4 sigma of a tracker's noise)"/>
   <arg name="hold_for_controller" default="false" doc="true: simulated time stands still while the person waits for the controller (as the batch evaluator)"/>
   <arg name="rviz" default="false" doc="start rviz with rviz/fleet.rviz"/>
 
@@ -56,6 +57,7 @@
     <param name="seed" value="$(arg seed)"/>
     <param name="person_frame" value="$(arg person_frame)"/>
     <param name="screen_hold_max" value="$(arg screen_hold_max)"/>
+    <param name="departure_radius" value="$(arg departure_radius)"/>
   </node>
   <!-- rviz with rviz/fleet.rviz, its view fitted to the map (nodes/rviz_view). -->
   <node if="$(arg rviz)" pkg="multi_robot_guidance" type="rviz_view" name="rviz"

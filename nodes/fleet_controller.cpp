@@ -79,6 +79,7 @@ class FleetControllerNode {
       check_rate_ = params.number("check_rate", 10.0, 0.1, 1000.0);
       person_frame_ = params.string("person_frame", "person");
       screen_hold_max_ = params.number("screen_hold_max", 10.0, -1e6, 1e6);
+      departure_radius_ = params.number("departure_radius", 1.0, 0.0, 1e6);
       params.warnUnknown();
     } catch (const std::exception& e) {
       ROS_FATAL("fleet_controller: %s", e.what());
@@ -477,14 +478,15 @@ class FleetControllerNode {
 
   // A released robot showing its screen goes back to its task once the person has left their
   // node (the batch's goes at once, and every second it stays costs its task's utility; the
-  // person must see the screen first): their tf farther than ~node_tolerance from the node,
+  // person must see the screen first): their tf farther than ~departure_radius from the node
+  // (a real tracker's pose jitters around a person standing there: some 4 sigma of its noise),
   // stamped after the release (a tf from before the arrival is not a departure), or
   // ~screen_hold_max s after the release; else at the next location (a tracker with no tf).
   void releaseOnceLeft(const ros::Time& now) {
     mrg::Point2 p{0.0, 0.0};
     ros::Time stamp;
     const mrg::Point2 at = world_.graph.position(person_node_);
-    const bool away = framePoint(person_frame_, p, &stamp) && std::hypot(p.x - at.x, p.y - at.y) > node_tolerance_;
+    const bool away = framePoint(person_frame_, p, &stamp) && std::hypot(p.x - at.x, p.y - at.y) > departure_radius_;
     bool released = false;
     for (FleetRobot& r : robots_) {
       if (!r.pending_release) continue;
@@ -569,7 +571,7 @@ class FleetControllerNode {
   mrg::UctParams uct_;
   uint64_t seed_ = 0;
   double server_timeout_ = 10.0, check_rate_ = 10.0, robot_timeout_ = 2.0, node_tolerance_ = 0.3, late_factor_ = 2.0, late_margin_ = 5.0;
-  double screen_hold_max_ = 10.0;
+  double screen_hold_max_ = 10.0, departure_radius_ = 1.0;
   std::vector<FleetRobot> robots_;
   std::vector<int> active_, removed_;
   std::unique_ptr<mrg::FleetDomain> domain_;

@@ -20,6 +20,8 @@
        the person has left their node) and the longest it shows it after the release -->
   <arg name="person_frame" default="person"/>
   <arg name="screen_hold_max" default="10.0"/>
+  <!-- the simulated person's tf is exact: a released robot may leave as soon as they step off -->
+  <arg name="departure_radius" default="0.3"/>
   <arg name="map" default="$(find multi_robot_guidance)/maps/grid.yaml"/>
   <arg name="graph" default="$(find multi_robot_guidance)/maps/graphs/grid.yaml"/>
   <param name="/use_sim_time" value="true"/>
@@ -44,6 +46,7 @@
     <param name="robot_timeout" value="30.0"/>
     <param name="person_frame" value="$(arg person_frame)"/>
     <param name="screen_hold_max" value="$(arg screen_hold_max)"/>
+    <param name="departure_radius" value="$(arg departure_radius)"/>
   </node>
   <test test-name="$(arg test_name)" pkg="multi_robot_guidance" type="fleet_agreement_check.py" time-limit="120.0">
     <param name="map_file" value="$(arg map)"/>
