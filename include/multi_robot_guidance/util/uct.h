@@ -151,7 +151,8 @@ class UctTree {
     double leaf = -std::numeric_limits<double>::infinity();  // expected backup: the leaf value
     bool solved = false;  // expected backup: every edge is solved, value is exact
     // Bounded backup: the upper bound of the node's value, and the domain's for its state (the
-    // bound of an edge not yet tried; the root's is not asked for: infinite).
+    // bound of an edge not yet tried; a root's is not asked for, infinite, unless nodes are
+    // shared: valueRoot).
     double upper = std::numeric_limits<double>::infinity();
     double leaf_upper = std::numeric_limits<double>::infinity();
     uint64_t key = 0;        // with shared nodes: the state it stands for
@@ -198,8 +199,8 @@ class UctTree {
       return;
     }
     if (share_nodes_ && nodes_[root_].key != d.key(s)) {  // a state of the graph, or a new one
-      const auto it = by_key_.find(d.key(s));
-      root_ = it != by_key_.end() ? it->second : newNode(d, s);
+      const uint32_t known = nodeOf(d.key(s));
+      root_ = known != kNoNode ? known : newNode(d, s);
     }
     std::vector<Edge> old = std::move(nodes_[root_].edges);
     std::vector<Edge> edges;
