@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <string>
 
 #include "multi_robot_guidance/experiment/experiment.h"
 #include "multi_robot_guidance/experiment/uct_policy.h"
@@ -31,6 +32,24 @@ GuidanceUctParams fixedRollouts(int rollouts, uint64_t seed) {
   return p;
 }
 
+// Which backup a test runs, and whether its nodes are shared.
+struct SearchSetting {
+  int backup;
+  bool share_nodes;
+};
+
+// fixedRollouts with `setting`'s backup and node sharing.
+GuidanceUctParams settingParams(const SearchSetting& setting, int rollouts, uint64_t seed) {
+  GuidanceUctParams p = fixedRollouts(rollouts, seed);
+  p.backup = setting.backup;
+  p.share_nodes = setting.share_nodes;
+  return p;
+}
+
+std::string describe(const SearchSetting& setting) {
+  return "backup " + std::to_string(setting.backup) + (setting.share_nodes ? ", shared nodes" : "");
+}
+
 // Value iteration's policy for `goal` (the optimum the tree search is checked against).
 ValueIterationPolicy solvedVi(const GuidanceModel& model, VertexId goal) {
   return ValueIterationPolicy(model, std::make_shared<ValueIterationSolution>(solveValueIteration(model, goal)));
@@ -44,17 +63,9 @@ TEST(UctPolicy, DecisionsDependOnlyOnTheStateAndTheSeed) {
   // nodes is left out, as its values on this small graph are settled within as few simulations as
   // still leave it a choice to draw).
   const GuidanceModel model(gridGraph(), freeGrid(), ModelParams{}, 2);
-  struct Setting {
-    int backup;
-    bool share_nodes;
-    int rollouts;
-  };
-  for (const Setting& setting : {Setting{0, false, 300}, Setting{2, false, 30}, Setting{3, false, 30},
-                                 Setting{3, true, 30}}) {
-    const int backup = setting.backup;
-    GuidanceUctParams params = fixedRollouts(setting.rollouts, 5);
-    params.backup = backup;
-    params.share_nodes = setting.share_nodes;
+  for (const auto& [setting, rollouts] : {std::pair<SearchSetting, int>{{0, false}, 300}, {{2, false}, 30},
+                                          {{3, false}, 30}, {{3, true}, 30}}) {
+    GuidanceUctParams params = settingParams(setting, rollouts, 5);
     const UctPolicy a(model, 8, params);
     const UctPolicy b(model, 8, params);
     params.seed = 6;
@@ -74,7 +85,7 @@ TEST(UctPolicy, DecisionsDependOnlyOnTheStateAndTheSeed) {
       const auto actions = model.actions(s, 8);
       EXPECT_NE(std::find(actions.begin(), actions.end(), first), actions.end()) << toString(s);
     }
-    EXPECT_GT(differs, 0) << "backup " << backup << (setting.share_nodes ? ", shared nodes" : "") << ": the seed is used";
+    EXPECT_GT(differs, 0) << describe(setting) << ": the seed is used";
   }
   EXPECT_THROW(UctPolicy(model, 8, fixedRollouts(0, 5)), std::invalid_argument);
   GuidanceUctParams bad_leaf = fixedRollouts(10, 5);
@@ -151,19 +162,9 @@ TEST(UctPolicy, ExpectedDistanceNearValueIteration) {
   const VertexId goal = 8;
   const ValueIterationPolicy vi = solvedVi(model, goal);
   const HeuristicPolicy heuristic(model, goal);
-  struct Setting {
-    int backup;
-    bool share_nodes;
-    double limit;
-  };
-  for (const Setting& setting : {Setting{2, true, 0.02}, Setting{3, true, 0.02}, Setting{3, false, 0.02},
-                                 Setting{0, false, 0.05}}) {
-    const int backup = setting.backup;
-    const double limit = setting.limit;
-    GuidanceUctParams params = fixedRollouts(kRollouts, 3);
-    params.backup = backup;
-    params.share_nodes = setting.share_nodes;
-    const UctPolicy uct(model, goal, params);
+  for (const auto& [setting, limit] : {std::pair<SearchSetting, double>{{2, true}, 0.02}, {{3, true}, 0.02},
+                                       {{3, false}, 0.02}, {{0, false}, 0.05}}) {
+    const UctPolicy uct(model, goal, settingParams(setting, kRollouts, 3));
     EXPECT_EQ(uct.sharesNodes(), setting.share_nodes);
     for (int robots : {1, 2}) {
       double vi_sum = 0.0, uct_sum = 0.0, heuristic_sum = 0.0;
@@ -176,11 +177,10 @@ TEST(UctPolicy, ExpectedDistanceNearValueIteration) {
         }
       }
       const double gap = uct_sum / vi_sum - 1.0;
-      std::printf("backup %d%s, %d robots: UCT %.3f m, VI %.3f m, heuristic %.3f m in all; UCT - VI %.2f %%\n",
-                  backup, setting.share_nodes ? " (shared nodes)" : "", robots, uct_sum, vi_sum, heuristic_sum,
-                  100.0 * gap);
-      EXPECT_LT(gap, limit) << "backup " << backup << ", " << robots << " robots";
-      EXPECT_GT(gap, -0.01) << "backup " << backup << ", " << robots << " robots: better than optimal";
+      std::printf("%s, %d robots: UCT %.3f m, VI %.3f m, heuristic %.3f m in all; UCT - VI %.2f %%\n",
+                  describe(setting).c_str(), robots, uct_sum, vi_sum, heuristic_sum, 100.0 * gap);
+      EXPECT_LT(gap, limit) << describe(setting) << ", " << robots << " robots";
+      EXPECT_GT(gap, -0.01) << describe(setting) << ", " << robots << " robots: better than optimal";
     }
   }
 }

@@ -422,13 +422,23 @@ class UctTree {
       o.probability = draw.probability;
       o.reward = draw.reward;
       o.exact = d.stop(draw.next) || d.exact(draw.next);
-      if (share_nodes_ && !o.exact) o.child = nodeOf(o.key);  // valued already, along another path
-      o.leaf = d.stop(draw.next) ? 0.0 : o.child != kNoNode ? nodes_[o.child].leaf : d.rollout(draw.next, rng);
-      o.upper = o.leaf;
-      if constexpr (UctKnowsBounds<Domain>::value) {
-        if (params.backup == UctBackup::kBounded && !o.exact) o.upper = std::max(o.leaf, d.optimistic(draw.next));
-      }
+      // Valued already, along another path: its node's value and bound serve (the outcome's own
+      // are read only while it has no node).
+      if (share_nodes_ && !o.exact) o.child = nodeOf(o.key);
+      if (o.child == kNoNode) leafValue(d, draw.next, o.exact, params, &o.leaf, &o.upper);
       edge.outcomes.push_back(o);
+    }
+  }
+
+  // The leaf value of s (0 where a simulation stops there, else the domain's rollout) and its
+  // upper bound: the bounded backup's the domain's optimistic one where the leaf is not `exact`,
+  // else the leaf value itself.
+  void leafValue(const Domain& d, const State& s, bool exact, const UctSearchParams& params, double* value,
+                 double* upper) {
+    *value = d.stop(s) ? 0.0 : d.rollout(s, rng);
+    *upper = *value;
+    if constexpr (UctKnowsBounds<Domain>::value) {
+      if (params.backup == UctBackup::kBounded && !exact) *upper = std::max(*value, d.optimistic(s));
     }
   }
 
@@ -532,12 +542,7 @@ class UctTree {
   // value and bound are needed as every other node's (a root of its own tree needs neither).
   void valueRoot(const Domain& d, const State& s, const UctSearchParams& params) {
     Node& root = nodes_[root_];
-    const bool exact = d.stop(s) || d.exact(s);
-    root.leaf = d.stop(s) ? 0.0 : d.rollout(s, rng);
-    root.leaf_upper = root.leaf;
-    if constexpr (UctKnowsBounds<Domain>::value) {
-      if (params.backup == UctBackup::kBounded && !exact) root.leaf_upper = std::max(root.leaf, d.optimistic(s));
-    }
+    leafValue(d, s, d.stop(s) || d.exact(s), params, &root.leaf, &root.leaf_upper);
     if (root.visits == 0) {
       root.value = root.leaf;
       if (params.backup == UctBackup::kBounded) root.upper = root.leaf_upper;
